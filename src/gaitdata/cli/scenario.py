@@ -15,6 +15,8 @@ from ..scenarios import ScenarioRun, check_run, gait_note, get_preset, presets
 from ..trajectory.output import check_csv_path
 from ._args import load_model, number
 from ._motion import Motion, add_motion_options
+from ._output import refuse_overwriting_inputs
+from ._warnings import flush, say
 
 __all__ = ["add_command"]
 
@@ -192,7 +194,8 @@ def _write_runs(model, runs, out: Path, rate: float) -> None:
             warnings.simplefilter("always")
             planned = plan_xosc_run(model, run, rate_hz=rate)
         for line in dict.fromkeys(str(w.message) for w in caught):
-            print(f"gaitdata: warning: {run.name}: {line}", file=sys.stderr)
+            say(f"{run.name}: {line}")
+        flush()
         path = out / (re.sub(r"[^A-Za-z0-9_.-]+", "-", run.name) + ".csv")
         planned.trajectory.to_csv(path)
         print(f"wrote {path}: {len(planned.trajectory)} samples at {rate:g} Hz", file=sys.stderr)
@@ -242,20 +245,20 @@ def _run(args) -> int:
     rate = number(args.rate, "rate", "Hz")
     motion = Motion.from_args(args)
     out = None if args.out is None else check_csv_path(args.out, label="--out")
+    refuse_overwriting_inputs(args, [("--out", out)])
     model = load_model(args)
     start = time.perf_counter()
     profile, phases = preset.profile()
     options = dict(preset.plan_options(gait=args.gait), extrapolate=args.extrapolate)
     notes = list(preset.notes) + [note for note in (gait_note(model, preset, gait=args.gait),) if note]
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        trajectory = motion.plan(model, profile, rate, duration_s=phases["duration_s"], **options)
-    for line in [str(w.message) for w in caught] + motion.warnings:
-        print(f"gaitdata: warning: {line}", file=sys.stderr)
+    trajectory = motion.plan(model, profile, rate, duration_s=phases["duration_s"], **options)
+    for line in motion.warnings:
+        say(line)
+    flush()
     for note in notes + trajectory.notes + motion.notes:
         print(f"gaitdata: note: {note}", file=sys.stderr)
     if args.check:
-        checks = check_run(ScenarioRun(preset, trajectory, profile, phases, notes))
+        checks = check_run(ScenarioRun(preset, trajectory, profile, phases, notes, motion.stop))
         print(json.dumps(checks, default=float), file=sys.stderr)
     elapsed = time.perf_counter() - start
     if out is None:

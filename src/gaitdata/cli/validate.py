@@ -2,11 +2,11 @@
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 from .. import document
 from ..errors import PipelineUnavailableError
+from ._warnings import flush, say
 
 __all__ = ["add_command"]
 
@@ -33,11 +33,12 @@ def run(args) -> int:
     except (ImportError, PipelineUnavailableError):  # no pipeline here: the structural check is all there is
         validate_with_schema = None
     if validate_with_schema is not None:
-        validate_with_schema(doc, path=args.path)
+        validate_with_schema(doc, path=args.path, allow_unreleased_values=args.allow_unreleased_values)
         checked = "structure, JSON Schema and hash"
     note = document.unreleased_values_note(doc)
     if note:
-        print(f"gaitdata: warning: {args.path}: {note}", file=sys.stderr)
+        say(f"{args.path}: {note}")
+        flush()
     print(f"{args.path}: valid {doc['format']} schema {doc['schema_version']}, values {doc['values_version']}, "
           f"content sha256 {doc['content_sha256'][:12]} ({checked} checked)")
     return 0

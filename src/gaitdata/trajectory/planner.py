@@ -14,8 +14,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .._checks import plain
-from ..errors import InputValueError
-from ..parameters import JOINT_EXTREMA
+from ..errors import InputValueError, SpeedDomainError
+from ..parameters import ARM_PARAMETERS, JOINT_EXTREMA
 from ..scaling import G_MPS2
 from .arm import arm_values, blend_arm
 from .control_points import STANDING_POSE_DEG, control_points, cyclic_order
@@ -40,8 +40,9 @@ _STANDING_RULE = (
     "below the lowest speed v_lo of the auto gait set: control points of v_lo "
     "(continued by the slope bridge P(v_lo) + P'(v_lo) (v - v_lo) v / v_lo) pulled "
     "toward the standing pose by a = 3x^2 - 2x^3, x = v / v_lo; stride frequency "
-    "f(v_lo) v / v_lo; an explicit gait starting above v_lo: refused between v_lo and "
-    "its domain (unless extrapolating), held at its lowest domain speed below v_lo"
+    "f(v_lo) v / v_lo; an explicit gait whose domain starts above v_lo (running): every speed "
+    "between 0 and its domain refused (down to its domain's bottom / 1.5 when extrapolating, "
+    "as params refuses it), standing (speed 0) allowed"
 )
 
 
@@ -215,7 +216,7 @@ class _Request:
 
 def plan_speed_grid(model, speeds_needed, *, population="adult", gait="auto", height_cm=None,
                     leg_length_m=None, model_set="refit", method="template", templates=None,
-                    extrapolate=False, intervals=()) -> SpeedPlan:
+                    extrapolate=False, intervals=(), uses_arm=True) -> SpeedPlan:
     """Evaluate everything the planner needs on a grid of speeds covering ``speeds_needed``.
 
     Calls `GaitModel.params` once per gait on the whole grid, after a check call that raises
@@ -236,6 +237,9 @@ def plan_speed_grid(model, speeds_needed, *, population="adult", gait="auto", he
         Default `load_templates(model)`.
     intervals : sequence of (float, float)
         Speed ranges (m/s) a profile sweeps through (every piece of a piecewise-linear profile).
+    uses_arm : bool
+        Whether what is planned uses the measured arm swing (the ``"data"`` shoulder rule): only then
+        do its parameters' warnings concern the output.
 
     Returns
     -------
@@ -254,13 +258,16 @@ def plan_speed_grid(model, speeds_needed, *, population="adult", gait="auto", he
     intervals = list(intervals)
     v_max = max([float(speeds_needed.max()) if speeds_needed.size else 0.0] + [max(i) for i in intervals])
     _check_extrapolation(request, v_max)
+    lowest_moving = _lowest_moving_speed(speeds_needed, intervals)
+    _check_explicit_gait_floor(model, request, lowest_moving)
     transition = _transition_band(request)
     marks = _marks(request, transition)
     grid = _plan_grid(speeds_needed, intervals, marks)
-    _check_call(model, request, grid, v_max)
+    _check_call(model, request, grid, v_max, _used_parameters(model, request, uses_arm))
     if templates is None:
         templates = load_templates(model)
-    tables = {g: _gait_table(model, request, g, grid, templates) for g in request.used}
+    ranges = {g: _evaluated_range(request, g, transition, lowest_moving) for g in request.used}
+    tables = {g: _gait_table(model, request, g, grid, templates, ranges[g]) for g in request.used}
     run_weight, amplitude, order, pct, deg, own = _blend_gaits(tables, request, grid, transition)
     stride, own_stride = _stride_frequency(model, request, tables, grid, run_weight)
     own_pct, own_deg, raw_deg = own
@@ -308,6 +315,64 @@ def _check_extrapolation(request: _Request, v_max: float) -> None:
         )
 
 
+def _lowest_moving_speed(speeds_needed: np.ndarray, intervals: list) -> float | None:
+    """The lowest speed > 0 the samples reach, m/s (0.0: every speed just above 0; None: they never move)."""
+    candidates = [float(v) for v in speeds_needed if v > 0]
+    for a, b in intervals:
+        lo, hi = min(a, b), max(a, b)
+        if hi > 0:
+            candidates.append(lo)  # lo == 0: from (or to) standing, every speed in between
+    return min(candidates) if candidates else None
+
+
+def _check_explicit_gait_floor(model, request: _Request, lowest_moving: float | None) -> None:
+    """Refuse, for an explicit gait whose domain starts above ``v_lo`` (running), any speed between 0 and its domain.
+
+    What `GaitModel.params` refuses at that speed (below the domain; with ``extrapolate``, below the
+    domain's bottom / 1.5 or where an extrapolated value breaks a physical relation) the planner refuses
+    too: a runner's cycle faded toward standing at 0.5 m/s is no motion a person makes. Standing (speed 0)
+    is allowed; a profile that starts from or stops to standing passes through every speed below the
+    domain, so it is refused with that reason.
+    """
+    gait = request.gait
+    if gait == "auto" or lowest_moving is None or request.domains[gait][0] <= request.lowest_speed_mps:
+        return
+    lo, hi = request.domains[gait]
+    if lowest_moving == 0.0:
+        bottom = lo / MAX_EXTRAPOLATION if request.extrapolate else lo
+        raise SpeedDomainError(
+            f"a start from or stop to standing passes through every speed below {bottom:.6g} m/s, outside the "
+            f"{request.model_set} {request.population} {gait} model's domain {lo:.6g}-{hi:.6g} m/s"
+            f"{' and beyond what gaitdata extrapolates' if request.extrapolate else ''}: an explicit gait='{gait}' "
+            "does not start or stop; use gait='auto' (it walks below the running domain, then runs), or a profile "
+            "that stays in the domain"
+        )
+    if lowest_moving < lo * (1 - 1e-12):
+        model.params(lowest_moving, population=request.population, gait=gait, model=request.model_set,
+                     height_cm=request.height_cm, leg_length_m=request.leg_length_m, extrapolate=request.extrapolate)
+
+
+def _evaluated_range(request: _Request, gait: str, transition, lowest_moving: float | None) -> tuple[float, float]:
+    """``(floor, ceiling)``, m/s: the speeds a gait is evaluated at; below and above it its values are held.
+
+    Without extrapolation, its domain. With it: an explicit gait from the lowest speed reached (if below
+    its domain; never below its bottom / 1.5, `_check_explicit_gait_floor`) to any speed (the planner
+    refuses beyond 1.5 x the top); for ``gait="auto"`` walking keeps its domain (standing below it,
+    running above), and running reaches down into the walk -> run band only where its domain starts
+    above the band (a gap between the two models, e.g. yi2013), up to any speed.
+    """
+    lo, hi = request.domains[gait]
+    if not request.extrapolate:
+        return lo, hi
+    if request.gait != "auto":
+        floor = lo if lowest_moving is None or lowest_moving <= 0 else min(lo, lowest_moving)
+        return floor, math.inf
+    if gait == "walk" and len(request.used) == 2:
+        return lo, hi
+    start = transition[0] if transition is not None else lo
+    return max(lo / MAX_EXTRAPOLATION, min(lo, start)), math.inf
+
+
 def _transition_band(request: _Request) -> tuple[float, float] | None:
     """The walk -> run blend band (m/s), ending at the top of the walking domain; None for one gait."""
     if len(request.used) != 2:
@@ -334,8 +399,8 @@ def _plan_grid(speeds_needed: np.ndarray, intervals: list, marks: list) -> np.nd
     return speed_grid(intervals, distinct, marks[0], marks)
 
 
-def _check_call(model, request: _Request, grid: np.ndarray, v_max: float) -> None:
-    """Raise exactly params' errors (and one ExtrapolationWarning) for what is asked for.
+def _check_call(model, request: _Request, grid: np.ndarray, v_max: float, used: frozenset) -> None:
+    """Raise exactly params' errors (and its ExtrapolationWarnings, about the parameters ``used``) for what is asked.
 
     Including, with an explicit gait, the speeds between ``v_lo`` and that gait's own domain.
     """
@@ -345,7 +410,26 @@ def _check_call(model, request: _Request, grid: np.ndarray, v_max: float) -> Non
     asked = np.concatenate([[v_max], grid[grid >= v_lo]])
     model.params(asked, population=request.population, gait=request.gait, model=request.model_set,
                  height_cm=request.height_cm, leg_length_m=request.leg_length_m,
-                 extrapolate=request.extrapolate)
+                 extrapolate=request.extrapolate, warn_for=used)
+
+
+def _used_parameters(model, request: _Request, uses_arm: bool) -> frozenset:
+    """The parameters the setpoints are made of (whose warnings concern them).
+
+    The step frequency, every extremum's % cycle and angle (or the ranges a model set gives instead of
+    angles), and the arm swing's when the measured arm is used.
+    """
+    names = {"step_frequency_steps_per_s"}
+    for gait in request.used:
+        given = set(_quiet_params(model, request, gait, request.domains[gait][0]))
+        for joint, extrema in JOINT_EXTREMA.items():
+            names |= {f"{n}_pct" for n in extrema}
+            angles = {f"{n}_deg" for n in extrema}
+            ranges = {"hip_range_deg"} if joint == "hip" else {"knee_stance_range_deg", "knee_swing_range_deg"}
+            names |= angles if angles <= given else ranges
+        if uses_arm:
+            names |= set(ARM_PARAMETERS) & given
+    return frozenset(names)
 
 
 def _quiet_params(model, request: _Request, gait: str, speeds):
@@ -359,18 +443,18 @@ def _quiet_params(model, request: _Request, gait: str, speeds):
                             height_cm=None, leg_length_m=request.legs[gait], extrapolate=True)
 
 
-def _gait_table(model, request: _Request, gait: str, grid: np.ndarray,
-                templates: TemplateLibrary) -> GaitTables:
-    """One gait's control points, step frequency and template coordinate on the grid."""
+def _gait_table(model, request: _Request, gait: str, grid: np.ndarray, templates: TemplateLibrary,
+                evaluated: tuple[float, float]) -> GaitTables:
+    """One gait's control points, step frequency and template coordinate on the grid.
+
+    ``evaluated`` is ``(floor, ceiling)`` of `_evaluated_range`: below ``floor`` the gait holds
+    its values there (the standing rule for walking; the running side of the walk -> run band;
+    an explicit running gait, whose moving speeds below it were refused), above ``ceiling`` too
+    (walking of a walk -> run plan continued by `_top_bridge`).
+    """
     lo, hi = request.domains[gait]
-    # Below `floor` a gait holds its values there: its lowest domain speed (the standing rule
-    # for walking; the running side of the walk -> run band; an explicit gait whose domain
-    # starts above v_lo, whose speeds in [v_lo, lo) the check call refused), except that with
-    # extrapolate=True a gait is extrapolated down to v_lo, as params does outside its domain.
-    floor = min(lo, request.lowest_speed_mps) if request.extrapolate else lo
-    at = np.maximum(grid, floor)
-    if not request.extrapolate:
-        at = np.minimum(at, hi)
+    floor, ceiling = evaluated
+    at = np.minimum(np.maximum(grid, floor), ceiling)
     params = _quiet_params(model, request, gait, at)
     speed_hat = at / math.sqrt(G_MPS2 * request.legs[gait])
     chain = templates.chain(gait) if request.method == "template" else None
@@ -378,7 +462,7 @@ def _gait_table(model, request: _Request, gait: str, grid: np.ndarray,
     share_chain = templates.chains.get(gait) or templates.chain("walk")
     share = share_chain.hip_flexion_share(speed_hat)
     bridges = [b for b in (_bridge(model, request, gait, grid, at, floor, share_chain),
-                           _top_bridge(model, request, gait, grid, hi, share_chain)) if b is not None]
+                           _top_bridge(model, request, gait, grid, ceiling, share_chain)) if b is not None]
     pct, deg, order, rotation = {}, {}, {}, {}
     middle = int(np.argmin(np.abs(at - 0.5 * (lo + min(hi, at.max())))))
     for joint in JOINT_EXTREMA:
@@ -399,7 +483,7 @@ def _gait_table(model, request: _Request, gait: str, grid: np.ndarray,
             arm = {name: bridge.apply(values, edge[name]) for name, values in arm.items()}
     coordinate = chain.coordinate(speed_hat) if chain is not None else np.zeros_like(grid)
     return GaitTables(gait, request.legs[gait], request.domains[gait], floor, chain, order, rotation, pct,
-                      deg, step_frequency, coordinate, math.inf if request.extrapolate else hi, arm)
+                      deg, step_frequency, coordinate, ceiling, arm)
 
 
 def _bridge(model, request: _Request, gait: str, grid: np.ndarray, at: np.ndarray, floor: float,
@@ -435,7 +519,7 @@ def _top_bridge(model, request: _Request, gait: str, grid: np.ndarray, hi: float
     top of the domain, so that control points cannot cross however far the speed goes.
     """
     held = grid > hi
-    if gait != "walk" or len(request.used) != 2 or request.extrapolate or not held.any():
+    if gait != "walk" or len(request.used) != 2 or not math.isfinite(hi) or not held.any():
         return None
     step = 1e-4 * hi
     edge_speeds = np.array([hi, hi - step])
