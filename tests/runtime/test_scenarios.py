@@ -107,7 +107,8 @@ def test_the_8_kmh_presets_run_by_the_froude_number(model):
 
 def test_the_readme_states_the_presets_froude_numbers_as_computed(model):
     """The README's Froude numbers and dimensionless speeds of the 8 km/h adult and the Euro NCAP child are the
-    model's (issue 17 item 9: the README said 0.57 where the scenario computed 0.59)."""
+    model's (issue 17 item 9: the README said 0.57 where the scenario computed 0.59).
+    """
     from pathlib import Path
 
     readme = " ".join((Path(__file__).resolve().parents[2] / "README.md").read_text(encoding="utf-8").split())

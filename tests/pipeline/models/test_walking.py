@@ -117,10 +117,12 @@ def test_pooling_children_with_adults_is_a_test(document):
             continue
         offset = spec["children_offset"]
         table = points["steps" if name.startswith("step") else "extrema"]
-        column = {"step_length_m": "step_length_hat", "step_frequency_steps_per_s": "step_frequency_hat"}.get(name, name)
+        hats = {"step_length_m": "step_length_hat", "step_frequency_steps_per_s": "step_frequency_hat"}
+        column = hats.get(name, name)
         test = population_offset_test(table["speed_hat"], table[column], table["unit"], table["child"],
                                       degree=offset["degree"])
-        assert offset["t"] == pytest.approx(test.t, rel=1e-6) and offset["p_value"] == pytest.approx(test.p_value, rel=1e-6)
+        assert offset["t"] == pytest.approx(test.t, rel=1e-6)
+        assert offset["p_value"] == pytest.approx(test.p_value, rel=1e-6)
         assert offset["dof"] == table["unit"].nunique() - 1
         if offset["significant"]:
             significant += 1

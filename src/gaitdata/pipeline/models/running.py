@@ -61,8 +61,8 @@ RUNNING_DEGREES = (0, 1, 2)
 THIN_BASE = RUNNING_THIN_BASE
 
 LEG_LENGTH_ASSUMPTION = (
-    "each runner's leg length L = the adult rule (trochanteric height / stature of Snyder 1977's 17.5-19 y group) x his "
-    "measured height (1.70-1.82 m; no leg length was measured), "
+    "each runner's leg length L = the adult rule (trochanteric height / stature of Snyder 1977's 17.5-19 y group) "
+    "x his measured height (1.70-1.82 m; no leg length was measured), "
     "the rule the runtime applies to a caller's height"
 )
 
