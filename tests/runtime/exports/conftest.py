@@ -1,0 +1,121 @@
+"""Compiling the generated C in tests (fixture ``cc``): the system compiler, installed from Debian when missing."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+from pathlib import Path
+from types import SimpleNamespace
+
+import pytest
+
+from gaitdata.exports.c_source import C_FLAGS
+
+
+def compiler() -> str:
+    """The system C compiler; installed with apt-get when missing (the export must compile: never skipped)."""
+    found = shutil.which("cc") or shutil.which("gcc")
+    if found is None and shutil.which("apt-get") and os.geteuid() == 0:
+        subprocess.run(["apt-get", "install", "-y", "-q", "gcc", "libc6-dev"], capture_output=True, timeout=900)
+        found = shutil.which("cc") or shutil.which("gcc")
+    if found is None:
+        pytest.fail("no C compiler (cc or gcc) and it could not be installed with apt-get; install gcc")
+    return found
+
+
+def build(sources, out: Path, *, double: bool = False, optimise: str = "-O2", extra=(), strict: bool = True) -> Path:
+    """Compile and link ``sources`` into ``out`` with the export's warning flags; fail the test on any diagnostic."""
+    flags = list(C_FLAGS) if strict else ["-std=c99"]
+    include = sorted({f"-I{Path(source).parent}" for source in sources})   # the generated header beside its .c
+    command = [compiler(), *flags, optimise, *(["-DGD_DOUBLE"] if double else []), *extra, *include,
+               "-o", str(out), *map(str, sources), "-lm"]
+    result = subprocess.run(command, capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0 and not result.stderr.strip(), " ".join(command) + "\n" + result.stderr[-4000:]
+    return out
+
+
+def object_size(source: Path, out: Path, *, double: bool = False) -> int:
+    """Flash of an ``-Os`` object (text + data of ``size``), bytes."""
+    command = [compiler(), *C_FLAGS, "-Os", *(["-DGD_DOUBLE"] if double else []), "-c", "-o", str(out), str(source)]
+    result = subprocess.run(command, capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0 and not result.stderr.strip(), result.stderr[-4000:]
+    tool = shutil.which("size")
+    assert tool is not None, "binutils' size is missing (it comes with gcc: apt-get install binutils)"
+    lines = subprocess.run([tool, str(out)], capture_output=True, text=True, check=True).stdout.splitlines()
+    text, data = (int(v) for v in lines[1].split()[:2])
+    return text + data
+
+
+def run(executable: Path, text: str = "", *, timeout: float = 120) -> str:
+    """Run a built program with ``text`` on stdin; its stdout (a non-zero exit or stderr output fails the test)."""
+    result = subprocess.run([str(executable)], input=text, capture_output=True, text=True, timeout=timeout)
+    assert result.returncode == 0 and not result.stderr.strip(), result.stderr[-4000:]
+    return result.stdout
+
+
+@pytest.fixture(scope="session")
+def cc():
+    """``compiler``, ``build``, ``object_size`` and ``run`` for the C tests (the compiler found or installed once)."""
+    compiler()
+    return SimpleNamespace(compiler=compiler, build=build, object_size=object_size, run=run, driver=DRIVER,
+                           history_text=history_text, run_python=run_python, run_c=run_c)
+
+
+# -- tick histories: the same commands through the C driver (c/driver.c) and GaitController ------------------
+DRIVER = Path(__file__).parent / "c" / "driver.c"
+
+
+def history_text(history) -> str:
+    """The driver's input for a history: one command per line, numbers as Python writes them."""
+    return "".join(" ".join(str(part) if isinstance(part, str) else repr(float(part)) for part in item) + "\n"
+                   for item in history)
+
+
+_CONFIGURE = {
+    "filter": lambda args: {"speed_filter_hz": args[0] if args[0] > 0 else None},
+    "limits": lambda args: {"max_velocity_dps": args[0], "max_accel_dps2": args[1]},
+    "elimits": lambda args: {"emergency_velocity_dps": args[0], "emergency_accel_dps2": args[1]},
+}
+_COMMANDS = {
+    "stop": lambda controller, args: controller.stop(stop_time_s=args[0] if args[0] > 0 else None),
+    "resume": lambda controller, args: controller.resume(),
+    "hold": lambda controller, args: controller.emergency_stop("hold"),
+    "stand": lambda controller, args: controller.emergency_stop("stand", stand_time_s=args[0]),
+    "reset": lambda controller, args: controller.reset(speed_mps=args[0], phase=args[1]),
+}
+_TICKS = {
+    "s": lambda controller, args: controller.update(args[0], speed_mps=args[1]),
+    "d": lambda controller, args: controller.update(args[0], distance_m=args[1]),
+    "n": lambda controller, args: controller.update(args[0]),
+}
+
+
+def run_python(table, history) -> list:
+    """The history through `GaitController(table=table)`: one row per tick (the driver's columns)."""
+    from gaitdata.controller import GaitController
+
+    options, controller, rows = {}, None, []
+    for kind, *args in history:
+        if kind in _CONFIGURE:
+            options.update(_CONFIGURE[kind](args))
+        elif kind == "init":
+            controller = GaitController(table=table, start_phase=args[0], **options)
+        elif kind in _TICKS:
+            s = _TICKS[kind](controller, args)
+            rows.append([0, s.time_s, controller.phase_cycles, controller.phase_fraction, s.speed_mps, *s[3:9],
+                         s.measured_speed_mps, int(s.limited), int(s.clipped), int(s.stopping), int(s.standing),
+                         int(s.emergency), int(s.fault)])
+        else:
+            _COMMANDS[kind](controller, args)
+    return rows
+
+
+def run_c(program: Path, history) -> list:
+    """The history through the compiled driver: one row per tick (status first)."""
+    rows = []
+    for line in run(program, history_text(history), timeout=600).splitlines():
+        parts = line.split()
+        if parts and parts[0].lstrip("-").isdigit():
+            rows.append([float(p) for p in parts])
+    return rows
