@@ -329,7 +329,7 @@ def gait_note(model, preset: Preset, *, gait: str | None = None) -> str | None:
     """How the preset's gait is decided (Froude number, rule, the protocol's word), and any explicit choice.
 
     E.g. Euro NCAP calls its child target "running" at 5 km/h; a 1.154 m child at that speed has a
-    Froude number of about 0.38, below the walk -> run transition at 0.5: the preset walks.
+    Froude number below the walk -> run transition at 0.5 (`froude_number`): the preset walks.
     """
     if not preset.moving:
         return None

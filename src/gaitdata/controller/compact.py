@@ -15,7 +15,7 @@ fewer numbers, for the C export (`gaitdata.exports.c_table`) and any controller 
   gait's domain and floor, the templates' speeds), every `_START_STEP_MPS` between them, then
   halved wherever the table is further than ``tolerance_deg`` from the planner;
 - **standing, by formula**: below ``v_lo`` the planner scales every angle by the amplitude
-  ``a = 3 x^2 - 2 x^3``, ``x = v / v_lo`` (the quantity that bends fastest in speed), and the
+  ``a = 6 x^5 - 15 x^4 + 10 x^3``, ``x = v / v_lo`` (the quantity that bends fastest in speed), and the
   stride frequency is ``f(v_lo) v / v_lo``; the table stores the angles *divided by* ``a`` and
   applies both formulas exactly, so speed 0 is exactly the standing pose (0 deg); the stride
   frequency's cubic is used from ``v_lo`` up, with a one-sided slope at ``v_lo`` (it has a
@@ -51,6 +51,7 @@ from ..trajectory.arm import SHOULDER_RULE_TEXT, fallback_note
 from ..trajectory.control_points import STANDING_POSE_DEG
 from ..trajectory.hermite import centred_slopes, cubic_coefficients
 from ..trajectory.output import JOINTS
+from ..trajectory.shapes import blend_weight
 from ..trajectory.writer import coefficients_record
 from .table import TABLE_JOINTS, gait_top_speed_mps
 
@@ -81,9 +82,12 @@ def _f32(values) -> np.ndarray:
 
 
 def amplitude(speed_mps, lowest_mps: float):
-    """The planner's standing amplitude ``3 x^2 - 2 x^3``, ``x = v / v_lo`` (1 from ``v_lo`` up)."""
-    x = np.clip(np.asarray(speed_mps, dtype=float) / lowest_mps, 0.0, 1.0)
-    return x * x * (3.0 - 2.0 * x)
+    """The planner's standing amplitude ``6 x^5 - 15 x^4 + 10 x^3``, ``x = v / v_lo`` (1 from ``v_lo`` up).
+
+    The planner's own `gaitdata.trajectory.shapes.blend_weight` (quintic: the cycle stays C2 while the
+    speed changes), so that the angles divided by it are the smooth shape the table stores.
+    """
+    return blend_weight(np.asarray(speed_mps, dtype=float) / lowest_mps)
 
 
 @dataclass(frozen=True)
@@ -240,7 +244,7 @@ class CompactReader:
         out = [left_hip, right_hip, left_knee, right_knee, left_shoulder, right_shoulder]
         if speed_mps < self._lowest:
             x = speed_mps / self._lowest
-            gain = x * x * (3.0 - 2.0 * x)
+            gain = x * x * x * (x * (6.0 * x - 15.0) + 10.0)     # `amplitude`, written out for the tick
             out = [stand + gain * (value - stand) for value, stand in zip(out, self._stand)]
         return out
 

@@ -201,7 +201,11 @@ def _start_nodes(plan, top: float) -> np.ndarray:
 def _refined_speeds(plan, top: float, phases: np.ndarray, tolerance: float, shoulders: dict) -> np.ndarray:
     """Halve every interval whose linearly interpolated midpoint is further than ``tolerance`` from the plan.
 
-    Only the halves of the intervals split in a round are checked in the next.
+    Or whose envelope there (the nodes' lowest and highest setpoints, interpolated: `envelope_deg`)
+    is further than ``tolerance`` from the interpolated cycle's own: where two extrema of a joint
+    swap which is the lower (the knee's two extensions), a node interval's envelope is loose by
+    about a quarter of their difference's change across it. Only the halves of the intervals
+    split in a round are checked in the next.
     """
     nodes = _start_nodes(plan, top)
     values = _sample(plan, nodes, phases, shoulders)
@@ -212,8 +216,12 @@ def _refined_speeds(plan, top: float, phases: np.ndarray, tolerance: float, shou
         exact = _sample(plan, mids, phases, shoulders)
         error = np.zeros(mids.size)
         for joint in TABLE_JOINTS:
-            linear = 0.5 * (values[joint][index] + values[joint][index + 1])
+            left, right = values[joint][index], values[joint][index + 1]
+            linear = 0.5 * (left + right)
             error = np.maximum(error, np.abs(linear - exact[joint]).max(axis=1))
+            loose_low = linear.min(axis=1) - 0.5 * (left.min(axis=1) + right.min(axis=1))
+            loose_high = 0.5 * (left.max(axis=1) + right.max(axis=1)) - linear.max(axis=1)
+            error = np.maximum(error, np.maximum(loose_low, loose_high))
         split = error > tolerance
         if not split.any():
             break

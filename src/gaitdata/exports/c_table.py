@@ -216,8 +216,9 @@ void gd_table_angles(gd_real speed_mps, gd_real phase, gd_real out_deg[GD_JOINTS
     gd_series(gd_hip_code, gd_hip_scale, @K_HIP@, i, weight, cs, sn, &out_deg[0], &out_deg[1]);
     gd_series(gd_knee_code, gd_knee_scale, @K_KNEE@, i, weight, cs, sn, &out_deg[2], &out_deg[3]);
     gd_series(gd_shoulder_code, gd_shoulder_scale, @K_SHOULDER@, i, weight, cs, sn, &out_deg[4], &out_deg[5]);
-    if (v < (gd_real)gd_lowest_mps) {   /* standing amplitude a = 3x^2 - 2x^3, x = v / v_lo */
-        gd_real x = v / (gd_real)gd_lowest_mps, a = x * x * (GD_R(3.0) - GD_R(2.0) * x);
+    if (v < (gd_real)gd_lowest_mps) {   /* standing amplitude a = 6x^5 - 15x^4 + 10x^3, x = v / v_lo */
+        gd_real x = v / (gd_real)gd_lowest_mps;
+        gd_real a = x * x * x * (x * (GD_R(6.0) * x - GD_R(15.0)) + GD_R(10.0));
         for (k = 0; k < GD_JOINTS; ++k) {
             gd_real stand = (gd_real)gd_stand_deg[k / 2];
             out_deg[k] = stand + a * (out_deg[k] - stand);

@@ -12,8 +12,8 @@
 The rule (``rule`` in the metadata, and the C files' first comment): at a speed v in the table,
 coefficient c(v) is the cubic Hermite between the nodes around v with the planner's node slopes;
 right side = ``a0 + sum_k (a_k cos 2 pi k phase + b_k sin 2 pi k phase)``, left side the same with
-``(-1)^k`` on harmonic k; below ``v_lo`` every angle is ``stand + a (angle - stand)``, ``a = 3x^2 -
-2x^3``, ``x = v / v_lo``, and the stride frequency ``f(v_lo) v / v_lo``.
+``(-1)^k`` on harmonic k; below ``v_lo`` every angle is ``stand + a (angle - stand)``, ``a = 6x^5 -
+15x^4 + 10x^3``, ``x = v / v_lo``, and the stride frequency ``f(v_lo) v / v_lo``.
 """
 
 from __future__ import annotations
@@ -42,7 +42,7 @@ COMPACT_RULE = (
     "of gaitdata.trajectory.hermite.centred_slopes (three-point derivative; one-sided at the ends; at a break node "
     "the mean of the two one-sided three-point derivatives). Right side: a0 + sum_k (a_k cos(2 pi k phase) + b_k "
     "sin(2 pi k phase)); left side: the same with (-1)^k on harmonic k (phase + 1/2). Below v_lo: angle = stand + "
-    "a (angle - stand), a = 3x^2 - 2x^3, x = v / v_lo; stride frequency f(v_lo) v / v_lo; stride length "
+    "a (angle - stand), a = 6x^5 - 15x^4 + 10x^3, x = v / v_lo; stride frequency f(v_lo) v / v_lo; stride length "
     "v / f(v), v_lo / f(v_lo) below v_lo. From v_lo up the stride frequency is the same cubic Hermite of its node "
     "values, except that its slope at the v_lo node is the one-sided three-point derivative from above (a corner)."
 )

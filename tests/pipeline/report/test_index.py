@@ -87,7 +87,9 @@ def test_scenario_numbers_are_what_gaitdata_params_says(index_html, capsys, page
             assert all(by_name[n][column] == "—" for n in ("step_length_m", "hip_flexion_pct"))
             continue
         values, intervals = status["values"], status.get("prediction_interval_95", {})
-        assert by_name["gait"][column] == status["gait"]
+        weight = status.get("run_weight") or 0.0  # inside the walk -> run band the page says the blend's weight
+        blend = f" (run weight {weight:.2f})" if 0.0 < weight < 1.0 else ""
+        assert by_name["gait"][column] == status["gait"] + blend
         for name in ("step_length_m", "step_frequency_steps_per_s", "knee_swing_flexion_deg", "hip_flexion_pct"):
             shown = by_name[name][column]
             if shown == "—":
@@ -195,7 +197,7 @@ def test_the_index_says_when_the_validation_did_not_run(index_html):
 
 def test_the_presets_page_has_every_preset_with_its_numbers(build, page_tables):
     from gaitdata import GaitModel
-    from gaitdata.scenarios import presets
+    from gaitdata.scenarios import presets, steady_parameters
 
     text = (build.build_dir / "presets.html").read_text(encoding="utf-8").replace("&#x27;", "'")
     model = GaitModel.load(build.export_path)
@@ -208,11 +210,11 @@ def test_the_presets_page_has_every_preset_with_its_numbers(build, page_tables):
         if not preset.moving:
             continue
         steady = {row[0]: float(row[1]) for row in mine[1][1:]}
-        truth = model.params(preset.speed_mps, population=preset.target_class, height_cm=preset.height_m * 100)
+        truth = steady_parameters(model, preset)  # the preset's own gait at its speed: the motion planned there
         assert steady["step_length_m"] == pytest.approx(float(truth["step_length_m"]), rel=5e-4)
         assert {row[0] for row in mine[2][1:]} == {"hip_left", "hip_right", "knee_left", "knee_right",
                                                    "shoulder_left", "shoulder_right"}
-    assert "the protocol calls this target 'running'" in text  # Euro NCAP's child at 5 km/h walks, and says so
+    assert "the protocol says 'running', the data say walk" in text  # Euro NCAP's child at 5 km/h walks, and says so
 
 
 def test_every_preset_has_its_figure_and_it_passes_the_figure_check(build):

@@ -14,7 +14,10 @@ from gaitdata import GaitModel, trajectory
 from gaitdata.pipeline.audit.findings import run_audit
 from gaitdata.pipeline.models import running
 from gaitdata.pipeline.models import walking as refit
+from gaitdata.pipeline.models.reference import adult_leg_length_m
 from gaitdata.pipeline.report import tables
+from gaitdata.pipeline.sources import schwartz2008
+from gaitdata.scaling import G_MPS2
 
 #: Slopes and their interval ends: the notebook prints them to 3 decimals.
 SLOPE_ABS = 1e-3
@@ -25,7 +28,7 @@ PRINTED_REL = 1e-5
 STEP_LENGTH_ABS_M = 0.005
 #: Refit step frequency (steps/s) at one speed: 0.02 steps/s (about 1 % at 1.2 m/s).
 STEP_FREQUENCY_ABS = 0.02
-#: Ends of the refit's speed domain (m/s): the 25 group speeds span 0.51-2.06 m/s.
+#: Ends of the refit's speed domain (m/s): the 25 group speeds span about 0.5-2.06 m/s at 169 cm.
 DOMAIN_ABS_MPS = 0.005
 #: A joint range on a measured mean curve (deg): half a degree, the resolution the curves are read at.
 RANGE_ABS_DEG = 0.5
@@ -74,8 +77,11 @@ def test_steps_published_vs_refit():
     np.testing.assert_allclose(frequency["published"], -0.439 * v**2 + 2.0605 * v + 0.1256, rtol=PRINTED_REL)
     assert length.loc[1.2, "refit"] == pytest.approx(0.617, abs=STEP_LENGTH_ABS_M)
     assert frequency.loc[1.2, "refit"] == pytest.approx(1.94, abs=STEP_FREQUENCY_ABS)
-    assert length.loc[1.2, "refit_domain_low_mps"] == pytest.approx(0.510, abs=DOMAIN_ABS_MPS)
-    assert length.loc[1.2, "refit_domain_high_mps"] == pytest.approx(2.056, abs=DOMAIN_ABS_MPS)
+    # both ends are Schwartz's children (very slow, very fast; published dimensionless) at the reference leg length
+    speeds = schwartz2008.dimensionless_parameters().query("quantity == 'dimensionless_speed'")["mean"]
+    root = np.sqrt(G_MPS2 * adult_leg_length_m())
+    assert length.loc[1.2, "refit_domain_low_mps"] == pytest.approx(speeds.min() * root, abs=DOMAIN_ABS_MPS)
+    assert length.loc[1.2, "refit_domain_high_mps"] == pytest.approx(speeds.max() * root, abs=DOMAIN_ABS_MPS)
     assert (t["refit_n"] == 25).all()
     inside = length[length["in_refit_domain"]]
     assert len(inside) > 0 and inside["published_in_refit_ci"].all()

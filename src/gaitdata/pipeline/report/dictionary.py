@@ -300,7 +300,22 @@ TABLES: dict[str, Table] = {
             "inside_mannequin_range": _c(FLAG, "fails inside the mannequin's speeds"),
             "inside_data_domain": _c(FLAG, "fails inside the equation's data domain"),
             "all_speeds": _c(FLAG, "fails at every speed"),
-            "affects_domain": _c(FLAG, "the failure limits the valid speed domain")}),
+            "affects_domain": _c(FLAG, "the failure limits the valid speed domain"),
+            "fall_relative": _c(DIMLESS, "largest fall below an earlier value inside the mannequin range and the "
+                                "data, as a fraction of that value (a check of an increasing quantity; NaN: none)")}),
+    "audit_hip_reversals": Table(
+        "The paper's claim that the hip reverses only at heel contact and heel off, checked on every measured "
+        "thigh curve (one row per curve).", _AUDIT, {
+            "dataset": _c(TEXT, "data set of the curve"), "unit": _c(TEXT, "subject and condition, or speed group"),
+            "gait": _c(TEXT, "walk or run"),
+            "n_reversals": _c(COUNT, "sign changes of the thigh's angular velocity with a swing of at least "
+                              "audit.claims.REVERSAL_MIN_DEG"),
+            "flexion_pct": _c(PCT, "largest flexion (may pass 100: just after the next heel contact)"),
+            "extension_pct": _c(PCT, "largest extension"),
+            "flexion_before_contact_pct": _c(PCT, "100 - flexion_pct: how long before heel contact the hip reverses "
+                                             "(negative: after it)"),
+            "foot_off_pct": _c(PCT, "the curve's foot off (heel off's nearest measured event)"),
+            "extension_before_foot_off_pct": _c(PCT, "foot_off_pct - extension_pct")}),
     "audit_recovery": Table(
         "The reads of [18] recovered from the printed coefficients (DERIVED, never read from [18]).", _AUDIT, {
             "degree": _c(COUNT, "degree of the printed polynomial"), "status": _c(TEXT, "recovery outcome"),

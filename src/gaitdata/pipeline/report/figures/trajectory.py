@@ -29,10 +29,17 @@ def _speed_colours(n: int):
     return [cmap(x) for x in np.linspace(0.0, 0.9, max(n, 1))]
 
 
+#: Characters per footer line: a long note (the walk into a run's rule) is wrapped to stay on the canvas.
+NOTE_WIDTH_CHARS = 150
+
+
 def _notes_footer(fig: Figure, notes) -> None:
-    """Print the plans' notes under a figure (one line each)."""
+    """Print the plans' notes under a figure (each wrapped to `NOTE_WIDTH_CHARS`)."""
+    import textwrap
+
     if notes:
-        fig.supxlabel("\n".join(f"note: {note}" for note in notes), fontsize=7)
+        fig.supxlabel("\n".join(textwrap.fill(f"note: {note}", NOTE_WIDTH_CHARS, subsequent_indent="  ")
+                                for note in notes), fontsize=7)
 
 
 def _plan_notes(frame: pd.DataFrame) -> list:
