@@ -213,8 +213,9 @@ def test_a_malformed_published_block_is_refused_with_unreleased_values_allowed(t
 
 def test_the_physical_check_covers_the_whole_domain(tmp_path, document):
     """Issue 16 item 8: a quadratic step frequency of 0.2 / 0.2 / 9.9 at the domain's bottom, middle and top
-    (in the fit's dimensionless cadence, which the check compared with 0-10 steps/s) dips to -3.3 steps/s
-    between them: refused at load (3 samples let it through, and params printed -3.3 steps/s).
+    (in the fit's dimensionless cadence, which the check compared with 0-10 steps/s) dips below 0 steps/s
+    between them (-3.3 steps/s with values 0.2.x): refused at load (3 samples let it through, and params
+    printed the negative value).
     """
     block = _walk(document)
     spec = block["parameters"]["step_frequency_steps_per_s"]
@@ -225,8 +226,9 @@ def test_the_physical_check_covers_the_whole_domain(tmp_path, document):
     spec["coefficients"] = [0.2 + a * lo * mid, -a * (lo + mid), a]
     spec.pop("prediction", None)
     lowest = (0.2 - a * ((mid - lo) / 2) ** 2) * (9.80665 / leg) ** 0.5   # steps/s
-    assert lowest == pytest.approx(-3.3, abs=0.1)
+    assert -9.9 < lowest < -1.0   # the dip the three samples miss (its depth depends on the domain's ends)
     path = _write(tmp_path, _rehashed(document))
-    with pytest.raises(CoefficientFileError, match=r"step_frequency_steps_per_s: gives -3\.\d+ steps/s inside its "
-                                                   r"domain"):
+    with pytest.raises(CoefficientFileError, match=r"step_frequency_steps_per_s: gives -\d") as refused:
         coefficient_file.read(path, allow_unreleased_values=True)
+    said = float(re.search(r"gives (-[\d.]+) steps/s inside its domain", str(refused.value)).group(1))
+    assert said == pytest.approx(lowest, abs=0.01)   # the dip's own depth, found between the three samples

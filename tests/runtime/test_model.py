@@ -293,8 +293,11 @@ def test_the_unphysical_extrapolations_of_issue_17_are_refused(model):
     with pytest.raises(SpeedDomainError) as walking:
         model.params(3.3, gait="walk", extrapolate=True)
     message = str(walking.value)
-    assert "knee_swing_flexion_deg" in message and "not above knee_stance_flexion_deg" in message
-    assert "keeps them from 0.51 to" in message and "\n" not in message
+    broken = ("not above knee_stance_flexion_deg" in message and "knee_swing_flexion_deg" in message) or (
+        "step length x step frequency" in message and "within 3 %" in message)
+    assert broken and "breaks a physical relation" in message, message
+    walk_lo, _ = model.speed_domain_mps(gait="walk")
+    assert f"keeps them from {walk_lo:.3g} to" in message and "\n" not in message
     with pytest.raises(SpeedDomainError, match=r"step length x step frequency .* within 3 %"):
         model.params(1.5, gait="run", extrapolate=True)
     assert model.params(2.3, gait="walk", extrapolate=True).extrapolated   # close to the domain: still answered
@@ -320,3 +323,35 @@ def test_a_masked_array_without_masked_entries_is_its_data(model):
     masked = model.params(np.ma.array(speeds, mask=[False, False]))
     plain = model.params(np.array(speeds))
     np.testing.assert_array_equal(masked["step_length_m"], plain["step_length_m"])
+
+
+def test_params_inside_the_walk_run_band_are_the_planned_blend(model):
+    """Inside the walk -> run band `params` gives the planner's blend, with its weight, as the planned cycle moves
+    (issue 17 item 1: it printed the walk while the legs moved 62 % running).
+    """
+    from gaitdata import trajectory as tr
+
+    lo, hi = model.transition_band_mps(population="adult", leg_length_m=model.leg_length_m(height_cm=180))
+    speed = 0.5 * (lo + hi)
+    p = model.params(speed, height_cm=180)
+    assert p.gait == "walk+run" and 0.2 < p.run_weight < 0.8
+    walk, run = model.params(speed, height_cm=180, gait="walk"), model.params(speed, height_cm=180, gait="run")
+    cycle = tr.plan_cycle(model, speed, points=20001, height_cm=180)
+    knee, hip = np.asarray(cycle["knee_deg"]), np.asarray(cycle["hip_deg"])
+    assert knee.max() == pytest.approx(p["knee_swing_flexion_deg"], abs=0.1)
+    assert hip.max() == pytest.approx(p["hip_flexion_deg"], abs=0.1) and hip.min() == pytest.approx(
+        p["hip_extension_deg"], abs=0.1)
+    assert abs(knee.max() - walk["knee_swing_flexion_deg"]) > 0.5   # not the walk's any more
+    w = p.run_weight
+    assert p["knee_swing_flexion_deg"] == pytest.approx((1 - w) * walk["knee_swing_flexion_deg"]
+                                                        + w * run["knee_swing_flexion_deg"], abs=1e-9)
+    low, high = p.prediction_intervals["knee_swing_flexion_deg"]
+    assert low < p["knee_swing_flexion_deg"] < high
+    assert p.to_dict()["run_weight"] == pytest.approx(w) and p.to_dict()["gait"] == "walk+run"
+    # arrays: the band's speeds blended, the others as before
+    many = model.params([lo - 0.1, speed, hi + 0.1], height_cm=180)
+    assert list(many.gait) == ["walk", "walk+run", "run"]
+    assert many.run_weight.tolist() == pytest.approx([0.0, w, 1.0])
+    assert many["knee_swing_flexion_deg"][1] == pytest.approx(p["knee_swing_flexion_deg"], abs=1e-9)
+    # an explicit gait is never blended
+    assert model.params(speed, height_cm=180, gait="walk")["knee_swing_flexion_deg"] == walk["knee_swing_flexion_deg"]

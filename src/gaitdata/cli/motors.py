@@ -132,7 +132,8 @@ def _what(args, model, motion: Motion):
     if args.scenario is not None:
         preset = get_preset(args.scenario)
         profile, phases = preset.profile()
-        options.update({k: v for k, v in preset.plan_options().items() if k != "gait" or args.gait == "auto"})
+        options.update({k: v for k, v in preset.plan_options(model=model).items()
+                        if k != "gait" or args.gait == "auto"})
         if args.height_cm is not None:
             options["height_cm"] = args.height_cm
         if args.shoulder_factor is not None:

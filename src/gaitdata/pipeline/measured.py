@@ -17,10 +17,15 @@ vertical of the arm opposite the stride leg. The ranges are those of
 `gaitdata.parameters.RANGES` plus ``hip_range_deg``, Table 1's hip-JOINT range
 (`HIP_JOINT_RANGE`): one definition of every range.
 
-Body size (`ADULT_LEG_RULE`): every adult's leg length is L = 0.530 x the measured height, the
-rule the runtime applies to a caller's height, so that a fit and a prediction for the same height
-use the same L. Schreiber's own leg length (a different landmark, 0.44-0.50 of height; its
-protocol was not read) is kept as ``measured_leg_length_m`` and not used.
+Body size (`ADULT_LEG_RULE`): one landmark for every scaling
+(`gaitdata.pipeline.sources.anthropometry.LEG_LANDMARK`, trochanteric height): every adult's
+L = the adult rule x his measured height (0.507), the rule the runtime applies to a caller's
+height, so that a fit and a prediction for the same body use the same L. Schreiber's walkers also
+have a measured leg length (another landmark, 0.466 +- 0.016 x height), kept as
+``measured_leg_length_m``: put on the landmark it predicts their own held-out steps worse than their
+heights do (`benchmarks/validation.py`: step length RMS error 0.041 against 0.030 m, cadence 0.145
+against 0.094 steps/s), so it is not the scaling length; the coefficient JSON's landmark
+sensitivity shows that landmark's effect.
 """
 
 from __future__ import annotations
@@ -61,10 +66,12 @@ WALKING_SUBJECTS_BASE = (
     "Schreiber & Moissenet 2019: 9 adults (1.58-1.89 m) overground at self-selected preferred and fast "
     "speed, one mean of 1-2 strides per subject x condition (18 points from 9 people)"
 )
-#: How every adult's leg length is had (`adult_leg_length_m`).
+#: How every adult's leg length is had (`adult_leg_length_m`, `subject_curves`).
 ADULT_LEG_RULE = (
-    "leg length L = 0.530 x measured height (standing hip height, gaitdata.pipeline.sources.anthropometry), "
-    "the rule the runtime applies to a caller's height; Schreiber's own leg length (another landmark) is not used"
+    "leg length L: one landmark for every scaling (" + anthropometry.LEG_LANDMARK + "): L = the adult rule x the "
+    "measured height (trochanteric height / stature of Snyder 1977's 17.5-19 y group, derived; the rule the runtime "
+    "applies to a caller's height); Schreiber's measured leg lengths (another landmark) are kept, not used: they "
+    "predict the walkers' own held-out steps worse than their heights do (benchmarks/validation.py)"
 )
 #: Upper-arm extrema names (`gaitdata.pipeline.extrema.arm_extrema`), angle and % cycle.
 SHOULDER_EXTREMA_PARAMETERS = ("shoulder_flexion_deg", "shoulder_extension_deg",
@@ -72,7 +79,7 @@ SHOULDER_EXTREMA_PARAMETERS = ("shoulder_flexion_deg", "shoulder_extension_deg",
 
 
 def adult_leg_length_m(height_m) -> float:
-    """An adult's leg length, m, from the measured height, m (`ADULT_LEG_RULE`; DERIVED)."""
+    """An adult's leg length, m, from the height, m, by the adult rule (`ADULT_LEG_RULE`; DERIVED)."""
     return anthropometry.leg_length_from_height(float(height_m))
 
 
@@ -240,7 +247,8 @@ def subject_curves(source: str) -> list[SubjectCurves]:
         arm = d["arm_contra_to_vertical_deg"].to_numpy(float) if "arm_contra_to_vertical_deg" in d else None
         out.append(SubjectCurves(
             source, str(subject), f"{key:g}" if second == "speed_mps" else str(key), speed, height,
-            adult_leg_length_m(height), d["cycle_pct"].to_numpy(float), d["thigh_to_vertical_deg"].to_numpy(float),
+            adult_leg_length_m(height),
+            d["cycle_pct"].to_numpy(float), d["thigh_to_vertical_deg"].to_numpy(float),
             d["knee_flexion_deg"].to_numpy(float), arm,
             {"n_strides": int(s["n_strides"]), "stance_pct": float(s["stance_pct"]),
              "step_length_m": float(s["step_length_m"]),

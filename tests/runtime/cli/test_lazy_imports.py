@@ -31,8 +31,9 @@ def test_params_imports_neither_the_planner_nor_the_pipeline():
     """`gaitdata params` loads its own command module, the model and its tables: no planner, pipeline or pandas."""
     loaded = _modules_after("from gaitdata.cli import main\nmain(['params', '--speed', '1.2', '--json'])")
     ours = {m for m in loaded if m.startswith("gaitdata")}
-    assert ours <= FACE_MODULES | {"gaitdata.cli", "gaitdata.cli.commands", "gaitdata.cli.params",
-                                   "gaitdata.cli._args", "gaitdata._atomic"}, sorted(ours - FACE_MODULES)
+    allowed = {"gaitdata.cli", "gaitdata.cli.commands", "gaitdata.cli._warnings", "gaitdata.cli.params",
+               "gaitdata.cli._args", "gaitdata._atomic"}
+    assert ours <= FACE_MODULES | allowed, sorted(ours - FACE_MODULES)
     assert not {m for m in loaded if m.split(".")[0] in ("pandas", "scipy", "jsonschema", "matplotlib")}
 
 

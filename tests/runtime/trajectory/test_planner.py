@@ -61,11 +61,11 @@ def test_walk_run_blend_band(model):
 
 
 def test_explicit_gait_below_its_own_domain_raises_params_error(model):
-    """With gait='run' every moving speed below running's own domain raises params' very SpeedDomainError.
-
-    Issue 16 item 4: also below the bottom of walking (0.5 m/s planned a runner's knee swing before);
-    a start from standing passes through every such speed and is refused, with or without
-    extrapolation (which reaches down to the domain's bottom / 1.5 only).
+    """Standing blend only below the bottom of the walking domain; with gait='run', a profile that never
+    reaches running's own domain raises params' very SpeedDomainError (issue 16 item 4: also below the
+    bottom of walking; extrapolation reaches down to the domain's bottom / 1.5 only); one that does (a
+    start from standing) walks below it and blends into running just below its lowest speed, with or
+    without extrapolation (issue 17 item 1).
     """
     walk_lo, _ = model.speed_domain_mps(population="adult", gait="walk")
     run_lo, _ = model.speed_domain_mps(population="adult", gait="run")
@@ -77,11 +77,17 @@ def test_explicit_gait_below_its_own_domain_raises_params_error(model):
         with pytest.raises(SpeedDomainError) as from_plan:
             tr.plan_trajectory(model, speed, 50, duration_s=1.0, **options)
         assert str(from_plan.value) == str(from_params.value)
-    ramp = ((0.0, 2.0), (0.0, 3.0))  # a start from standing passes through every speed below the domain
-    for extrapolate in (False, True):
-        with pytest.raises(SpeedDomainError, match="start from or stop to standing.*outside the refit adult run "
-                                                   "model's domain"):
-            tr.plan_trajectory(model, ramp, 50, gait="run", extrapolate=extrapolate)
+    ramp = ((0.0, 2.0), (0.0, 3.0))  # a start from standing passes through the gap
+    started = tr.plan_trajectory(model, ramp, 50, gait="run")
+    assert started.plan["gaits_used"] == ["walk", "run"] and started.plan["transition_band_mps"][1] == run_lo
+    assert any("gait run: below the running model's lowest speed" in note for note in started.notes)
+    # at and above the bottom of the running domain the legs run: the angles are running's own
+    above = started.speed_mps >= run_lo
+    alone = tr.plan_trajectory(model, 2.5, 50, duration_s=2.0, gait="run")
+    assert above.any() and not np.allclose(started["knee_right_deg"][~above], alone["knee_right_deg"][~above])
+    # extrapolation cannot run from standing (bottom / 1.5): the start walks as without it
+    extrapolated = tr.plan_trajectory(model, ramp, 50, gait="run", extrapolate=True)
+    np.testing.assert_array_equal(extrapolated.to_numpy(), started.to_numpy())
     standing = tr.plan_trajectory(model, 0.0, 50, duration_s=1.0, gait="run")   # standing is no motion
     assert (standing.to_numpy()[:, 3:] == 0).all()
     tr.plan_trajectory(model, run_lo, 50, duration_s=1.0, gait="run")
