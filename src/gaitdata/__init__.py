@@ -4,8 +4,8 @@ The runtime (this package; numpy only) reads the coefficient JSON and answers:
 
 - `GaitModel` -- ``GaitModel.load().params(speed_mps, ...)`` gives named, unit-suffixed gait
   parameters (`GaitParameters`); ``.trajectory(...)`` plans joint setpoints;
-- `plan_trajectory`, `plan_cycle`, `ramp_profile`, `read_speed_profile`, `motor_requirements`
-  (see `gaitdata.trajectory`);
+- `plan_trajectory` (its options in one `PlanRequest`), `plan_cycle`, `ramp_profile`,
+  `read_speed_profile`, `motor_requirements` (see `gaitdata.trajectory`);
 - the exceptions in `gaitdata.errors`.
 
 `gaitdata.pipeline` builds the JSON from ``data/raw`` (a source checkout and the ``pipeline``
@@ -30,8 +30,8 @@ from .model import GaitModel, GaitParameters
 
 #: Names of the face that live in the planner, imported when first used (``import gaitdata`` and
 #: ``GaitModel.load()`` need no planner: the command line's ``params`` stays fast).
-_LAZY = {name: "trajectory" for name in ("SpeedProfile", "Trajectory", "motor_requirements", "plan_cycle",
-                                         "plan_trajectory", "ramp_profile", "read_speed_profile")}
+_LAZY = {name: "trajectory" for name in ("PlanRequest", "SpeedProfile", "Trajectory", "motor_requirements",
+                                         "plan_cycle", "plan_trajectory", "ramp_profile", "read_speed_profile")}
 #: Sub-packages reachable as attributes of the face (``gaitdata.trajectory``) before they are imported.
 _SUBMODULES = ("trajectory", "controller", "exports", "scenarios", "cli")
 
@@ -39,6 +39,7 @@ __all__ = [
     "GaitModel",
     "GaitParameters",
     "plan_trajectory",
+    "PlanRequest",
     "Trajectory",
     "SpeedProfile",
     "plan_cycle",

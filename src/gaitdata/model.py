@@ -533,7 +533,7 @@ class GaitModel:
             units[name] = DERIVED_UNITS[name]
             provenance[name] = "derived"
 
-    def trajectory(self, speed_profile, rate_hz: float, *, model_set: str = "refit", model: str | None = None,
+    def trajectory(self, speed_profile, rate_hz: float, *, model_set: str | None = None, model: str | None = None,
                    **options):
         """Joint-angle setpoints for a speed or speed profile; see `gaitdata.trajectory.plan_trajectory`.
 
@@ -541,11 +541,14 @@ class GaitModel:
         knee_left_deg, knee_right_deg, shoulder_left_deg, shoulder_right_deg`` (degrees,
         flexion positive; hip = thigh to the vertical). Other keywords (``duration_s``,
         ``population``, ``gait``, ``height_cm``, ``leg_length_m``, ``shoulder_factor``,
-        ``extrapolate``, ...) are passed on.
+        ``extrapolate``, ..., or ``request=``, a `PlanRequest`) are passed on; ``model`` or
+        ``model_set`` (default ``"refit"``, or the request's) names the model set.
         """
         from .trajectory import plan_trajectory  # the planner builds on this module
 
-        return plan_trajectory(self, speed_profile, rate_hz, model_set=model or model_set, **options)
+        if (model or model_set) is not None:
+            options["model_set"] = model or model_set
+        return plan_trajectory(self, speed_profile, rate_hz, **options)
 
     def choose_gait(self, speed_mps, *, population: str = "adult", model_set: str = "refit",
                     leg_lengths: dict | None = None, model: str | None = None) -> np.ndarray:

@@ -47,7 +47,9 @@ from .errors import CoefficientFileError, InputValueError
 from .parameters import KMH_PER_MPS
 from .scaling import G_MPS2, trapezoid
 from .trajectory.differences import derivatives
+from .trajectory.evaluate import plan_trajectory
 from .trajectory.motors import motor_requirements
+from .trajectory.request import PlanRequest
 from .trajectory.scurves import motion_profile
 from .trajectory.sizing import SIZING_RATE_HZ, motor_sizing
 from .trajectory.stop import safe_stop_at
@@ -199,13 +201,19 @@ class Preset:
                                          stand_after_s=STAND_AFTER_S)
         return profile, dict(phases, duration_s=total)
 
-    def plan_options(self, *, gait: str | None = None, model=None) -> dict:
-        """Options for `plan_trajectory`: population, height, gait, shoulder rule and factor.
+    def plan_request(self, *, gait: str | None = None, model=None, request: PlanRequest | None = None,
+                     **options) -> PlanRequest:
+        """The `PlanRequest` of the preset: its population, height, gait, shoulder rule and factor.
 
         ``gait``: an explicit gait; else, given the ``model``, the preset's own (`preset_gait`), else
         ``"auto"``. Arms still: the paper's rule with factor 0 (0 deg throughout; the measured arm's
-        factor scales about its cycle mean, which follows the speed).
+        factor scales about its cycle mean, which follows the speed). The preset's fields replace
+        those of ``request``; ``options`` (`PlanRequest` fields) replace the preset's.
         """
+        return PlanRequest.of(PlanRequest.of(request, **self.plan_options(gait=gait, model=model)), **options)
+
+    def plan_options(self, *, gait: str | None = None, model=None) -> dict:
+        """`plan_request`'s preset fields as keywords: population, height, gait, shoulder rule and factor."""
         if gait is None and model is not None:
             gait = preset_gait(model, self)
         return {"population": self.target_class, "height_cm": self.height_m * 100.0, "gait": gait or "auto",
@@ -377,8 +385,8 @@ class ScenarioRun:
     stop: object = None
 
 
-def run_preset(model, name, *, rate_hz: float = 1000.0, gait: str | None = None, extrapolate: bool = False,
-               lead: str | None = None, safe_stop_at_s: float | None = None, **options) -> ScenarioRun:
+def run_preset(model, name, *, rate_hz: float = 1000.0, gait: str | None = None, safe_stop_at_s: float | None = None,
+               request: PlanRequest | None = None, **options) -> ScenarioRun:
     """Plan a preset (by name or `Preset`) at ``rate_hz``.
 
     Parameters
@@ -389,8 +397,10 @@ def run_preset(model, name, *, rate_hz: float = 1000.0, gait: str | None = None,
         Setpoint rate, Hz.
     gait : {"walk", "run"}, optional
         An explicit gait instead of the preset's (`preset_gait`; labelled in the notes).
-    extrapolate, lead, **options
-        As `plan_trajectory` (e.g. ``amplitude_factor`` from `fit_to_limits`).
+    request, **options
+        As `plan_trajectory` (e.g. ``extrapolate``, ``lead``, ``amplitude_factor`` from
+        `fit_to_limits`); the preset sets population, height, gait and shoulder (`Preset.plan_request`),
+        keywords replace them.
     safe_stop_at_s : float, optional
         Command a safe stop (`safe_stop_at`) at this time instead of the preset's stop.
 
@@ -400,18 +410,18 @@ def run_preset(model, name, *, rate_hz: float = 1000.0, gait: str | None = None,
     """
     preset = name if isinstance(name, Preset) else get_preset(name)
     profile, phases = preset.profile()
-    plan_options = dict(preset.plan_options(gait=gait, model=model), extrapolate=extrapolate, lead=lead, **options)
+    plan = preset.plan_request(gait=gait, model=model, request=request, **options)
     notes = list(preset.notes)
     note = gait_note(model, preset, gait=gait)
     if note:
         notes.append(note)
     stop = None
     if safe_stop_at_s is not None:
-        stop = safe_stop_at(model, profile, safe_stop_at_s, rate_hz, **plan_options)
+        stop = safe_stop_at(model, profile, safe_stop_at_s, rate_hz, request=plan)
         trajectory, profile = stop.trajectory, stop.profile
         notes.append(stop.note)
     else:
-        trajectory = model.trajectory(profile, rate_hz, duration_s=phases["duration_s"], **plan_options)
+        trajectory = plan_trajectory(model, profile, rate_hz, duration_s=phases["duration_s"], request=plan)
     notes += list(trajectory.notes) + list(trajectory.plan.get("motion_notes", []))
     return ScenarioRun(preset, trajectory, profile, phases, notes, stop)
 
@@ -496,6 +506,6 @@ def scenario_report(model, name, *, rate_hz: float = 200.0, sizing_rate_hz: floa
     run = run_preset(model, name, rate_hz=rate_hz)
     preset = run.preset
     sizing = motor_sizing(model, run.profile, duration_s=run.phases["duration_s"], rate_hz=sizing_rate_hz,
-                          **preset.plan_options(model=model))
+                          request=preset.plan_request(model=model))
     return {"preset": preset, "notes": run.notes, "phases": run.phases, "trajectory": run.trajectory,
             "sizing": sizing, "checks": check_run(run)}

@@ -9,7 +9,12 @@ from .._checks import check_positive, to_number
 from ..parameters import GAIT_CHOICES, KMH_PER_MPS, POPULATIONS
 
 __all__ = ["add_speed", "add_body_size", "add_shoulder_rule", "speed_from_args", "number", "real_number",
-           "load_model"]
+           "load_model", "plan_request"]
+
+#: `PlanRequest` fields that every command with `add_body_size` has, and those some commands add
+#: (taken when the command has them and they were given).
+_BODY_FIELDS = ("population", "gait", "height_cm", "leg_length_m", "model_set", "extrapolate")
+_OPTIONAL_FIELDS = ("shoulder_factor", "shoulder", "method")
 
 
 def add_speed(parser: argparse.ArgumentParser, *, required: bool = True, standing: bool = False):
@@ -84,3 +89,16 @@ def load_model(args):
     if model.values_note:
         say(f"coefficient file {args.coefficients}: {model.values_note}")
     return model
+
+
+def plan_request(args, **fields):
+    """The command's `PlanRequest`: the body-size options, the shoulder and method options it has, then ``fields``.
+
+    The one place the command line turns its arguments into plan options; ``fields`` (checked
+    values, e.g. ``shoulder_factor``) replace what the arguments say.
+    """
+    from ..trajectory.request import PlanRequest  # the planner's package: not for the commands that need none
+
+    given = {name: getattr(args, name) for name in _BODY_FIELDS if hasattr(args, name)}
+    given.update({name: getattr(args, name) for name in _OPTIONAL_FIELDS if getattr(args, name, None) is not None})
+    return PlanRequest.of(**dict(given, **fields))

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -20,6 +21,7 @@ from ..trajectory import SpeedProfile
 from ..trajectory.evaluate import LEADS, plan_trajectory
 from ..trajectory.limits import LIMIT_BY, fit_to_limits
 from ..trajectory.motors import joint_limits
+from ..trajectory.request import PlanRequest
 from ..trajectory.scurves import motion_profile
 from ..trajectory.sizing import motor_sizing
 from ..trajectory.stop import safe_stop_at
@@ -129,17 +131,21 @@ class Motion:
                           f"jerk at most {phases['peak_jerk_mps3']:.3g} m/s^3")
         return profile, duration_s
 
-    def plan(self, model, profile, rate_hz, *, duration_s=None, stream=False, **options):
-        """Plan with the options: scaling to the limits, a safe stop, the leading leg; check the limits.
+    def plan(self, model, profile, rate_hz, *, duration_s=None, stream=False, request: PlanRequest | None = None,
+             **options):
+        """Plan the request with the options: scaling to the limits, a safe stop, the leading leg; check the limits.
 
-        With ``stream=True`` the plan is a `SetpointStream` (planned as it is written) unless a safe
-        stop is asked for, which plans the whole run.
+        ``request`` (a `PlanRequest`, from `plan_request`) and ``options`` (its fields) are what is
+        planned; the leading leg is this command's. With ``stream=True`` the plan is a `SetpointStream`
+        (planned as it is written) unless a safe stop is asked for, which plans the whole run.
         """
-        options = dict(options, lead=self.lead)
-        limits = {"max_velocity_dps": self.velocity_limits or None, "max_accel_dps2": self.accel_limits or None}
+        request = PlanRequest.of(request, **options).replace(lead=self.lead)
+        limits: dict[str, Any] = {"max_velocity_dps": self.velocity_limits or None,
+                                  "max_accel_dps2": self.accel_limits or None}
+        trajectory: Any
         if self.limit == "scale":
-            fit = fit_to_limits(model, profile, duration_s=duration_s, by=self.limit_by, **limits, **options)
-            options.update(fit.options)
+            fit = fit_to_limits(model, profile, duration_s=duration_s, by=self.limit_by, **limits, request=request)
+            request = request.replace(**fit.options)
             if fit.note:
                 self.notes.append(fit.note)
         if self.safe_stop_at_s is not None:
@@ -148,19 +154,20 @@ class Motion:
                 raise InputValueError(f"--safe-stop-at {self.safe_stop_at_s:g} s is not before the end of the run "
                                       f"({end:g} s)")
             stop = safe_stop_at(model, profile, self.safe_stop_at_s, rate_hz, duration_s=duration_s, **limits,
-                                **options)
+                                request=request)
             self.stop = stop
             self.notes.append(stop.note)
             trajectory, profile, duration_s = stop.trajectory, stop.profile, None
         else:
-            trajectory = plan_trajectory(model, profile, rate_hz, duration_s=duration_s, stream=stream, **options)
+            trajectory = plan_trajectory(model, profile, rate_hz, duration_s=duration_s, stream=stream,
+                                         request=request)
         self.notes.extend(trajectory.plan.get("motion_notes", []))
         if limits["max_velocity_dps"] or limits["max_accel_dps2"]:
-            self._check(model, profile, duration_s, limits, options)
+            self._check(model, profile, duration_s, limits, request)
         return trajectory
 
-    def _check(self, model, profile, duration_s, limits, options) -> None:
-        sizing = motor_sizing(model, profile, duration_s=duration_s, **limits, **options)
+    def _check(self, model, profile, duration_s, limits, request: PlanRequest) -> None:
+        sizing = motor_sizing(model, profile, duration_s=duration_s, **limits, request=request)
         if not sizing.violations:
             return
         if self.strict:

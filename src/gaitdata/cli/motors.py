@@ -16,7 +16,7 @@ from ..trajectory.motors import joint_limits
 from ..trajectory.output import check_csv_path
 from ..trajectory.sizing import MIN_SIZING_RATE_HZ, PHASES, SIZING_RATE_HZ, motor_sizing
 from ..trajectory.stop import safe_stop_at
-from ._args import add_body_size, add_shoulder_rule, load_model, number
+from ._args import add_body_size, add_shoulder_rule, load_model, number, plan_request
 from ._motion import Motion, add_motion_options
 from ._output import refuse_overwriting_inputs
 from ._warnings import flush, say
@@ -86,16 +86,16 @@ def run(args) -> int:
     model = load_model(args)
     if args.series is not None:
         return _series(args, model, rate, out)
-    profile, duration, options, title = _what(args, model, motion)
-    dynamics = _dynamics(args, options.get("height_cm"))
+    profile, duration, request, title = _what(args, model, motion)
+    dynamics = _dynamics(args, request.height_cm)
+    request = request.replace(lead=motion.lead)
     if motion.safe_stop_at_s is not None:
-        stop = safe_stop_at(model, profile, motion.safe_stop_at_s, 100.0, lead=motion.lead, duration_s=duration,
-                            **options)
+        stop = safe_stop_at(model, profile, motion.safe_stop_at_s, 100.0, duration_s=duration, request=request)
         motion.notes.append(stop.note)
         profile, duration = stop.profile, None
     sizing = motor_sizing(model, profile, duration_s=duration, rate_hz=rate, inertia_kgm2=args.inertia_kgm2,
                           max_velocity_dps=args.max_velocity_dps, max_accel_dps2=args.max_accel_dps2,
-                          lead=motion.lead, **dynamics, **options)
+                          **dynamics, request=request)
     for line in sizing.violations:
         say(line)
     flush()
@@ -121,28 +121,20 @@ def _json(sizing, title: str, note: str | None) -> dict:
 
 
 def _what(args, model, motion: Motion):
-    """The profile, duration, plan options and a title for what is sized."""
-    options = {"population": args.population, "gait": args.gait, "height_cm": args.height_cm,
-               "leg_length_m": args.leg_length_m, "model_set": args.model_set, "extrapolate": args.extrapolate}
-    if args.shoulder_factor is not None:
-        options["shoulder_factor"] = args.shoulder_factor
-    if args.shoulder is not None:
-        options["shoulder"] = args.shoulder
+    """The profile, duration, `PlanRequest` and a title for what is sized."""
+    request = plan_request(args)
     duration = None if args.duration is None else number(args.duration, "duration", "s")
     if args.scenario is not None:
         preset = get_preset(args.scenario)
         profile, phases = preset.profile()
-        options.update({k: v for k, v in preset.plan_options(model=model).items()
-                        if k != "gait" or args.gait == "auto"})
-        if args.height_cm is not None:
-            options["height_cm"] = args.height_cm
-        if args.shoulder_factor is not None:
-            options["shoulder_factor"] = args.shoulder_factor
-        if args.shoulder is not None:
-            options["shoulder"] = args.shoulder
-        return profile, duration or phases["duration_s"], options, f"preset {preset.name}"
+        # the preset's target and gait, except what was given: an explicit gait, height or shoulder
+        given = {name: getattr(args, name) for name in ("height_cm", "shoulder_factor", "shoulder")
+                 if getattr(args, name) is not None}
+        request = preset.plan_request(gait=None if args.gait == "auto" else args.gait, model=model, request=request,
+                                      **given)
+        return profile, duration or phases["duration_s"], request, f"preset {preset.name}"
     if args.speed_profile is not None:
-        return read_speed_profile(args.speed_profile), duration, options, f"profile {args.speed_profile}"
+        return read_speed_profile(args.speed_profile), duration, request, f"profile {args.speed_profile}"
     speed = number(args.speed if args.speed is not None else args.speed_kmh, "speed", "m/s" if args.speed else "km/h")
     speed = speed if args.speed is not None else speed / KMH_PER_MPS
     if duration is None:
@@ -150,9 +142,9 @@ def _what(args, model, motion: Motion):
             raise InputValueError("--duration S is needed with --start-distance-m / --stop-distance-m / --stop-time-s")
         from ..trajectory import stride_frequency_hz
 
-        duration = 4.0 / stride_frequency_hz(model, speed, **options)
+        duration = 4.0 / stride_frequency_hz(model, speed, request=request)
     profile, duration = motion.profile(speed, duration)
-    return profile, duration, options, f"{speed:.4g} m/s ({speed * KMH_PER_MPS:.4g} km/h)"
+    return profile, duration, request, f"{speed:.4g} m/s ({speed * KMH_PER_MPS:.4g} km/h)"
 
 
 def _print_table(sizing, title: str, phase: str | None) -> None:

@@ -261,9 +261,9 @@ def _run(args) -> int:
     model = load_model(args)
     start = time.perf_counter()
     profile, phases = preset.profile()
-    options = dict(preset.plan_options(gait=args.gait, model=model), extrapolate=args.extrapolate)
+    request = preset.plan_request(gait=args.gait, model=model, extrapolate=args.extrapolate)
     notes = list(preset.notes) + [note for note in (gait_note(model, preset, gait=args.gait),) if note]
-    trajectory = motion.plan(model, profile, rate, duration_s=phases["duration_s"], **options)
+    trajectory = motion.plan(model, profile, rate, duration_s=phases["duration_s"], request=request)
     for line in motion.warnings:
         say(line)
     flush()

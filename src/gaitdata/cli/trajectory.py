@@ -16,7 +16,7 @@ from ..trajectory import (
     read_speed_profile,
 )
 from ..trajectory.output import check_csv_path
-from ._args import add_body_size, add_shoulder_rule, load_model, number
+from ._args import add_body_size, add_shoulder_rule, load_model, number, plan_request
 from ._motion import Motion, add_motion_options
 from ._output import add_output_options, output_options, refuse_overwriting_inputs, setpoint_outputs, write_output
 from ._warnings import flush, say
@@ -71,10 +71,8 @@ def run(args) -> int:
     written = output_options(args)
     model = load_model(args)
     start = time.perf_counter()
-    trajectory = motion.plan(model, profile, rate, duration_s=duration, population=args.population,
-                             gait=args.gait, height_cm=args.height_cm, leg_length_m=args.leg_length_m,
-                             model_set=args.model_set, shoulder_factor=factor, shoulder=args.shoulder,
-                             extrapolate=args.extrapolate, method=args.method, stream=True)
+    trajectory = motion.plan(model, profile, rate, duration_s=duration, stream=True,
+                             request=plan_request(args, shoulder_factor=factor))
     for line in motion.warnings:
         say(line)
     flush()  # the plan is made: its warnings come before the output

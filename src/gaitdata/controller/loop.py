@@ -60,6 +60,7 @@ from .._checks import check_positive, to_number
 from ..errors import InputValueError
 from ..trajectory.output import JOINTS
 from ..trajectory.profiles import MAX_ACCEL_MPS2
+from ..trajectory.request import PlanRequest
 from ..trajectory.stop import shortest_stop_s, stop_profile
 from .limits import MotorLimiter, follow, joint_limits
 from .standstill import StandstillDetector, StandstillThresholds
@@ -152,8 +153,14 @@ class GaitController:
     Parameters
     ----------
     model : GaitModel
-    population, gait, height_cm, leg_length_m, model_set, extrapolate, method, shoulder_factor, shoulder
-        As `plan_trajectory` (the same planner, sampled once into a `LookupTable`).
+    request : PlanRequest, optional
+        The plan's options, as `plan_trajectory` (the same planner, sampled once into a
+        `LookupTable`): population, gait, height_cm, leg_length_m, model_set, extrapolate, method,
+        shoulder_factor, shoulder, and start_phase, the right-leg phase at reset, cycles (|phase| <=
+        `MAX_PHASE_CYCLES`). A controller follows the carrier: no lead, cadence or amplitude factor.
+    **options
+        `PlanRequest`'s fields as keywords (``population="child"``, ``start_phase=0.25``, ...),
+        replacing the request's.
     max_speed_mps : float, optional
         Top speed, m/s; a higher measured speed is clipped to it (`Setpoints.clipped`).
     speed_filter_hz : float or None
@@ -164,8 +171,6 @@ class GaitController:
         (``"knee_left"``, ...) or a joint pair (``"hip"``, ``"knee"``, ``"shoulder"``) to its limit.
     emergency_velocity_dps, emergency_accel_dps2 : float or mapping, optional
         The emergency stop's limits (same forms); default: the motor limits (none: a hold freezes at once).
-    start_phase : float
-        Right-leg phase at reset, cycles (|phase| <= `MAX_PHASE_CYCLES`).
     standstill : StandstillThresholds or mapping, optional
         The standstill detector's thresholds.
     phase_points, tolerance_deg
@@ -180,12 +185,12 @@ class GaitController:
     `update` then costs a few microseconds of plain Python (see ``benchmarks/controller.py``).
     """
 
-    def __init__(self, model=None, *, population: str = "adult", gait: str = "auto", height_cm=None,
-                 leg_length_m=None, model_set: str = "refit", extrapolate: bool = False, method: str = "template",
-                 shoulder_factor=1.0, max_speed_mps=None, speed_filter_hz=SPEED_FILTER_HZ,
-                 max_velocity_dps=None, max_accel_dps2=None, start_phase=0.0, phase_points: int = PHASE_POINTS,
-                 tolerance_deg: float = TOLERANCE_DEG, table: LookupTable | None = None, shoulder: str = "data",
-                 emergency_velocity_dps=None, emergency_accel_dps2=None, standstill=None):
+    def __init__(self, model=None, *, request: PlanRequest | None = None, max_speed_mps=None,
+                 speed_filter_hz=SPEED_FILTER_HZ, max_velocity_dps=None, max_accel_dps2=None,
+                 phase_points: int = PHASE_POINTS, tolerance_deg: float = TOLERANCE_DEG,
+                 table: LookupTable | None = None, emergency_velocity_dps=None, emergency_accel_dps2=None,
+                 standstill=None, **options):
+        request = _controller_request(request, options)
         omega = None if speed_filter_hz is None else 2 * math.pi * check_positive(
             speed_filter_hz, "speed filter frequency", "Hz")
         limiter = MotorLimiter.of(max_velocity_dps, max_accel_dps2)
@@ -194,15 +199,15 @@ class GaitController:
         accel = joint_limits(max_accel_dps2 if emergency_accel_dps2 is None else emergency_accel_dps2,
                         "emergency max acceleration", "deg/s^2")
         self._thresholds = StandstillThresholds.of(standstill)
-        start = _phase(start_phase, "start phase")
+        start = _phase(request.start_phase, "start phase")
         if table is None:
             if model is None:
                 raise InputValueError("GaitController needs a GaitModel (or a LookupTable as table=)")
-            table = build_table(model, population=population, gait=gait, height_cm=height_cm,
-                                leg_length_m=leg_length_m, model_set=model_set, extrapolate=extrapolate,
-                                method=method, shoulder_factor=shoulder_factor, max_speed_mps=max_speed_mps,
-                                phase_points=phase_points, tolerance_deg=tolerance_deg, shoulder=shoulder)
+            table = build_table(model, **_table_options(request), max_speed_mps=max_speed_mps,
+                                phase_points=phase_points, tolerance_deg=tolerance_deg)
         self.table = table
+        #: The `PlanRequest` the controller was built with (when ``table=`` was given, its own options are the table's).
+        self.request = request
         self.speed_filter_hz = None if omega is None else omega / (2 * math.pi)
         self._omega = omega
         self._limiter = limiter
@@ -762,3 +767,24 @@ def _stand_accel(error: float, toward: float, v_max: float, a_max: float, target
         else:
             low = middle
     return high, _time_to_stand(distance, toward, high, v_max)
+
+
+#: The `PlanRequest` fields a `LookupTable` is built from (`build_table`'s keywords).
+_TABLE_FIELDS = ("population", "gait", "height_cm", "leg_length_m", "model_set", "extrapolate", "method",
+                 "shoulder_factor", "shoulder")
+
+
+def _controller_request(request, options: dict) -> PlanRequest:
+    """The controller's `PlanRequest`; refuse what a controller that follows the carrier cannot do."""
+    request = PlanRequest.of(request, **options)
+    unsupported = [name for name, default in (("lead", None), ("cadence_factor", 1.0), ("amplitude_factor", 1.0),
+                                              ("templates", None))
+                   if getattr(request, name) != default]
+    if unsupported:
+        raise InputValueError(f"GaitController takes no {', '.join(unsupported)} (it follows the carrier from its "
+                              "start phase, with the planner's cadence and amplitude and the file's templates)")
+    return request
+
+
+def _table_options(request: PlanRequest) -> dict:
+    return {name: getattr(request, name) for name in _TABLE_FIELDS}

@@ -203,6 +203,7 @@ from .motors import (
 from .output import COLUMNS, Cycle, Table, Trajectory
 from .planner import MAX_EXTRAPOLATION, TRANSITION_BAND_HAT, Bridge, GaitTables, SpeedPlan, plan_speed_grid
 from .profiles import MAX_ACCEL_MPS2, SpeedProfile, as_speed_profile, check_profile, read_speed_profile
+from .request import PLAN_OPTIONS, PlanRequest
 from .scurves import motion_profile, ramp_profile, s_curve_seconds
 from .shapes import (
     SEGMENT_POINTS,
@@ -218,9 +219,9 @@ from .transition import RunWeightSchedule
 from .writer import PHASE_DEFINITION, JointMap, OutputOptions, read_joint_map, read_npz
 
 __all__ = [
-    # The planner
-    "plan_trajectory", "plan_cycle", "stride_frequency_hz", "COLUMNS", "Trajectory", "Cycle",
-    "SetpointStream", "check_setpoints", "LEADS", "MAX_SHOULDER_FACTOR", "SHOULDER_RULES", "JOINT_RANGE_DEG",
+    # The planner and what it is asked
+    "PlanRequest", "PLAN_OPTIONS", "plan_trajectory", "plan_cycle", "stride_frequency_hz", "COLUMNS", "Trajectory",
+    "Cycle", "SetpointStream", "check_setpoints", "LEADS", "MAX_SHOULDER_FACTOR", "SHOULDER_RULES", "JOINT_RANGE_DEG",
     # Speed profiles, starts and stops
     "SpeedProfile", "read_speed_profile", "as_speed_profile", "ramp_profile", "motion_profile", "s_curve_seconds",
     "MAX_ACCEL_MPS2", "check_profile", "plan_safe_stop", "safe_stop_at", "SafeStop",

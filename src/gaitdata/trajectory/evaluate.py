@@ -21,19 +21,18 @@ from .kernels import PlanEvaluator
 from .output import ANGLE_COLUMNS, COLUMNS, Cycle, Trajectory
 from .planner import SpeedPlan, plan_speed_grid
 from .profiles import SpeedProfile, as_speed_profile
+from .request import PlanRequest
 from .transition import RunWeightSchedule
 from .writer import Writable, coefficients_record
 
 __all__ = ["MAX_SAMPLES", "CHUNK_SAMPLES", "MAX_SHOULDER_FACTOR", "LEADS", "check_shoulder_factor",
            "check_setpoints", "plan_angles", "plan_trajectory", "SetpointStream", "stride_frequency_hz",
-           "plan_cycle"]
+           "plan_cycle", "speed_plan_for", "PlanRequest"]
 
 #: Largest number of samples `plan_trajectory` will produce (about 14 h at 1 kHz).
 MAX_SAMPLES = 50_000_000
 #: Samples evaluated at a time (bounds the temporary memory to a few MB).
 CHUNK_SAMPLES = 1 << 16
-_GRID_OPTIONS = ("population", "gait", "height_cm", "leg_length_m", "model_set", "method", "templates",
-                 "extrapolate")
 #: Largest shoulder factor: one and a half times the arm swing (measured, or the paper's opposite hip;
 #: gaitdata's bound; with it the arm of the fastest run the models cover stays inside the shoulder
 #: range of `JOINT_RANGE_DEG`, with either rule).
@@ -164,10 +163,8 @@ def plan_angles(plan: SpeedPlan, phase_cycles, speed_mps, *, shoulder_factor: fl
     return {name: out[COLUMNS.index(name)].reshape(phase.shape) for name in ANGLE_COLUMNS}
 
 
-def plan_trajectory(model, speed_profile, rate_hz, *, duration_s=None, population="adult", gait="auto",
-                    height_cm=None, leg_length_m=None, model_set="refit", shoulder_factor=1.0,
-                    extrapolate=False, method="template", templates=None, start_phase=0.0, lead=None,
-                    cadence_factor=1.0, amplitude_factor=1.0, stream=False, shoulder="data") -> Trajectory:
+def plan_trajectory(model, speed_profile, rate_hz, *, duration_s=None, stream=False,
+                    request: PlanRequest | None = None, **options) -> Trajectory:
     """Joint-angle setpoints at a controller's rate for a (possibly changing) speed.
 
     Parameters
@@ -181,31 +178,13 @@ def plan_trajectory(model, speed_profile, rate_hz, *, duration_s=None, populatio
         Setpoint rate, Hz; samples at ``t = k / rate_hz``, ``k = 0 .. round(duration_s * rate_hz) - 1``.
     duration_s : float, optional
         Length, s. Default: the last time of the profile (required for a constant speed).
-    population, gait, model_set, extrapolate
-        As `GaitModel.params` (``{"adult", "child"}``, ``{"auto", "walk", "run"}``,
-        ``{"refit", "yi2013"}``, bool); extrapolation stops at `planner.MAX_EXTRAPOLATION`.
-    height_cm, leg_length_m : float, optional
-        Body size, cm or m (dynamic-similarity scaling, as `GaitModel.params`).
-    shoulder_factor : float
-        Scales the arm swing (default 1.0); 0 - `MAX_SHOULDER_FACTOR` (a negative factor is
-        refused). With ``shoulder="data"`` about the arm's cycle mean at the speed (0: the arm held
-        at that mean, which follows the speed), with ``"paper"`` about 0 (0 keeps the arms still).
-    shoulder : {"data", "paper"}
-        ``"data"`` (default): the measured arm swing of the coefficient file, ``offset + gain x
-        opposite hip(phase - lag)``; ``"paper"``: Yi et al. 2013's proposal, ``factor x opposite
-        hip``. A model set without arm parameters (``yi2013``) uses the paper's rule and says so in
-        ``notes`` (`gaitdata.trajectory.arm`).
-    method : {"template", "smootherstep", "linear"}
-    templates : TemplateLibrary, optional
-        Default: those of the model's coefficient file.
-    start_phase : float
-        Right-leg phase at ``t = 0``, cycles (0 = right heel contact), finite.
-    lead : {"left", "right"}, optional
-        The leg that swings first from ``t = 0`` (sets ``start_phase`` by `LEADS`; not with a
-        ``start_phase`` other than 0).
-    cadence_factor, amplitude_factor : float
-        In (0, 1]: the stride frequency, and the angles about the standing pose, times this (what
-        ``--limit scale`` uses to fit motor limits; `gaitdata.trajectory.limits`). Default 1.
+    request : PlanRequest, optional
+        The plan's options (population, gait, body size, model set, extrapolation, method and
+        templates, shoulder rule and factor, start phase or leading leg, cadence and amplitude
+        factors; see `PlanRequest`); default: every default.
+    **options
+        `PlanRequest`'s fields as keywords (``population="child"``, ``shoulder_factor=0.5``, ...),
+        each replacing the request's.
     stream : bool
         Return a `SetpointStream` instead: the same samples, planned block by block when they are
         read or written (memory flat in the duration).
@@ -230,11 +209,7 @@ def plan_trajectory(model, speed_profile, rate_hz, *, duration_s=None, populatio
         and the gait's own domain (the same errors as `GaitModel.params`); setpoints not finite or
         outside `JOINT_RANGE_DEG` (`check_setpoints`).
     """
-    setpoints = SetpointStream(model, speed_profile, rate_hz, duration_s=duration_s, population=population,
-                               gait=gait, height_cm=height_cm, leg_length_m=leg_length_m, model_set=model_set,
-                               shoulder_factor=shoulder_factor, extrapolate=extrapolate, method=method,
-                               templates=templates, start_phase=start_phase, lead=lead,
-                               cadence_factor=cadence_factor, amplitude_factor=amplitude_factor, shoulder=shoulder)
+    setpoints = SetpointStream(model, speed_profile, rate_hz, duration_s=duration_s, request=request, **options)
     return setpoints if stream else setpoints.collect()
 
 
@@ -247,8 +222,12 @@ class SetpointStream(Writable):
 
     Parameters
     ----------
-    model, speed_profile, rate_hz, **options
+    model, speed_profile, rate_hz, duration_s, request, **options
         As `plan_trajectory` (the options are checked and the speed grid planned at once).
+    speed_plan : SpeedPlan, optional
+        The speed grid already planned for this request (`plan_speed_grid` with
+        ``request.grid_options()``) covering every speed the profile reaches: reused, not planned
+        again (a service that plans several runs of one request over the same speeds plans once).
 
     Attributes
     ----------
@@ -256,6 +235,8 @@ class SetpointStream(Writable):
         Number of samples.
     profile : SpeedProfile
     speed_plan : SpeedPlan
+    request : PlanRequest
+        The options planned with.
     info : dict
         `Trajectory.plan` as far as known (``gaits_used`` and ``notes`` once every block was made;
         `plan` finds them by a pass over the speeds when asked before).
@@ -263,25 +244,27 @@ class SetpointStream(Writable):
 
     columns = COLUMNS
 
-    def __init__(self, model, speed_profile, rate_hz, *, duration_s=None, population="adult", gait="auto",
-                 height_cm=None, leg_length_m=None, model_set="refit", shoulder_factor=1.0, extrapolate=False,
-                 method="template", templates=None, start_phase=0.0, lead=None, cadence_factor=1.0,
-                 amplitude_factor=1.0, shoulder="data"):
+    def __init__(self, model, speed_profile, rate_hz, *, duration_s=None, request: PlanRequest | None = None,
+                 speed_plan: SpeedPlan | None = None, **options):
+        self.request = request = PlanRequest.of(request, **options)
         self.rate_hz = check_positive(rate_hz, "rate", "Hz")
         self.profile = as_speed_profile(speed_profile)
         duration = _duration(self.profile, duration_s)
-        factor = check_shoulder_factor(shoulder_factor)
+        factor = check_shoulder_factor(request.shoulder_factor)
+        shoulder = request.shoulder
         check_shoulder(shoulder)
         self.samples = _sample_count(duration, self.rate_hz)
-        self.start_phase, lead = _start_phase(start_phase, lead)
-        self.cadence_factor = _factor(cadence_factor, "cadence factor")
-        self.amplitude_factor = _factor(amplitude_factor, "amplitude factor")
+        self.start_phase, lead = _start_phase(request.start_phase, request.lead)
+        self.cadence_factor = _factor(request.cadence_factor, "cadence factor")
+        self.amplitude_factor = _factor(request.amplitude_factor, "amplitude factor")
         end_s = (self.samples - 1) / self.rate_hz
         path_v, intervals = _speeds_reached(self.profile, end_s)
-        self.speed_plan = plan_speed_grid(model, path_v, population=population, gait=gait, height_cm=height_cm,
-                                          leg_length_m=leg_length_m, model_set=model_set, method=method,
-                                          templates=templates, extrapolate=extrapolate, intervals=intervals,
-                                          uses_arm=shoulder == "data")
+        if speed_plan is None:
+            speed_plan = plan_speed_grid(model, path_v, **request.grid_options(), intervals=intervals,
+                                         uses_arm=shoulder == "data")
+        else:
+            _check_covers(speed_plan, path_v, intervals)
+        self.speed_plan = speed_plan
         self.constant = path_v[0] if np.ptp(path_v) == 0 else None
         self.schedule = RunWeightSchedule(self.speed_plan, self.profile, end_s) if self.constant is None else None
         self._evaluator = PlanEvaluator(self.speed_plan, factor, shoulder)
@@ -488,11 +471,29 @@ def _integrate_phase(stride_hz, rate: float, phase_before: float, stride_before:
     return float(out[-1]), float(stride[-1])
 
 
-def _grid_options(options: dict) -> dict:
-    return {k: v for k, v in options.items() if k in _GRID_OPTIONS}
+def _check_covers(plan: SpeedPlan, path_v: np.ndarray, intervals: list) -> None:
+    """Refuse a reused speed plan whose grid does not cover every speed a profile reaches."""
+    reached = np.concatenate([path_v, np.asarray(intervals, dtype=float).ravel()])
+    low, high = float(reached.min()), float(reached.max())
+    if low < plan.grid_mps[0] - 1e-12 or high > plan.grid_mps[-1] + 1e-12:
+        raise InputValueError(f"the speed plan covers {plan.grid_mps[0]:g}-{plan.grid_mps[-1]:g} m/s, not the "
+                              f"profile's {low:g}-{high:g} m/s; plan it for these speeds (or give none)")
 
 
-def stride_frequency_hz(model, speed_mps: float, **options) -> float:
+def speed_plan_for(model, speeds_mps, *, request: PlanRequest | None = None, **options) -> SpeedPlan:
+    """The speed grid of a request covering ``speeds_mps`` (m/s): what `SetpointStream` reuses as ``speed_plan``.
+
+    ``speeds_mps`` are nodes; a start or stop passes every speed below its top, so the range from 0
+    to the highest speed is covered as an interval too.
+    """
+    request = PlanRequest.of(request, **options)
+    speeds = np.asarray(speeds_mps, dtype=float).ravel()
+    return plan_speed_grid(model, speeds, **request.grid_options(), intervals=[(0.0, float(speeds.max()))],
+                           uses_arm=request.shoulder == "data")
+
+
+def stride_frequency_hz(model, speed_mps: float, *, request: PlanRequest | None = None,
+                        speed_plan: SpeedPlan | None = None, **options) -> float:
     """Stride frequency the planner uses at a constant speed.
 
     Parameters
@@ -500,8 +501,10 @@ def stride_frequency_hz(model, speed_mps: float, **options) -> float:
     model : GaitModel
     speed_mps : float
         Speed, m/s (>= 0).
-    **options
-        As `plan_trajectory` (population, gait, height_cm, leg_length_m, model_set, ...).
+    request, **options
+        As `plan_trajectory` (only the fields of `GRID_OPTIONS` matter here).
+    speed_plan : SpeedPlan, optional
+        A speed grid of the request covering the speed (`speed_plan_for`), reused.
 
     Returns
     -------
@@ -509,11 +512,16 @@ def stride_frequency_hz(model, speed_mps: float, **options) -> float:
         Strides per second, Hz: half `GaitModel.params`' ``step_frequency_steps_per_s`` in a gait's
         domain (blended in the walk -> run band), ``f(v_lo) v / v_lo`` below the lowest speed.
     """
-    plan = plan_speed_grid(model, [float(speed_mps)], **_grid_options(options))
-    return float(np.interp(speed_mps, plan.grid_mps, plan.stride_frequency_hz))
+    if speed_plan is None:
+        request = PlanRequest.of(request, **options)
+        speed_plan = plan_speed_grid(model, [float(speed_mps)], **request.grid_options())
+    else:
+        _check_covers(speed_plan, np.array([float(speed_mps)]), [])
+    return float(np.interp(speed_mps, speed_plan.grid_mps, speed_plan.stride_frequency_hz))
 
 
-def plan_cycle(model, speed_mps: float, *, points: int = 101, **options) -> Cycle:
+def plan_cycle(model, speed_mps: float, *, points: int = 101, request: PlanRequest | None = None,
+               **options) -> Cycle:
     """One gait cycle at a constant speed, right leg (and the left shoulder, which follows the right hip).
 
     Parameters
@@ -523,7 +531,7 @@ def plan_cycle(model, speed_mps: float, *, points: int = 101, **options) -> Cycl
         Speed, m/s (> 0).
     points : int
         Samples over the cycle, 0 .. 100 % inclusive.
-    **options
+    request, **options
         As `plan_trajectory` (population, gait, height_cm, ...).
 
     Returns
@@ -533,9 +541,10 @@ def plan_cycle(model, speed_mps: float, *, points: int = 101, **options) -> Cycl
         `plan_trajectory`'s (``gaits_used``, ``notes``, ...).
     """
     speed = check_positive(speed_mps, "speed", "m/s")
-    period = 1.0 / stride_frequency_hz(model, speed, **options)
+    request = PlanRequest.of(request, **options)
+    period = 1.0 / stride_frequency_hz(model, speed, request=request)
     trajectory = plan_trajectory(model, speed, (points - 1) / period,
-                                 duration_s=period * points / (points - 1), **options)
+                                 duration_s=period * points / (points - 1), request=request)
     pct = trajectory.phase * 100.0
     pct[-1] = 100.0
     columns = {"cycle_pct": pct, "hip_deg": trajectory["hip_right_deg"],

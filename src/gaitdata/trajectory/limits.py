@@ -16,6 +16,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ..errors import InputValueError, MotorLimitError
+from .evaluate import SetpointStream
+from .request import PlanRequest
 from .sizing import SIZING_RATE_HZ, MotorSizing, motor_sizing
 
 __all__ = ["LIMIT_BY", "LimitFit", "fit_to_limits"]
@@ -55,14 +57,15 @@ class LimitFit:
 
 
 def fit_to_limits(model, speed_profile, *, max_velocity_dps=None, max_accel_dps2=None, by: str = "amplitude",
-                  duration_s=None, rate_hz: float = SIZING_RATE_HZ, **options) -> LimitFit:
+                  duration_s=None, rate_hz: float = SIZING_RATE_HZ, request: PlanRequest | None = None,
+                  **options) -> LimitFit:
     """Scale the amplitude or the cadence of a motion so that every joint fits its limits.
 
     Parameters
     ----------
     model : GaitModel
-    speed_profile, duration_s, **options
-        As `plan_trajectory` (options other than ``amplitude_factor``/``cadence_factor``).
+    speed_profile, duration_s, request, **options
+        As `plan_trajectory` (its ``amplitude_factor`` and ``cadence_factor`` are what is fitted).
     max_velocity_dps, max_accel_dps2 : optional
         Limits, deg/s and deg/s^2, for every joint or per joint (`joint_limits` forms); at least one.
     by : {"amplitude", "cadence"}
@@ -85,9 +88,14 @@ def fit_to_limits(model, speed_profile, *, max_velocity_dps=None, max_accel_dps2
     if by not in LIMIT_BY:
         raise InputValueError(f"limit scaling by {by!r} is not known; choose one of {', '.join(LIMIT_BY)}")
 
+    request = PlanRequest.of(request, **options)
+    # the scale factors shape the samples, not the speed grid: it is planned once for every trial
+    plan = SetpointStream(model, speed_profile, rate_hz, duration_s=duration_s, request=request).speed_plan
+
     def size(**scale) -> MotorSizing:
         return motor_sizing(model, speed_profile, duration_s=duration_s, rate_hz=rate_hz,
-                            max_velocity_dps=max_velocity_dps, max_accel_dps2=max_accel_dps2, **options, **scale)
+                            max_velocity_dps=max_velocity_dps, max_accel_dps2=max_accel_dps2,
+                            request=request.replace(**scale), speed_plan=plan)
 
     before = size()
     if before.ok:

@@ -17,6 +17,7 @@ from ..errors import InputValueError
 from .differences import derivatives
 from .evaluate import plan_trajectory, stride_frequency_hz
 from .output import JOINTS, Table
+from .request import PlanRequest
 
 __all__ = ["MOTOR_JOINTS", "JOINT_GROUPS", "MotorReport", "motor_requirements", "motor_requirements_vs_speed",
            "joint_limits", "derivatives"]
@@ -184,7 +185,8 @@ def _peak(joint: str, values: np.ndarray, times: np.ndarray, limit, quantity, vi
             f"{key}_limit_{suffix}": np.nan if limit is None else limit, f"first_{key}_exceedance_s": first}
 
 
-def motor_requirements_vs_speed(model, speeds_mps, *, rate_hz: float = 2000.0, **options) -> Table:
+def motor_requirements_vs_speed(model, speeds_mps, *, rate_hz: float = 2000.0, request: PlanRequest | None = None,
+                                **options) -> Table:
     """Peak angular velocity and acceleration per joint over one steady cycle at each speed.
 
     Parameters
@@ -194,8 +196,8 @@ def motor_requirements_vs_speed(model, speeds_mps, *, rate_hz: float = 2000.0, *
         Speeds, m/s (> 0).
     rate_hz : float
         Sampling rate of the finite differences, Hz.
-    **options
-        As `plan_trajectory`.
+    request, **options
+        As `plan_trajectory` (a `PlanRequest` and its fields as keywords).
 
     Returns
     -------
@@ -205,9 +207,10 @@ def motor_requirements_vs_speed(model, speeds_mps, *, rate_hz: float = 2000.0, *
         ``attrs["notes"]``: the plans' notes (see `plan_trajectory`), each once.
     """
     rows, notes = [], {}
+    request = PlanRequest.of(request, **options)
     for speed in np.atleast_1d(np.asarray(speeds_mps, dtype=float)):
-        period = 1.0 / stride_frequency_hz(model, float(speed), **options)
-        trajectory = plan_trajectory(model, float(speed), rate_hz, duration_s=2.2 * period, **options)
+        period = 1.0 / stride_frequency_hz(model, float(speed), request=request)
+        trajectory = plan_trajectory(model, float(speed), rate_hz, duration_s=2.2 * period, request=request)
         report = motor_requirements(trajectory)
         notes.update(dict.fromkeys(trajectory.notes))
         for joint in ("hip", "knee", "shoulder"):

@@ -26,7 +26,7 @@ from .grid import lerp, speed_grid, unwrap_pct
 from .shapes import ShapeChain, TemplateLibrary, blend_weight, load_templates
 
 __all__ = ["TRANSITION_BAND_HAT", "MAX_NODE_SPEEDS", "MAX_EXTRAPOLATION", "GaitTables", "Bridge", "SpeedPlan",
-           "plan_speed_grid", "lerp"]
+           "plan_speed_grid", "lowest_speed_mps", "lerp"]
 
 #: Walking continued above its domain levels off over this fraction of the domain's top speed
 #: (see `_top_bridge`): about 0.2 m/s for the adult.
@@ -278,6 +278,15 @@ def plan_speed_grid(model, speeds_needed, *, population="adult", gait="auto", he
     return SpeedPlan(grid, stride, amplitude, run_weight, tables, order, pct, deg, request.lowest_speed_mps,
                      transition, method, _plan_info(request, transition, templates), own_pct, own_deg, own_stride,
                      raw_deg, tuple(int(i) for i in np.flatnonzero(np.isin(grid, marks))), arm, gait_arm)
+
+
+def lowest_speed_mps(model, *, population="adult", gait="auto", height_cm=None, leg_length_m=None,
+                     model_set="refit", method="template", templates=None, extrapolate=False) -> float:
+    """``v_lo`` of a plan (`SpeedPlan.lowest_speed_mps`): the bottom of the walking domain, m/s, without planning.
+
+    Takes `plan_speed_grid`'s options (``PlanRequest.grid_options()``); checks them as it does.
+    """
+    return _request(model, population, gait, model_set, height_cm, leg_length_m, extrapolate, method).lowest_speed_mps
 
 
 def _request(model, population, gait, model_set, height_cm, leg_length_m, extrapolate, method) -> _Request:

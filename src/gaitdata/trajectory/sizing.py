@@ -37,6 +37,7 @@ from .dynamics import arm_torque_nm, leg_torques_nm
 from .evaluate import SetpointStream
 from .motors import MOTOR_JOINTS, joint_limits
 from .output import COLUMNS, Table
+from .request import PlanRequest
 
 __all__ = ["SIZING_RATE_HZ", "MIN_SIZING_RATE_HZ", "PHASES", "MotorSizing", "motor_sizing"]
 
@@ -115,7 +116,8 @@ class MotorSizing:
 
 def motor_sizing(model, speed_profile, *, duration_s=None, rate_hz: float = SIZING_RATE_HZ, inertia_kgm2=None,
                  max_velocity_dps=None, max_accel_dps2=None, segments=None, gear_ratio=None,
-                 gear_efficiency: float = 1.0, **options) -> MotorSizing:
+                 gear_efficiency: float = 1.0, request: PlanRequest | None = None, speed_plan=None,
+                 **options) -> MotorSizing:
     """Peak and RMS velocity, acceleration and jerk (and torque and power) per joint and phase.
 
     Parameters
@@ -136,8 +138,10 @@ def motor_sizing(model, speed_profile, *, duration_s=None, rate_hz: float = SIZI
     gear_ratio, gear_efficiency : float, optional
         Motor turns per joint turn (> 0) and the gear's efficiency (0-1]: the motor's speed (rpm) and
         torque (N m) beside the joint's.
-    **options
+    request, **options
         As `plan_trajectory` (population, gait, height_cm, shoulder_factor, lead, ...).
+    speed_plan : SpeedPlan, optional
+        The request's speed grid, planned already (`SetpointStream`'s ``speed_plan``).
 
     Returns
     -------
@@ -153,7 +157,8 @@ def motor_sizing(model, speed_profile, *, duration_s=None, rate_hz: float = SIZI
     inertia = joint_limits(inertia_kgm2, "inertia", "kg m^2")
     limits = {"velocity_dps": joint_limits(max_velocity_dps, "max velocity", "deg/s"),
               "accel_dps2": joint_limits(max_accel_dps2, "max acceleration", "deg/s^2")}
-    stream = SetpointStream(model, speed_profile, rate, duration_s=duration_s, **options)
+    stream = SetpointStream(model, speed_profile, rate, duration_s=duration_s, request=request,
+                            speed_plan=speed_plan, **options)
     if stream.samples < 2 * _HALO + 1:
         raise InputValueError(f"motor sizing needs at least {2 * _HALO + 1} samples at {rate:g} Hz; "
                               "give a longer duration")

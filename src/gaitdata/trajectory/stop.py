@@ -22,6 +22,7 @@ there; the mannequin then stands. The result reports the stop's time and distanc
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -29,9 +30,10 @@ import numpy as np
 from .._checks import check_positive, plain, to_number
 from ..errors import InputValueError
 from ..parameters import JOINT_EXTREMA
-from .evaluate import SetpointStream, plan_trajectory
-from .planner import lerp
+from .evaluate import SetpointStream, plan_trajectory, speed_plan_for, stride_frequency_hz
+from .planner import lerp, lowest_speed_mps
 from .profiles import MAX_ACCEL_MPS2, SpeedProfile, as_speed_profile
+from .request import PlanRequest
 from .shapes import blend_weight
 from .sizing import SIZING_RATE_HZ, motor_sizing
 
@@ -87,7 +89,7 @@ class SafeStop:
 
 
 def plan_safe_stop(model, *, speed_mps, phase=0.0, acceleration_mps2=0.0, rate_hz=1000.0, max_velocity_dps=None,
-                   max_accel_dps2=None, **options) -> SafeStop:
+                   max_accel_dps2=None, request: PlanRequest | None = None, **options) -> SafeStop:
     """Stop from a state (phase, speed, acceleration) to standing, finishing the swing, within the limits.
 
     Parameters
@@ -103,33 +105,42 @@ def plan_safe_stop(model, *, speed_mps, phase=0.0, acceleration_mps2=0.0, rate_h
         Rate of the returned setpoints, Hz.
     max_velocity_dps, max_accel_dps2 : optional
         Limits (`joint_limits` forms); default: the steady gait's peaks at ``speed_mps``.
-    **options
+    request, **options
         As `plan_trajectory` (population, gait, height_cm, shoulder_factor, ...).
 
     Returns
     -------
     SafeStop
         ``trajectory`` starts at the command (``t = 0``).
+
+    Notes
+    -----
+    The speed grid is planned once (every speed from 0 to the stop's top, `_stop_plan`) and every
+    candidate stop, the steady gait's sizing and the result are evaluated on it: its warnings are
+    said once.
     """
     v0 = check_positive(speed_mps, "speed at the stop", "m/s", allow_zero=True)
     a0 = _finite(acceleration_mps2, "acceleration at the stop", "m/s^2")
     phase0 = _finite(phase, "phase at the stop", "cycles")
+    request = PlanRequest.of(request, **options)
     if v0 == 0.0:
         profile = as_speed_profile(([0.0, STAND_AFTER_S], [0.0, 0.0]))
-        trajectory = plan_trajectory(model, profile, rate_hz, start_phase=phase0, **options)
+        trajectory = plan_trajectory(model, profile, rate_hz, request=request.replace(start_phase=phase0))
         return SafeStop(trajectory, profile, 0.0, 0.0, 0.0, {}, {}, True, "standing already: nothing to stop")
-    limits, source, asked = _limits(model, v0, max_velocity_dps, max_accel_dps2, options)
-    length, swing, ok = _stop_length(model, v0, a0, phase0, limits, options)
+    plan = _stop_plan(model, v0, a0, request)
+    limits, source, asked = _limits(model, v0, max_velocity_dps, max_accel_dps2, request, plan)
+    length, swing, ok = _stop_length(model, v0, a0, phase0, limits, request, plan)
     ok = ok and asked
     profile = stop_profile(v0, a0, length)
-    trajectory = plan_trajectory(model, profile, rate_hz, start_phase=phase0, **options)
+    trajectory = plan_trajectory(model, profile, rate_hz, request=request.replace(start_phase=phase0),
+                                 speed_plan=plan)
     distance = float(profile.distance_at(length))
     return SafeStop(trajectory, profile, 0.0, length, distance, swing, dict(limits, source=source), ok,
                     _note(0.0, length, distance, swing, source, ok))
 
 
 def safe_stop_at(model, speed_profile, stop_at_s, rate_hz, *, max_velocity_dps=None, max_accel_dps2=None,
-                 **options) -> SafeStop:
+                 duration_s=None, request: PlanRequest | None = None, **options) -> SafeStop:
     """The run of a speed profile until ``stop_at_s``, then a safe stop (`plan_safe_stop`) and standing.
 
     Parameters
@@ -141,36 +152,54 @@ def safe_stop_at(model, speed_profile, stop_at_s, rate_hz, *, max_velocity_dps=N
         When the stop is commanded, s (> 0).
     rate_hz : float
         Setpoint rate, Hz.
-    max_velocity_dps, max_accel_dps2, **options
-        As `plan_safe_stop` (``start_phase``/``lead`` set the run's start; ``duration_s``, the run's
-        planned length, sizes the run's own peaks of a constant speed, else the run up to the stop).
+    max_velocity_dps, max_accel_dps2, request, **options
+        As `plan_safe_stop` (``start_phase``/``lead`` set the run's start).
+    duration_s : float, optional
+        The run's planned length: sizes the run's own peaks of a constant speed (else the run up to
+        the stop).
 
     Returns
     -------
     SafeStop
         ``trajectory`` of the whole run (from ``t = 0``), ending `STAND_AFTER_S` after the stop.
+
+    Notes
+    -----
+    Three speed grids are planned: the run's (its phase at the stop and its own peaks), the stop's
+    (every candidate stop) and the result's. Only the result's warnings are said: it reaches every
+    speed the output does, and no other.
     """
     profile = as_speed_profile(speed_profile)
     t_s = check_positive(stop_at_s, "stop time", "s")
-    options = dict(options)
-    duration = options.pop("duration_s", None)
+    request = PlanRequest.of(request, **options)
+    duration = duration_s
     if len(profile) < 2:  # a constant speed: its run has no length of its own
         duration = t_s if duration is None else duration
     v0, a0 = float(profile.speed_at(t_s)), float(profile.acceleration_at(t_s))
-    phase0 = _phase_at(model, profile, t_s, options)
-    stop_options = {k: v for k, v in options.items() if k not in ("start_phase", "lead")}
-    if v0 == 0.0:
-        length, swing, ok, limits, source = 0.0, {}, True, {}, "none needed"
-    elif max_velocity_dps is None and max_accel_dps2 is None:
-        limits = _own_peaks(motor_sizing(model, profile, duration_s=duration, **options))
-        source = "the run's own peaks"
-        length, swing, ok = _stop_length(model, v0, a0, phase0, limits, stop_options)
-    else:
-        limits, source, asked = _limits(model, v0, max_velocity_dps, max_accel_dps2, stop_options)
-        length, swing, ok = _stop_length(model, v0, a0, phase0, limits, stop_options)
-        ok = ok and asked
+    stop_request = request.replace(start_phase=0.0, lead=None)
+    own_peaks = max_velocity_dps is None and max_accel_dps2 is None
+    # the run's grid: up to the stop, or over the whole run whose own peaks bound the stop
+    run_end = max(t_s, duration if duration is not None else float(profile.time_s[-1])) if own_peaks else t_s
+    with warnings.catch_warnings():  # said by the result's plan below, once
+        warnings.simplefilter("ignore")
+        run = SetpointStream(model, profile, SIZING_RATE_HZ, duration_s=run_end + 2.0 / SIZING_RATE_HZ,
+                             request=request).speed_plan
+        phase0 = _phase_at(model, profile, t_s, request, run)
+        if v0 == 0.0:
+            length, swing, ok, limits, source = 0.0, {}, True, {}, "none needed"
+        else:
+            plan = _stop_plan(model, v0, a0, stop_request)
+            if own_peaks:
+                limits = _own_peaks(motor_sizing(model, profile, duration_s=duration, request=request,
+                                                 speed_plan=run))
+                source = "the run's own peaks"
+                length, swing, ok = _stop_length(model, v0, a0, phase0, limits, stop_request, plan)
+            else:
+                limits, source, asked = _limits(model, v0, max_velocity_dps, max_accel_dps2, stop_request, plan)
+                length, swing, ok = _stop_length(model, v0, a0, phase0, limits, stop_request, plan)
+                ok = ok and asked
     whole = _joined(profile, t_s, v0, a0, length)
-    trajectory = plan_trajectory(model, whole, rate_hz, **options)
+    trajectory = plan_trajectory(model, whole, rate_hz, request=request)
     distance = float(whole.distance_at(t_s + length) - whole.distance_at(t_s))
     return SafeStop(trajectory, whole, t_s, length, distance, swing, dict(limits, source=source), ok,
                     _note(t_s, length, distance, swing, source, ok))
@@ -183,10 +212,11 @@ def _finite(value, name: str, unit: str) -> float:
     return number
 
 
-def _phase_at(model, profile: SpeedProfile, t_s: float, options: dict) -> float:
+def _phase_at(model, profile: SpeedProfile, t_s: float, request: PlanRequest, plan) -> float:
     """The right-leg phase (cycles) the run reaches at ``t_s``: integrated at 4 kHz up to there."""
     samples = max(int(math.ceil(t_s * SIZING_RATE_HZ)), 2)
-    stream = SetpointStream(model, profile, SIZING_RATE_HZ, duration_s=samples / SIZING_RATE_HZ, **options)
+    stream = SetpointStream(model, profile, SIZING_RATE_HZ, duration_s=samples / SIZING_RATE_HZ, request=request,
+                            speed_plan=plan)
     last = None
     for block in stream.blocks():
         last = block[:, -2:].copy()
@@ -241,23 +271,35 @@ def _joined(profile: SpeedProfile, t_s: float, v0: float, a0: float, length: flo
                         np.concatenate([profile.acceleration_mps2[keep], tail_a]))
 
 
-def _limits(model, v0: float, max_velocity_dps, max_accel_dps2, options: dict) -> tuple[dict, str, bool]:
+def _stop_plan(model, v0: float, a0: float, request: PlanRequest):
+    """The one speed grid of a stop from (v0, a0): every speed from 0 to its top, and the steady speed.
+
+    The top is ``v0`` or, still speeding up, the top of the easing (`stop_profile`); the steady gait
+    whose peaks bound the stop is taken at ``v0``, or at the lowest walking speed if slower (`_limits`).
+    """
+    top = v0 + 0.5 * a0 * _easing_s(a0) if a0 > 0 else v0
+    steady = max(v0, lowest_speed_mps(model, **request.grid_options()))
+    return speed_plan_for(model, [v0, top, steady], request=request)
+
+
+def _limits(model, v0: float, max_velocity_dps, max_accel_dps2, request: PlanRequest,
+            plan) -> tuple[dict, str, bool]:
     """The limits the stop is fitted to, where they come from, and whether they are the ones asked for.
 
     Given limits that the gait at the command already exceeds cannot be met by any stop from
     there: the stop is then fitted to the steady gait's peaks, and the source says why.
     """
-    speed = max(v0, SetpointStream(model, v0, 100.0, duration_s=0.1, **options).speed_plan.lowest_speed_mps)
-    cycle = 2.0 / max(_stride_hz(model, speed, options), 0.2)
+    speed = max(v0, plan.lowest_speed_mps)
+    cycle = 2.0 / max(stride_frequency_hz(model, speed, speed_plan=plan), 0.2)
     if max_velocity_dps is not None or max_accel_dps2 is not None:
         steady = motor_sizing(model, speed, duration_s=cycle, max_velocity_dps=max_velocity_dps,
-                              max_accel_dps2=max_accel_dps2, **options)
+                              max_accel_dps2=max_accel_dps2, request=request, speed_plan=plan)
         if steady.ok:
             return steady.limits, "given", True
         reason = (f"the given limits cannot be met from this state (the gait at {speed:.3g} m/s already needs more: "
                   f"{steady.violations[0]}); fitted to the steady gait's peaks instead")
     else:
-        steady = motor_sizing(model, speed, duration_s=cycle, **options)
+        steady = motor_sizing(model, speed, duration_s=cycle, request=request, speed_plan=plan)
         reason = f"the steady gait's peaks at {speed:.3g} m/s"
     limits = _own_peaks(steady)
     return limits, reason, max_velocity_dps is None and max_accel_dps2 is None
@@ -273,12 +315,7 @@ def _own_peaks(sizing) -> dict:
             for quantity in ("velocity_dps", "accel_dps2")}
 
 
-def _stride_hz(model, speed: float, options: dict) -> float:
-    stream = SetpointStream(model, speed, 100.0, duration_s=0.1, **options)
-    return float(np.interp(speed, stream.speed_plan.grid_mps, stream.speed_plan.stride_frequency_hz))
-
-
-def _stop_length(model, v0: float, a0: float, phase0: float, limits: dict, options: dict):
+def _stop_length(model, v0: float, a0: float, phase0: float, limits: dict, request: PlanRequest, plan):
     """The shortest stop length (s) meeting the swing and the limits; the swing left; whether met."""
     length = shortest_stop_s(v0, a0)
     if a0 < 0:
@@ -288,13 +325,13 @@ def _stop_length(model, v0: float, a0: float, phase0: float, limits: dict, optio
     swing = None
     while True:
         profile = stop_profile(v0, a0, length)
-        stream = SetpointStream(model, profile, SIZING_RATE_HZ, start_phase=phase0, **options)
         if swing is None:
-            swing = _swing_left(stream.speed_plan, v0, phase0)
-        finished = _swing_finished(stream, profile, length, swing)
+            swing = _swing_left(plan, v0, phase0)
+        finished = _swing_finished(plan, profile, length, swing)
         if finished:
-            sizing = motor_sizing(model, profile, start_phase=phase0, max_velocity_dps=limits["velocity_dps"] or None,
-                                  max_accel_dps2=limits["accel_dps2"] or None, **options)
+            sizing = motor_sizing(model, profile, max_velocity_dps=limits["velocity_dps"] or None,
+                                  max_accel_dps2=limits["accel_dps2"] or None,
+                                  request=request.replace(start_phase=phase0), speed_plan=plan)
             if sizing.ok:
                 return length, swing, True
         if length * _GROWTH > min(longest, _MAX_STOP_S):
@@ -320,16 +357,16 @@ def _swing_left(plan, speed: float, phase0: float) -> dict:
     return out
 
 
-def _swing_finished(stream: SetpointStream, profile: SpeedProfile, length: float, swing: dict) -> bool:
+def _swing_finished(plan, profile: SpeedProfile, length: float, swing: dict) -> bool:
     """Whether the phase advances by the swing left while the amplitude is >= 90 % of its start value."""
     if not swing:
         return True
-    v_lo = stream.speed_plan.lowest_speed_mps
+    v_lo = plan.lowest_speed_mps
     times = np.linspace(0.0, length, 2001)
     speeds = profile.speed_at(times)
     amplitude = np.where(speeds < v_lo, blend_weight(speeds / v_lo), 1.0)
     kept = amplitude >= _AMPLITUDE_KEPT * amplitude[0]
-    stride = np.interp(speeds, stream.speed_plan.grid_mps, stream.speed_plan.stride_frequency_hz)
+    stride = np.interp(speeds, plan.grid_mps, plan.stride_frequency_hz)
     advance = np.concatenate([[0.0], np.cumsum(0.5 * (stride[1:] + stride[:-1]) * np.diff(times))])
     last = int(np.flatnonzero(kept)[-1])
     return advance[last] >= max(swing.values())
