@@ -14,15 +14,20 @@ SRC = Path(__file__).resolve().parents[1] / "src"
 PACKAGE = SRC / "gaitdata"
 
 #: Level of each module (by dotted-name prefix; the longest prefix wins) and what each level may import.
+#: The runtime, bottom up: R0 errors and parameters (names, units, checks) < R1 the coefficient
+#: document and scaling < R2 the model < R3 the planner (trajectory) < R4 what is built on the
+#: planner (controller, exports, scenarios and their OpenSCENARIO and run checks) < R5 the command
+#: line < R6 the face (`gaitdata/__init__.py`, which no module imports: `__version__` is `_version`'s).
 LEVELS = {
     "gaitdata.errors": "R0", "gaitdata.parameters": "R0", "gaitdata._checks": "R0",
-    "gaitdata._atomic": "R0", "gaitdata.scaling": "R0", "gaitdata._structure": "R0", "gaitdata._version": "R0",
-    "gaitdata._optional": "R0", "gaitdata.anthropometry": "R0",
-    "gaitdata.document": "R1",
+    "gaitdata._atomic": "R0", "gaitdata._version": "R0", "gaitdata._optional": "R0", "gaitdata.anthropometry": "R0",
+    "gaitdata.document": "R1", "gaitdata.scaling": "R1", "gaitdata._structure": "R1",
     "gaitdata.model": "R2", "gaitdata.results": "R2",
-    "gaitdata.trajectory": "R3", "gaitdata.controller": "R3", "gaitdata.exports": "R3", "gaitdata.scenarios": "R3",
-    "gaitdata.openscenario": "R3", "gaitdata.runcheck": "R3",
-    "gaitdata.cli": "R4", "gaitdata.__main__": "R4",
+    "gaitdata.trajectory": "R3",
+    "gaitdata.controller": "R4", "gaitdata.exports": "R4", "gaitdata.scenarios": "R4",
+    "gaitdata.openscenario": "R4", "gaitdata.runcheck": "R4",
+    "gaitdata.cli": "R5", "gaitdata.__main__": "R5",
+    "gaitdata": "R6",
     "gaitdata.pipeline": "P0", "gaitdata.pipeline.paths": "P0", "gaitdata.pipeline.integrity": "P0",
     "gaitdata.pipeline.sources": "P0",
     "gaitdata.pipeline.fitting": "P1", "gaitdata.pipeline.extrema": "P1", "gaitdata.pipeline.measured": "P1",
@@ -31,19 +36,17 @@ LEVELS = {
     "gaitdata.pipeline.audit": "P4",
     "gaitdata.pipeline.report": "P5", "gaitdata.pipeline.cli": "P5", "gaitdata.pipeline.validation": "P5",
 }
-RUNTIME = ("R0", "R1", "R2", "R3", "R4")
+#: The runtime's levels, in order: a module may import its own level and those before it.
+RUNTIME = ("R0", "R1", "R2", "R3", "R4", "R5", "R6")
+_BELOW = {level: set(RUNTIME[: RUNTIME.index(level) + 1]) for level in RUNTIME}
 MAY_IMPORT = {
-    "R0": {"R0"},
-    "R1": {"R0", "R1"},
-    "R2": {"R0", "R1", "R2"},
-    "R3": {"R0", "R1", "R2", "R3"},
-    "R4": {"R0", "R1", "R2", "R3", "R4"},
+    **_BELOW,
     "P0": {"R0", "R1", "P0"},
     "P1": {"R0", "R1", "P0", "P1"},
-    "P2": {"R0", "R1", "R2", "R3", "P0", "P1", "P2"},
-    "P3": {"R0", "R1", "R2", "R3", "P0", "P1", "P2", "P3"},
-    "P4": {"R0", "R1", "R2", "R3", "P0", "P1", "P2", "P3", "P4"},
-    "P5": {"R0", "R1", "R2", "R3", "R4", "P0", "P1", "P2", "P3", "P4", "P5"},
+    "P2": _BELOW["R4"] | {"P0", "P1", "P2"},
+    "P3": _BELOW["R4"] | {"P0", "P1", "P2", "P3"},
+    "P4": _BELOW["R4"] | {"P0", "P1", "P2", "P3", "P4"},
+    "P5": _BELOW["R6"] | {"P0", "P1", "P2", "P3", "P4", "P5"},
 }
 #: Imports that go up a level on purpose, each with its reason.
 ALLOWED_UPWARD = {
@@ -110,13 +113,16 @@ def _imports(path: Path) -> tuple[tuple[str, tuple[str, ...], bool], ...]:
         elif isinstance(node, ast.ImportFrom):
             target = _resolve(module, path.name == "__init__.py", node)
             names = tuple(a.name for a in node.names)
-            found.append((target, names, module_level))
-            # `from . import trajectory` imports a module
-            found.extend((f"{target}.{name}", (), module_level) for name in names if _is_module(f"{target}.{name}"))
+            modules = [name for name in names if _is_module(f"{target}.{name}")]
+            if len(modules) < len(names):  # names of the package itself (`from . import __version__`)
+                found.append((target, tuple(n for n in names if n not in modules), module_level))
+            # `from . import trajectory` imports a module (not the package's own names)
+            found.extend((f"{target}.{name}", (), module_level) for name in modules)
     return tuple(found)
 
 
 MODULES = sorted(PACKAGE.rglob("*.py"))
+MODULE_NAMES = {_module_name(p) for p in MODULES}
 
 
 def _upward_allowed(module: str, target: str) -> bool:
@@ -132,9 +138,66 @@ def test_modules_are_found():
 
 
 def test_every_module_has_a_level():
-    """Every module is placed in a layer (a new module must be added to LEVELS)."""
-    missing = [m for m in map(_module_name, MODULES) if m != "gaitdata" and not _level(m)]
+    """Every module is placed in a layer by a prefix of its own (a new sub-package must be added to LEVELS)."""
+    missing = [m for m in map(_module_name, MODULES) if m != "gaitdata" and _level(m) in (None, "R6")]
     assert not missing, f"no level in tests/test_layers.py: {', '.join(missing)}"
+
+
+def test_runtime_levels_are_ordered_as_documented():
+    """errors/parameters < document/scaling < model < trajectory < controller/exports/scenarios < cli < face."""
+    order = ["gaitdata.errors", "gaitdata.document", "gaitdata.model", "gaitdata.trajectory.planner",
+             "gaitdata.controller.loop", "gaitdata.cli.trajectory", "gaitdata"]
+    levels = [_level(m) for m in order]
+    assert levels == list(RUNTIME), levels
+    assert _level("gaitdata.parameters") == "R0" and _level("gaitdata.scaling") == _level("gaitdata.document")
+    assert _level("gaitdata.exports.table") == _level("gaitdata.scenarios") == _level("gaitdata.controller")
+    # the planner may not import what is built on it, nor the command line the face
+    assert "R4" not in MAY_IMPORT[_level("gaitdata.trajectory.stop")]
+    assert "R6" not in MAY_IMPORT[_level("gaitdata.cli")]
+
+
+def test_the_layer_check_finds_an_upward_import():
+    """The planner importing the controller, or the exports the face, is reported (the check is not vacuous)."""
+    assert _level("gaitdata.controller.loop") not in MAY_IMPORT[_level("gaitdata.trajectory.evaluate")]
+    assert _level("gaitdata") not in MAY_IMPORT[_level("gaitdata.exports.compact")]
+    assert not _upward_allowed("gaitdata.trajectory.evaluate", "gaitdata.controller.loop")
+
+
+def test_runtime_modules_take_the_version_from_version():
+    """`__version__` comes from `gaitdata._version` in every runtime module, never from the face."""
+    problems = [f"{_module_name(path)} imports __version__ from {target}"
+                for path in MODULES if _module_name(path) != "gaitdata"
+                for target, names, _ in _imports(path) if "__version__" in names and target != "gaitdata._version"]
+    assert not problems, "\n".join(problems)
+
+
+def _circles(graph: dict) -> list[str]:
+    """Import circles of a graph module -> imported modules (a package and its own sub-modules excepted)."""
+    circles = []
+    for start in graph:
+        stack, seen = [(start, (start,))], set()
+        while stack:
+            node, path = stack.pop()
+            for target in graph.get(node, ()):
+                if target == start and not any(a.startswith(b + ".") for a in path for b in path):
+                    circles.append(" -> ".join(path + (target,)))
+                elif target not in seen:
+                    seen.add(target)
+                    stack.append((target, path + (target,)))
+    return sorted(set(circles))
+
+
+def test_no_import_circle():
+    """No module imports, at module level, one that imports it back (directly or through others)."""
+    graph = {}
+    for path in MODULES:
+        module = _module_name(path)
+        if module != "gaitdata":
+            graph[module] = {t for t, _, module_level in _imports(path)
+                             if module_level and t in MODULE_NAMES and t not in (module, "gaitdata")}
+    assert _circles({"a.x": {"a.y"}, "a.y": {"a.z"}, "a.z": {"a.x"}})  # the search finds a circle of three
+    assert not _circles({"a": {"a.x"}, "a.x": {"a"}})  # a package importing its own module is no circle
+    assert not _circles(graph), "\n".join(_circles(graph)[:10])
 
 
 def test_imports_follow_the_layers():
@@ -148,7 +211,7 @@ def test_imports_follow_the_layers():
         for target, _, _ in _imports(path):
             if not target.startswith("gaitdata"):
                 continue
-            other = _level(target) if target != "gaitdata" else "R0"
+            other = _level(target)
             if other is None or _upward_allowed(module, target):
                 continue
             if other not in MAY_IMPORT[own]:

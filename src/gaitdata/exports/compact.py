@@ -24,8 +24,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import __version__
 from .._atomic import atomic_open, atomic_pair
+from .._version import __version__
 from ..controller.compact import CompactTable
 from ..controller.table import TABLE_JOINTS
 from ..trajectory.writer import PHASE_DEFINITION, format_rows, header_lines, json_ready

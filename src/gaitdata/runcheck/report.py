@@ -15,8 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import __version__
 from .._atomic import atomic_open
+from .._version import __version__
 from .checks import RunVerdict
 
 __all__ = ["verdict_document", "write_verdict_json", "write_verdict_html"]
