@@ -201,7 +201,15 @@ from .motors import (
     motor_requirements_vs_speed,
 )
 from .output import COLUMNS, Cycle, Table, Trajectory
-from .planner import MAX_EXTRAPOLATION, TRANSITION_BAND_HAT, Bridge, GaitTables, SpeedPlan, plan_speed_grid
+from .planner import (
+    MAX_EXTRAPOLATION,
+    TRANSITION_BAND_HAT,
+    Bridge,
+    GaitPlan,
+    GaitTables,
+    SpeedPlan,
+    plan_speed_grid,
+)
 from .profiles import MAX_ACCEL_MPS2, SpeedProfile, as_speed_profile, check_profile, read_speed_profile
 from .request import PLAN_OPTIONS, PlanRequest
 from .scurves import motion_profile, ramp_profile, s_curve_seconds
@@ -231,7 +239,7 @@ __all__ = [
     # Advanced: control points, shapes, the plan on a speed grid and its evaluation
     "control_points", "cyclic_order", "cycle_angles", "smootherstep", "check_shoulder_factor",
     "ShapeChain", "TemplateLibrary", "load_templates", "TEMPLATES_KEY", "SEGMENT_POINTS",
-    "plan_speed_grid", "plan_angles", "SpeedPlan", "GaitTables", "Bridge", "PlanEvaluator",
+    "plan_speed_grid", "plan_angles", "SpeedPlan", "GaitPlan", "GaitTables", "Bridge", "PlanEvaluator",
     "METHODS", "MAX_SAMPLES", "HUMAN_RANGE_DEG", "STANDING_POSE_DEG", "TRANSITION_BAND_HAT", "MAX_EXTRAPOLATION",
     "RunWeightSchedule",
     # Writing: streamed setpoints, metadata, joint maps, .npz

@@ -29,7 +29,7 @@ import numpy as np
 from .._checks import check_choice
 from ..parameters import ARM_PARAMETERS
 from .grid import lerp
-from .tables import Interpolant
+from .layout import Interpolant
 
 __all__ = ["SHOULDER_RULES", "SHOULDER_RULE_TEXT", "check_shoulder", "arm_values", "blend_arm", "fallback_note",
            "ArmSwing"]

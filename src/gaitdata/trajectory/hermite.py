@@ -1,7 +1,7 @@
 """Monotone piecewise-cubic Hermite interpolation: slopes, coefficients, values, derivatives, integrals.
 
 One rule serves two axes: speed against time in a speed profile (`gaitdata.trajectory.profiles`)
-and the planner's tables against speed (`gaitdata.trajectory.tables`). Both need the same two
+and the planner's tables against speed (`gaitdata.trajectory.layout`). Both need the same two
 properties: the interpolant is C1 (continuous first derivative, so that a joint's angular
 velocity has no step where the speed profile has a corner, or where a sample crosses a grid
 node), and it never overshoots the data (no speed below 0 or above the rows' speeds; no control

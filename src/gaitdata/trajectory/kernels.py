@@ -22,6 +22,18 @@ import numpy as np
 from ..scaling import G_MPS2
 from .arm import ArmSwing, check_shoulder
 from .control_points import STANDING_POSE_DEG
+from .layout import (
+    PIECES,
+    Chunk,
+    Interpolant,
+    JointLayout,
+    JointLookup,
+    ShapeLayout,
+    SpeedIndex,
+    TwoSegments,
+    Workspace,
+    gait_runs,
+)
 from .output import COLUMNS
 from .planner import SpeedPlan, lerp
 from .shapes import (
@@ -32,18 +44,6 @@ from .shapes import (
     cubic_in_place,
     curvature_corrections,
     smootherstep,
-)
-from .tables import (
-    PIECES,
-    Chunk,
-    Interpolant,
-    JointLookup,
-    JointTables,
-    ShapeTables,
-    SpeedIndex,
-    TwoSegments,
-    Workspace,
-    gait_runs,
 )
 
 __all__ = ["SpeedIndex", "PlanEvaluator", "JOINT_ROWS"]
@@ -555,16 +555,16 @@ class PlanEvaluator:
 
     def _joint_tables(self) -> dict:
         if self._joints is None:
-            self._joints = {joint: JointTables.of(self.plan.pct[joint], self.plan.raw_deg[joint], joint,
+            self._joints = {joint: JointLayout.of(self.plan.pct[joint], self.plan.raw_deg[joint], joint,
                                                   self.plan.grid_mps, self.plan.break_nodes)
                             for joint in JOINT_ROWS}
         return self._joints
 
     def _gait_tables(self) -> dict:
-        """Gait -> joint -> `JointTables` of each gait's own control points (two-gait plans)."""
+        """Gait -> joint -> `JointLayout` of each gait's own control points (two-gait plans)."""
         if self._gait_joints is None:
             plan = self.plan
-            self._gait_joints = {g: {joint: JointTables.of(plan.gait_pct[g][joint], plan.gait_deg[g][joint], joint,
+            self._gait_joints = {g: {joint: JointLayout.of(plan.gait_pct[g][joint], plan.gait_deg[g][joint], joint,
                                                            plan.grid_mps, plan.break_nodes)
                                      for joint in JOINT_ROWS}
                                  for g in plan.gait_pct}
@@ -583,7 +583,7 @@ class PlanEvaluator:
 
     def _shape_tables(self) -> dict:
         if self._shapes is None:
-            self._shapes = {g: {joint: ShapeTables.of(tables.chain.coefficients[joint],
+            self._shapes = {g: {joint: ShapeLayout.of(tables.chain.coefficients[joint],
                                                       tables.rotation[joint])
                                 for joint in JOINT_ROWS}
                             for g, tables in self.plan.gaits.items() if tables.chain is not None}

@@ -25,7 +25,8 @@ from .cycle import METHODS, check_separation, template_rotation
 from .grid import lerp, speed_grid, unwrap_pct
 from .shapes import ShapeChain, TemplateLibrary, blend_weight, load_templates
 
-__all__ = ["TRANSITION_BAND_HAT", "MAX_NODE_SPEEDS", "MAX_EXTRAPOLATION", "GaitTables", "Bridge", "SpeedPlan",
+__all__ = ["TRANSITION_BAND_HAT", "MAX_NODE_SPEEDS", "MAX_EXTRAPOLATION", "GaitPlan", "GaitTables", "Bridge",
+           "SpeedPlan",
            "plan_speed_grid", "lowest_speed_mps", "lerp"]
 
 #: Walking continued above its domain levels off over this fraction of the domain's top speed
@@ -48,8 +49,8 @@ _STANDING_RULE = (
 
 
 @dataclass
-class GaitTables:
-    """One gait's values on the speed grid (G nodes), before the gaits are blended.
+class GaitPlan:
+    """One gait's plan: its values on the speed grid (G nodes), before the gaits are blended (was ``GaitTables``).
 
     Attributes
     ----------
@@ -92,6 +93,10 @@ class GaitTables:
     coordinate: np.ndarray
     ceiling_mps: float = math.inf
     arm: dict | None = None
+
+
+#: The old name of `GaitPlan` (one gait's values on the speed grid); kept so that old code runs.
+GaitTables = GaitPlan
 
 
 @dataclass(frozen=True)
@@ -144,7 +149,7 @@ class SpeedPlan:
     run_weight : ndarray
         (G,) weight of running in the walk -> run blend.
     gaits : dict
-        Gait -> `GaitTables`.
+        Gait -> `GaitPlan`.
     order : dict
         Joint -> the order round the cycle shared by the gaits.
     pct, deg : dict
@@ -270,7 +275,7 @@ def plan_speed_grid(model, speeds_needed, *, population="adult", gait="auto", he
     if templates is None:
         templates = load_templates(model)
     ranges = {g: _evaluated_range(request, g, transition, lowest_moving) for g in request.used}
-    tables = {g: _gait_table(model, request, g, grid, templates, ranges[g]) for g in request.used}
+    tables = {g: _gait_plan(model, request, g, grid, templates, ranges[g]) for g in request.used}
     run_weight, amplitude, order, pct, deg, own = _blend_gaits(tables, request, grid, transition)
     stride, own_stride = _stride_frequency(model, request, tables, grid, run_weight)
     own_pct, own_deg, raw_deg = own
@@ -511,8 +516,8 @@ def _quiet_params(model, request: _Request, gait: str, speeds):
                             height_cm=None, leg_length_m=request.legs[gait], extrapolate=True)
 
 
-def _gait_table(model, request: _Request, gait: str, grid: np.ndarray, templates: TemplateLibrary,
-                evaluated: tuple[float, float]) -> GaitTables:
+def _gait_plan(model, request: _Request, gait: str, grid: np.ndarray, templates: TemplateLibrary,
+                evaluated: tuple[float, float]) -> GaitPlan:
     """One gait's control points, step frequency and template coordinate on the grid.
 
     ``evaluated`` is ``(floor, ceiling)`` of `_evaluated_range`: below ``floor`` the gait holds
@@ -550,7 +555,7 @@ def _gait_table(model, request: _Request, gait: str, grid: np.ndarray, templates
             edge = arm_values(bridge.edge)
             arm = {name: bridge.apply(values, edge[name]) for name, values in arm.items()}
     coordinate = chain.coordinate(speed_hat) if chain is not None else np.zeros_like(grid)
-    return GaitTables(gait, request.legs[gait], request.domains[gait], floor, chain, order, rotation, pct,
+    return GaitPlan(gait, request.legs[gait], request.domains[gait], floor, chain, order, rotation, pct,
                       deg, step_frequency, coordinate, ceiling, arm)
 
 

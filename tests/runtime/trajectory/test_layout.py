@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from gaitdata import trajectory as tr
-from gaitdata.trajectory.tables import FusedInterpolant, Interpolant, JointLookup, JointTables, ShapeTables, Workspace
+from gaitdata.trajectory.layout import FusedInterpolant, Interpolant, JointLayout, JointLookup, ShapeLayout, Workspace
 
 RNG = np.random.default_rng(20)
 
@@ -38,11 +38,11 @@ def test_a_fused_table_refuses_linear_and_cubic_parts_together():
         FusedInterpolant(_interpolants(1, 20, cubic=True) + _interpolants(1, 20, cubic=False))
 
 
-def _joint(count: int, nodes: int) -> tuple[JointTables, np.ndarray]:
+def _joint(count: int, nodes: int) -> tuple[JointLayout, np.ndarray]:
     grid = np.linspace(0.5, 4.0, nodes)
     pct = np.sort(RNG.uniform(0.0, 95.0, (count, 1)), axis=0) + np.linspace(0.0, 3.0, nodes)
     deg = RNG.normal(10.0, 20.0, (count, nodes))
-    return JointTables.of(pct, deg, "knee", grid), grid
+    return JointLayout.of(pct, deg, "knee", grid), grid
 
 
 def test_mixed_look_up_is_walking_plus_the_run_weight_times_the_difference():
@@ -53,7 +53,7 @@ def test_mixed_look_up_is_walking_plus_the_run_weight_times_the_difference():
     weight, run_weight = RNG.uniform(0, 1, 3000), RNG.uniform(0, 1, 3000)
     mixed = JointLookup.mixed(walk, run).with_run_weight(run_weight)
 
-    def separate(tables: JointTables, parts, flat):
+    def separate(tables: JointLayout, parts, flat):
         return np.array([p.at(flat, weight, np.empty(flat.size), np.empty(flat.size)) for p in parts])
 
     def expected(parts_of, flat):
@@ -72,9 +72,9 @@ def test_mixed_look_up_is_walking_plus_the_run_weight_times_the_difference():
 
 @pytest.mark.parametrize("templates", [1, 3])
 def test_fused_shape_rows_hold_each_pieces_coefficients_and_steps(templates):
-    """Row r of `ShapeTables.fused` is ``pieces[r]``; rows 4-7 ``steps[r]`` (0 after the last template)."""
+    """Row r of `ShapeLayout.fused` is ``pieces[r]``; rows 4-7 ``steps[r]`` (0 after the last template)."""
     coefficients = RNG.normal(0.0, 1.0, (4, templates, 3, tr.shapes.SEGMENT_POINTS - 1))
-    shapes = ShapeTables.of(coefficients, rotation=1)
+    shapes = ShapeLayout.of(coefficients, rotation=1)
     assert shapes.fused.shape == (8 if templates > 1 else 4, templates * shapes.stride)
     for r in range(4):
         np.testing.assert_array_equal(shapes.fused[r], shapes.pieces[r])
@@ -103,3 +103,13 @@ def test_the_varying_kernel_is_the_constant_kernel_at_every_held_speed(model, po
                                  shoulder=shoulder)
         for name, values in held.items():
             np.testing.assert_allclose(varying[name][:-1], values, rtol=0, atol=1e-9, err_msg=f"{name} {speed}")
+
+
+def test_the_old_names_still_import():
+    """The old module `trajectory.tables` and names ``JointTables``, ``ShapeTables``, ``GaitTables`` are the new."""
+    from gaitdata import trajectory
+    from gaitdata.trajectory import layout, tables
+
+    assert tables.JointTables is layout.JointLayout and tables.ShapeTables is layout.ShapeLayout
+    assert tables.FusedInterpolant is layout.FusedInterpolant
+    assert trajectory.GaitTables is trajectory.GaitPlan
