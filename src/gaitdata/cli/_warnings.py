@@ -50,7 +50,7 @@ def say(text: str) -> None:
 
     Outside a command it is printed at once.
     """
-    if _said is None:
+    if _said is None or _pending is None:
         print(f"gaitdata: warning: {text}", file=sys.stderr)
         return
     if text not in _said:
