@@ -8,6 +8,12 @@
   no example database, so that workers write nothing) and ``fuzz`` (random, and
   ``GAITDATA_FUZZ_EXAMPLES`` examples; ``benchmarks/fuzz.py`` runs it). ``GAITDATA_HYPOTHESIS_PROFILE``
   picks one; setting ``GAITDATA_FUZZ_EXAMPLES`` alone picks ``fuzz``.
+- ``spawns_process`` marker (set here, never by hand): a runtime test that starts a process -- the
+  C compiler or a program it built (the ``cc`` fixture), ``python -m gaitdata``, a shell -- directly,
+  through a helper of its module or through a fixture (`spawns_process`). The wheel's run on the
+  oldest numpy (tests/runtime/test_wheel.py) leaves these out: what they add to the in-process tests
+  is the compiler, the process and the command line's start-up, which numpy does not change; every
+  planner, export and controller computation runs there in-process.
 - Scheduling (pytest-xdist, ``--dist loadgroup`` in pyproject.toml): the tests of one file run on
   one worker (their module fixtures are built once), the tests that share the report build run
   on one worker, and the longest groups start first (`LONG_FIRST`), so that two workers finish
@@ -16,7 +22,9 @@
 
 from __future__ import annotations
 
+import ast
 import fcntl
+import functools
 import os
 import pickle
 import shutil
@@ -66,17 +74,72 @@ def _group(item: pytest.Item) -> str:
     return item.nodeid.split("::", 1)[0]
 
 
+# -- tests that start a process ----------------------------------------------------------------------------
+#: Fixtures (of tests/**/conftest.py) that start processes whatever their source says: ``cc`` compiles
+#: and runs the generated C.
+PROCESS_FIXTURES = frozenset({"cc"})
+#: Calls that start a process.
+_SPAWNING_CALLS = frozenset({"run", "Popen", "check_output", "check_call", "call", "system", "spawnv", "execv"})
+
+
+def _starts_a_process(node: ast.AST) -> bool:
+    """``subprocess.run(...)``, ``os.system(...)``, ... anywhere inside ``node``."""
+    return any(isinstance(call, ast.Call) and isinstance(call.func, ast.Attribute)
+               and isinstance(call.func.value, ast.Name) and call.func.value.id in ("subprocess", "os")
+               and call.func.attr in _SPAWNING_CALLS for call in ast.walk(node))
+
+
+@functools.cache
+def spawning_functions(path: Path) -> frozenset:
+    """Names of the module-level functions (tests, helpers, fixtures) of a file that start a process.
+
+    A function starts one if it calls ``subprocess``/``os`` to, or refers to (calls, hands on, takes
+    as a fixture) a function of the file that does, or takes a fixture of `PROCESS_FIXTURES`.
+    """
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    functions = {n.name: n for n in tree.body if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef))}
+    # every name a function refers to (a call, ``pool.submit(helper)``) and every fixture it takes
+    uses = {name: {n.id for n in ast.walk(node) if isinstance(n, ast.Name)}
+            | {a.arg for a in node.args.args + node.args.kwonlyargs} for name, node in functions.items()}
+    spawning = {name for name, node in functions.items() if _starts_a_process(node) or uses[name] & PROCESS_FIXTURES}
+    growing = True
+    while growing:  # through helpers and fixtures of the file, to a fixed point
+        more = {name for name in functions if name not in spawning and uses[name] & spawning}
+        spawning |= more
+        growing = bool(more)
+    return frozenset(spawning)
+
+
+def spawns_process(path: Path, test: str, fixturenames) -> bool:
+    """Whether the test ``test`` of ``path`` (with its fixtures) starts a process (the `spawns_process` marker)."""
+    fixtures = set(fixturenames)
+    if fixtures & PROCESS_FIXTURES or test in spawning_functions(path):
+        return True
+    conftests = [d / "conftest.py" for d in (path.parent, *path.parents) if (d / "conftest.py").is_file()
+                 and d.is_relative_to(REPO / "tests")]
+    return any(fixtures & spawning_functions(c) for c in (path, *conftests))
+
+
 def pytest_collection_modifyitems(config, items):
-    """One xdist group per file (the report build's users together); the longest groups first."""
+    """One xdist group per file (the report build's users together), the longest first; tests that spawn marked."""
     rank = {name: position for position, name in enumerate(LONG_FIRST)}
     for item in items:
         if item.get_closest_marker("xdist_group") is None:
             item.add_marker(pytest.mark.xdist_group(_group(item)))
+        function = getattr(item, "function", None)
+        if function is not None and spawns_process(Path(item.path), function.__name__, item.fixturenames):
+            item.add_marker(pytest.mark.spawns_process)
     # a stable sort: the order within a group, and of the other groups, is the collection's
     items.sort(key=lambda item: rank.get(_group(item), len(rank)))
 
 
 # -- fixtures ---------------------------------------------------------------------------------------------
+@pytest.fixture(scope="session")
+def process_rule():
+    """`spawns_process` (the rule of the ``spawns_process`` marker), for the test of the rule itself."""
+    return spawns_process
+
+
 @pytest.fixture
 def repo_copy(tmp_path, monkeypatch):
     """A copy of data/ under tmp_path, with GAITDATA_ROOT pointing at it."""

@@ -120,26 +120,73 @@ def _check_venv(python: Path, which: str) -> None:
     assert version.startswith(wanted.split("==")[1].rstrip("*")), (version, wanted)
 
 
+#: What the wheel's run on the oldest numpy leaves out: the tests that start a process (the C
+#: compiler and the programs it builds, ``python -m gaitdata``, a shell; the ``spawns_process``
+#: marker, set by tests/conftest.py), and these files.
+OLDEST_NUMPY_LEAVES_OUT = (
+    "tests/runtime/test_wheel.py",
+    # MDF4 logs need asammdf, which needs pandas: the full suite runs this one
+    "tests/runtime/runcheck/test_mdf4.py",
+)
+
+
 @pytest.mark.xdist_group("wheel-oldest-numpy")  # the longest test: a worker of its own from the start
 def test_runtime_tests_pass_from_the_wheel_alone(run_once, wheel, tmp_path):
-    """`pip install` of the wheel (numpy and the light extras) in a clean venv runs every runtime test.
+    """`pip install` of the wheel (numpy and the light extras) in a clean venv runs every in-process runtime test.
 
     The venv gets the wheel, pytest, hypothesis, pytest-xdist and ruckig and nothing else (so pandas,
-    scipy and jsonschema are absent), with the oldest numpy pyproject.toml claims; the runtime tests and
-    the layer test run there against the installed package. (The lock's numpy runs every runtime
-    test in the checkout, and the installed commands from the wheel below.)
+    scipy and jsonschema are absent), with the oldest numpy pyproject.toml claims. There, against the
+    installed package, run the layer test and every runtime test that works in-process: the model,
+    the planner, the motion services, the controller, the exports (the C sources as text, the
+    tables, OSI), the scenarios, OpenSCENARIO and the run checks -- all the code numpy runs. Left out
+    (`OLDEST_NUMPY_LEAVES_OUT`, and the ``spawns_process`` tests) is what numpy does not change: the
+    C compiler and the generated programs' runs (sanitizers included), the command line's start-up
+    and exit codes in fresh processes, shell redirections; the outer run runs those on the lock's
+    numpy, and the installed command plans once here on the oldest (below).
     """
     python = _venv(run_once, wheel, "oldest")
     _check_venv(python, "oldest")
+    deselected = [argument for name in OLDEST_NUMPY_LEAVES_OUT for argument in ("--deselect", name)]
+    env = {"PATH": f"{python.parent}:/usr/bin:/bin", "HOME": str(tmp_path)}
     run = subprocess.run(
         [str(python), "-m", "pytest", "-q", "-p", "no:cacheprovider", "tests/runtime", "tests/test_layers.py",
-         "--deselect", "tests/runtime/test_wheel.py",
-         # MDF4 logs need asammdf, which needs pandas: the full suite runs this one
-         "--deselect", "tests/runtime/runcheck/test_mdf4.py"],
-        cwd=REPO, capture_output=True, text=True, timeout=1800,
-        env={"PATH": f"{python.parent}:/usr/bin:/bin", "HOME": str(tmp_path)},
+         "-m", "not spawns_process", *deselected],
+        cwd=REPO, capture_output=True, text=True, timeout=1800, env=env,
     )
     assert run.returncode == 0, run.stdout[-4000:] + run.stderr[-2000:]
+    assert " deselected" in run.stdout.splitlines()[-1], run.stdout[-500:]  # the marker acted
+    out = tmp_path / "walk.csv"
+    planned = subprocess.run([str(python.with_name("gaitdata")), "trajectory", "--speed-kmh", "5", "--duration", "1",
+                              "--rate", "100", "--out", str(out)], capture_output=True, text=True, cwd=tmp_path,
+                             env=env, timeout=300)
+    assert planned.returncode == 0 and out.read_text().count("\n") >= 100, planned.stderr
+
+
+def test_the_oldest_numpy_leaves_out_only_the_tests_that_start_a_process(process_rule, tmp_path):
+    """The ``spawns_process`` rule: a test starting a process directly, by a helper, a fixture or ``cc`` is marked.
+
+    An in-process test is not, also in a file whose other tests start processes.
+    """
+    probe = tmp_path / "test_probe.py"
+    probe.write_text(
+        "import subprocess\nimport pytest\n\n"
+        "def _helper():\n    return subprocess.run(['true'])\n\n"
+        "@pytest.fixture\ndef started():\n    return [_helper]\n\n"
+        "def test_direct():\n    subprocess.Popen(['true'])\n\n"
+        "def test_by_helper():\n    _helper()\n\n"
+        "def test_by_fixture(started):\n    pass\n\n"
+        "def test_in_process(model):\n    model.params(1.2)\n", encoding="utf-8")
+    fixtures = {"test_direct": [], "test_by_helper": [], "test_by_fixture": ["started"], "test_in_process": ["model"]}
+    assert [t for t, f in fixtures.items() if process_rule(probe, t, f)] == ["test_direct", "test_by_helper",
+                                                                             "test_by_fixture"]
+    assert process_rule(probe, "test_in_process", ["model", "cc"])
+    runtime = REPO / "tests" / "runtime"
+    cli = runtime / "cli" / "test_trajectory.py"
+    assert process_rule(cli, "test_cli_writes_the_contract_columns", ["cli_runs"])
+    assert not process_rule(cli, "test_cli_refuses_run_below_its_domain_and_negative_shoulder_factor",
+                            ["model", "capsys", "tmp_path"])
+    assert not process_rule(runtime / "test_controller.py", "test_stop_follows_the_safe_stop_the_planner_plans",
+                            ["model", "table"])
 
 
 def test_the_installed_commands_work_from_the_wheel_with_the_locks_numpy(run_once, wheel, tmp_path):
