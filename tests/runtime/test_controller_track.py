@@ -212,6 +212,23 @@ def test_hold_without_limits_freezes_at_once(tables):
     assert all(t[3:9] == held and t.emergency for t in ticks) and controller.emergency == "hold"
 
 
+def test_a_gentle_hold_from_a_fast_swing_stops_each_joint_at_its_range(tables):
+    """A hold braking at 20 deg/s^2 from an 8 km/h swing: every setpoint stays in JOINT_RANGE_DEG, as the C's do.
+
+    (Before, the Python hold carried the knee past its 160 deg for seconds while the C twin clamped it.)
+    """
+    controller = GaitController(table=tables["adult"], emergency_accel_dps2=20.0, emergency_velocity_dps=1e6)
+    controller.reset(speed_mps=KMH[8], phase=0.1)
+    _feed(controller, speeds=np.full(300, KMH[8]))
+    controller.emergency_stop("hold")
+    rows = _angles([controller.update(DT) for _ in range(20_000)])
+    for k, joint in enumerate(JOINTS):
+        low, high = tr.JOINT_RANGE_DEG[joint.split("_")[0]]
+        assert low <= rows[:, k].min() and rows[:, k].max() <= high, joint
+    ends = [k for k, joint in enumerate(JOINTS) if rows[-1, k] in tr.JOINT_RANGE_DEG[joint.split("_")[0]]]
+    assert ends and all(rows[-1, k] == rows[-2, k] for k in ends)     # a joint held at its end stands there
+
+
 @pytest.mark.parametrize("limits", [{}, {"emergency_accel_dps2": 3000.0, "emergency_velocity_dps": 400.0}])
 def test_stand_reaches_standing_within_its_time_monotone_never_past_it(tables, limits):
     """stand: every joint at standing within 0.3 s, moving toward it monotonically, never past it, within its limits."""

@@ -41,7 +41,8 @@ line by line; every constant is named once below, with its unit):
    ``v_shape`` (`TableReader.envelope_deg`). In an emergency stop the targets are not read:
    ``"hold"`` brakes each joint's velocity to 0 at the emergency acceleration limit (no overshoot),
    ``"stand"`` drives each joint to standing with the follower, at the gentlest acceleration
-   (within the emergency limits) that gets there within ``stand_time_s``.
+   (within the emergency limits) that gets there within ``stand_time_s``. Last, every setpoint is
+   kept inside `JOINT_RANGE_DEG` (a joint held at an end of its range stops there: `_keep_in_range`).
 
 Delays: the tracker follows a speed ramp, an S-curve's middle and a steady speed without lag;
 where the jerk changes, its speed error dies out with time constant ``1 / omega`` (`delay_s`,
@@ -58,6 +59,7 @@ from typing import NamedTuple
 
 from .._checks import check_positive, to_number
 from ..errors import InputValueError
+from ..trajectory.control_points import JOINT_RANGE_DEG
 from ..trajectory.output import JOINTS
 from ..trajectory.profiles import MAX_ACCEL_MPS2
 from ..trajectory.stop import shortest_stop_s, stop_profile
@@ -94,6 +96,10 @@ _STAND_MARGIN = 0.9
 #: Bisection steps for the stand's acceleration.
 _STAND_ITERATIONS = 60
 _INF = math.inf
+#: Each setpoint's range (low, high), deg, `JOINTS` order: `JOINT_RANGE_DEG`, the last guard before the motors.
+_RANGES = tuple(JOINT_RANGE_DEG[joint.split("_")[0]] for joint in JOINTS)
+#: Setpoints inside [_INNER_LOW, _INNER_HIGH] are inside every joint's range (one test per tick, not six).
+_INNER_LOW, _INNER_HIGH = max(low for low, _ in _RANGES), min(high for _, high in _RANGES)
 #: Builds a `Setpoints` from a tuple without NamedTuple's argument handling (once per tick).
 _new_setpoints = tuple.__new__
 
@@ -523,6 +529,8 @@ class GaitController:
     def _finish(self, out: list, dt: float, shape: float) -> None:
         """Keep the setpoints and their velocities; say whether the legs stand (and how late the limits made it)."""
         self._previous_output, self._previous_dt = self._output, dt    # velocities only when an emergency asks
+        if not _INNER_LOW <= min(out) or not max(out) <= _INNER_HIGH:
+            _keep_in_range(out, self._limiter.velocity if self._limiter is not None else None)
         self._output = out
         targets_stand = shape == 0.0 and (self._stopping or self._waiting or not self._detector.moving)
         if targets_stand and self._targets_stood_at is None:
@@ -566,6 +574,7 @@ class GaitController:
                 y, u, _ = follow(y, u, rest, 0.0, self._emergency_velocity[k], self._stand_accel[k], dt, -_INF, _INF)
             out.append(y)
             velocity.append(u)
+        _keep_in_range(out, velocity)     # a hold braking gently from a fast swing would leave a joint's range
         self._output, self._velocity = out, velocity
         self._time += dt
         self._shape = 0.0
@@ -678,6 +687,21 @@ class GaitController:
     def stride_frequency_hz(self, speed_mps: float) -> float:
         """Stride frequency (Hz) at a speed (m/s, clipped to [0, top])."""
         return self._reader.stride_frequency_hz(min(max(_finite(speed_mps, "speed", "m/s"), 0.0), self._top))
+
+
+def _keep_in_range(out: list, velocity: list | None) -> None:
+    """Clamp each setpoint (deg, in place) to its joint's `JOINT_RANGE_DEG`; a joint held at an end stops (velocity 0).
+
+    The limiter keeps every setpoint inside the gait's envelope; what can still leave the range is
+    an emergency hold braking at a low acceleration from a fast swing. The C controller does the same
+    (``gd_keep_in_range``) at the same two places: after the targets and limits, and each emergency tick.
+    """
+    for k, (low, high) in enumerate(_RANGES):
+        y = out[k]
+        if y < low or y > high:
+            out[k] = low if y < low else high
+            if velocity is not None:
+                velocity[k] = 0.0
 
 
 def _smoothstep(x: float) -> float:

@@ -14,9 +14,11 @@ Some choices are the C's own; none acts in the test histories, where Python and 
   millimetres of a tick's increment after a long run; the distances since the reset are
   reported separately;
 - the phase fraction is a compensated (Kahan) sum, so that a float32 build keeps it to an ulp;
-- a motor limit so small that ``A dt^2`` underflows leaves no braking room (instead of a NaN),
-  and every setpoint is kept inside `JOINT_RANGE_DEG` (a hold braking at a low emergency
-  acceleration from a fast swing would otherwise leave it).
+- a motor limit so small that ``A dt^2`` underflows leaves no braking room (instead of a NaN).
+
+Like the Python controller (`gaitdata.controller.loop._keep_in_range`), every setpoint is kept
+inside `JOINT_RANGE_DEG` (a hold braking at a low emergency acceleration from a fast swing would
+otherwise leave it).
 
 `c_files` gives both texts for a `CompactTable`; `write_table(..., "c")` writes them together.
 """
@@ -120,6 +122,8 @@ _SOURCE_CONTROLLER = r"""
 #define GD_MAX_ACCEL_MPS2 @MAX_ACCEL_MPS2@
 #define GD_MIN_STOP_S @MIN_STOP_S@
 #define GD_STAND_AFTER_S @STAND_AFTER_S@
+#define GD_EASING_JERK_MPS3 @EASING_JERK_MPS3@
+#define GD_EASING_S @EASING_S@
 #define GD_INF ((gd_real)INFINITY)
 static const float gd_joint_low_deg[GD_JOINTS] = {@JOINT_LOW@};     /* JOINT_RANGE_DEG */
 static const float gd_joint_high_deg[GD_JOINTS] = {@JOINT_HIGH@};
@@ -251,7 +255,11 @@ static int gd_follow(gd_real *y, gd_real *u, gd_real target, gd_real target_velo
 }
 
 /* ---- the stop profile (gaitdata.trajectory.stop.stop_profile) ---------------------------- */
-static gd_real gd_easing_s(gd_real a0) { return gd_max(GD_R(0.1), a0 / GD_R(10.0)); }
+/* stop._easing_s: jerk-limited, or the geometric mean of that and GD_EASING_S below; 0 as a0 goes to 0 */
+static gd_real gd_easing_s(gd_real a0) {
+    gd_real jerk_limited = a0 / GD_EASING_JERK_MPS3;
+    return gd_max(jerk_limited, GD_SQRT(jerk_limited * GD_EASING_S));
+}
 
 static gd_real gd_shortest_stop_s(gd_real v0, gd_real a0) {
     /* the cubic starts from the top of the easing when the speed still rises (shortest_stop_s) */
@@ -767,6 +775,7 @@ def _constants() -> dict:
         "MAX_PHASE_CYCLES": real_literal(loop.MAX_PHASE_CYCLES), "STAND_MARGIN": real_literal(stand_margin),
         "STAND_ITERATIONS": int(loop._STAND_ITERATIONS), "MAX_ACCEL_MPS2": real_literal(MAX_ACCEL_MPS2),
         "MIN_STOP_S": real_literal(stop_module._MIN_STOP_S), "STAND_AFTER_S": real_literal(stop_module.STAND_AFTER_S),
+        "EASING_JERK_MPS3": real_literal(stop_module.EASING_JERK_MPS3), "EASING_S": real_literal(stop_module.EASING_S),
         "SPEED_FILTER_HZ": real_literal(loop.SPEED_FILTER_HZ),
         "START_DRIFT_MPS": real_literal(thresholds.start_drift_mps),
         "START_DISTANCE_M": real_literal(thresholds.start_distance_m),

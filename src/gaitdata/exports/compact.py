@@ -31,7 +31,7 @@ from ..controller.table import TABLE_JOINTS
 from ..trajectory.writer import PHASE_DEFINITION, format_rows, header_lines, json_ready
 
 __all__ = ["COMPACT_FORMAT", "COMPACT_FORMAT_VERSION", "COMPACT_RULE", "compact_metadata", "compact_document",
-           "write_compact", "c_pair_paths"]
+           "write_compact", "c_pair_paths", "export_metadata"]
 
 COMPACT_FORMAT = "gaitdata-compact-table"
 #: 1.0.0: the first compact table (harmonics in phase, cubic in speed, 16-bit codes).
@@ -50,29 +50,50 @@ _OPTIONS = ("population", "gait", "model_set", "height_cm", "leg_length_option_m
             "shoulder_factor", "shoulder", "harmonics", "tolerance_deg", "top_speed_mps", "extrapolate", "method")
 
 
-def compact_metadata(table: CompactTable, *, options: dict | None = None) -> dict:
-    """What made the compact table, how to read it, its error and size (JSON-ready; no arrays)."""
-    info = dict(table.info)
+#: The angles every table export holds (its metadata's ``angles``, before the side's note).
+_ANGLES = ("hip = thigh to the vertical, knee = knee flexion, shoulder = upper arm to the vertical; "
+           "flexion / forward positive; right side")
+
+
+def export_metadata(info: dict, *, identity: tuple, table_keys: tuple, units: dict, body: dict,
+                    options: dict | None = None, side_note: str = "", plan_omits: tuple = ()) -> dict:
+    """The metadata layout every table export shares (JSON-ready), in its key order.
+
+    ``identity`` is (format, format version); ``info`` the table's ``info`` (its ``coefficients``
+    record goes to ``coefficients``, ``table_keys`` of it to ``table``, the rest, less
+    ``plan_omits``, to ``plan``); ``units`` the export's own units between the angle's and the
+    stride frequency's; ``body`` its own fields, after ``phase``; ``side_note`` follows "right side".
+    """
+    info = dict(info)
     coefficients = info.pop("coefficients", None)
     return {
-        "format": COMPACT_FORMAT, "format_version": COMPACT_FORMAT_VERSION, "gaitdata_version": __version__,
+        "format": identity[0], "format_version": identity[1], "gaitdata_version": __version__,
         "coefficients": coefficients,
-        "table": {key: info.get(key) for key in _OPTIONS},
-        "units": {"speed": "m/s", "phase": "cycles of the right leg", "angle": "deg", "coefficient": "deg",
+        "table": {key: info.get(key) for key in table_keys},
+        "units": {"speed": "m/s", "phase": "cycles of the right leg", "angle": "deg", **units,
                   "stride_frequency": "Hz"},
-        "angles": "hip = thigh to the vertical, knee = knee flexion, shoulder = upper arm to the vertical; "
-                  "flexion / forward positive; right side (the left is half a cycle later)",
+        "angles": _ANGLES + side_note,
         "phase": PHASE_DEFINITION,
+        **body,
+        "options": dict(options or {}),
+        "plan": json_ready({k: v for k, v in info.items() if k not in plan_omits}),
+    }
+
+
+def compact_metadata(table: CompactTable, *, options: dict | None = None) -> dict:
+    """What made the compact table, how to read it, its error and size (JSON-ready; no arrays)."""
+    body = {
         "rule": COMPACT_RULE,
         "speed_nodes": int(table.speeds_mps.size), "lowest_speed_mps": float(table.lowest_speed_mps),
-        "max_error_deg": info.get("max_error_deg"),
+        "max_error_deg": table.info.get("max_error_deg"),
         "max_error_checked": "against the planner (plan_angles on the table's SpeedPlan), both sides, every joint, "
                              "at 1024 phases k/1024, at every speed node, 7 points inside every speed interval and "
                              "2000 evenly spaced speeds",
         "data_bytes": int(table.data_bytes),
-        "options": dict(options or {}),
-        "plan": json_ready({k: v for k, v in info.items() if k not in ("max_error_deg", "data_bytes")}),
     }
+    return export_metadata(table.info, identity=(COMPACT_FORMAT, COMPACT_FORMAT_VERSION), table_keys=_OPTIONS,
+                           units={"coefficient": "deg"}, body=body, options=options,
+                           side_note=" (the left is half a cycle later)", plan_omits=("max_error_deg", "data_bytes"))
 
 
 def compact_document(table: CompactTable, metadata: dict) -> dict:

@@ -44,9 +44,9 @@ from ..controller import TABLE_JOINTS, GaitController, LookupTable
 from ..controller.compact import CompactTable
 from ..errors import InputValueError
 from ..trajectory import plan_angles
-from ..trajectory.writer import PHASE_DEFINITION, check_csv_path, format_rows, header_lines, json_ready
+from ..trajectory.writer import check_csv_path, format_rows, header_lines
 from .c_source import comment_block, float_array, guard_name
-from .compact import c_pair_paths, write_compact
+from .compact import c_pair_paths, export_metadata, write_compact
 
 __all__ = ["TABLE_FORMATS", "INTERPOLATION", "REFERENCE_C", "C_FORMAT_VERSION", "table_metadata", "table_document",
            "c_header", "c_source", "write_table", "max_error_deg", "stride_path"]
@@ -156,27 +156,17 @@ def max_error_deg(table: LookupTable) -> float:
 
 
 def table_metadata(table: LookupTable, *, options: dict | None = None, error_deg: float | None = None) -> dict:
-    """What made the table and how to read it (JSON-ready; no arrays)."""
-    info = dict(table.info)
-    coefficients = info.pop("coefficients", None)
-    return {
-        "format": _FORMAT_ID, "format_version": _FORMAT_VERSION, "gaitdata_version": __version__,
-        "coefficients": coefficients,
-        "table": {key: info.get(key) for key in _OPTIONS},
-        "units": {"speed": "m/s", "phase": "cycles of the right leg", "angle": "deg", "slope": "deg per cycle",
-                  "stride_frequency": "Hz"},
-        "angles": "hip = thigh to the vertical, knee = knee flexion, shoulder = upper arm to the vertical; "
-                  "flexion / forward positive; right side",
-        "phase": PHASE_DEFINITION,
+    """What made the table and how to read it (JSON-ready; no arrays; the layout of `export_metadata`)."""
+    body = {
         "interpolation": INTERPOLATION,
         "speed_nodes": int(table.speeds_mps.size), "phase_points": int(table.phase_points),
         "stride_nodes": int(table.stride_speeds_mps.size),
         "max_error_deg": None if error_deg is None else float(error_deg),
         "max_error_checked": "against the planner (plan_angles) at the middle of every phase interval at every "
                              "speed node and at every speed-interval middle",
-        "options": dict(options or {}),
-        "plan": json_ready(info),
     }
+    return export_metadata(table.info, identity=(_FORMAT_ID, _FORMAT_VERSION), table_keys=_OPTIONS,
+                           units={"slope": "deg per cycle"}, body=body, options=options)
 
 
 def table_document(table: LookupTable, metadata: dict) -> dict:

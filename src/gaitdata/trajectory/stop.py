@@ -39,6 +39,10 @@ __all__ = ["SafeStop", "plan_safe_stop", "safe_stop_at", "stop_profile", "shorte
 
 #: Standing after the stop, s.
 STAND_AFTER_S = 0.5
+#: Largest jerk of a stop's easing (a rising speed levelling off before the stop), m/s^3.
+EASING_JERK_MPS3 = 10.0
+#: The easing's time at an acceleration of EASING_JERK_MPS3 x EASING_S (1 m/s^2), s; shorter below, jerk-limited above.
+EASING_S = 0.1
 #: The swinging leg must finish its swing while the amplitude is at least this share of what it was.
 _AMPLITUDE_KEPT = 0.9
 _GROWTH = 1.25
@@ -224,8 +228,15 @@ def shortest_stop_s(v0: float, a0: float = 0.0) -> float:
 
 
 def _easing_s(a0: float) -> float:
-    """Time to bring a rising speed's acceleration ``a0`` (m/s^2) to 0: jerk at most 10 m/s^3, at least 0.1 s."""
-    return max(0.1, a0 / 10.0)
+    """Time (s) to bring a rising speed's acceleration ``a0`` (m/s^2, > 0) to 0, jerk at most `EASING_JERK_MPS3`.
+
+    ``max(a0 / J, sqrt(a0 / J x EASING_S))``: the jerk-limited time, or, below an acceleration of
+    ``J x EASING_S`` (1 m/s^2), the geometric mean of that and `EASING_S`, gentler still. It goes to
+    0 with ``a0``, so a stop's length is continuous in the acceleration at its command (a flat
+    0.1 s at least made it jump by 0.1 s between ``a0 = 0`` and ``a0 = 1e-12 m/s^2``).
+    """
+    jerk_limited = a0 / EASING_JERK_MPS3
+    return max(jerk_limited, math.sqrt(jerk_limited * EASING_S))
 
 
 def _joined(profile: SpeedProfile, t_s: float, v0: float, a0: float, length: float) -> SpeedProfile:

@@ -98,15 +98,18 @@ def _histories() -> list:
     out.append(("emergency hold, with limits", "adult",
                 [("limits", 400.0, 8000.0), ("init", 0.0), *_speed_ticks(walk[:2500]), ("hold",),
                  *_speed_ticks(walk[2500:3000])]))
+    out.append(("emergency hold at 20 deg/s^2: joints stop at their ranges", "adult",
+                [("elimits", 1e6, 20.0), ("init", 0.1), *_speed_ticks(fast[:2500]), ("hold",), *[("n", DT)] * 3000]))
     out.append(("emergency stand 0.3 s", "adult",
                 [("init", 0.0), *_speed_ticks(fast[:2500]), ("stand", 0.3), *[("n", DT)] * 600]))
     out.append(("emergency stand, own limits", "child",
                 [("limits", 500.0, 10000.0), ("elimits", 300.0, 3000.0), ("init", 0.0),
                  *_speed_ticks(walk[:2300]), ("stand", 0.4), *[("n", DT)] * 700]))
-    # stop while the carrier still speeds up (at a steady speed the stop's easing depends on the sign of a
-    # tracked acceleration of ~1e-12 m/s^2: see the note of the report)
     out.append(("stop() with no input", "adult",
                 [("init", 0.0), *_speed_ticks(walk[:1000]), ("stop", 0.0), *[("n", DT)] * 1500]))
+    # at a steady speed the tracked acceleration is ~1e-12 m/s^2 of either sign: the stop is continuous in it
+    out.append(("stop() at a steady speed", "adult",
+                [("init", 0.0), *_speed_ticks(walk[:3500]), ("stop", 0.0), *_speed_ticks(walk[3500:4500])]))
     out.append(("stop(0.001) clamped, carrier goes on", "child",
                 [("init", 0.0), *_speed_ticks(walk[:2500]), ("stop", 0.001), *_speed_ticks(walk[2500:4000]),
                  ("resume",), *_speed_ticks(walk[4000:])]))

@@ -52,3 +52,26 @@ def test_the_swing_ends_while_the_amplitude_is_kept(model, speed):
             assert amplitude[reached] >= AMPLITUDE_KEPT * amplitude[0] - 2e-3, (phase, leg, amplitude[reached])
             checked += 1
     assert checked >= 5
+
+
+@pytest.mark.parametrize("v0", [1.39, 2.22])
+def test_the_stop_is_continuous_in_the_acceleration_at_its_command(v0):
+    """shortest_stop_s and stop_profile hardly move between a0 = 0 and a tiny a0 > 0; the easing's jerk <= 10 m/s^3.
+
+    (Before, any a0 > 0 added an easing of at least 0.1 s: the stop jumped by 0.1 s at a0 = 0.)
+    """
+    from gaitdata.trajectory.stop import EASING_JERK_MPS3, shortest_stop_s, stop_profile
+
+    at_rest = shortest_stop_s(v0, 0.0)
+    for a0 in (1e-12, 1e-6, 1e-3):
+        easing = np.sqrt(a0 / EASING_JERK_MPS3 * 0.1)
+        assert shortest_stop_s(v0, a0) - at_rest <= 2 * easing + 1e-12
+        times = np.linspace(0.0, at_rest, 2001)
+        gap = stop_profile(v0, a0, at_rest).speed_at(times) - stop_profile(v0, 0.0, at_rest).speed_at(times)
+        assert np.abs(gap).max() <= 11.0 * easing + 1e-9      # the S-curve starts later by the easing, <= 10 m/s^2
+    for a0 in (1e-3, 0.1, 1.0, 2.0, 8.0):
+        profile = stop_profile(v0, a0, shortest_stop_s(v0, a0))
+        easing = profile.time_s[1]
+        assert a0 / easing <= EASING_JERK_MPS3 * (1 + 1e-12)       # the acceleration falls at most at J
+    lengths = [shortest_stop_s(v0, a0) for a0 in np.linspace(0.0, 3.0, 3001)]
+    assert np.abs(np.diff(lengths)).max() <= 0.01                   # no step anywhere
