@@ -153,12 +153,12 @@ def standstill_rows(ctx: Context) -> list[Row]:
                         f"{largest:.3g} / {share:.1f}", "0 / 100", largest == 0.0 and share == 100.0))
     held = np.repeat(rng.normal(0.0, 0.1, seconds * 10), 100)
     for label, thresholds in (("default thresholds", None),
-                              ("h 0.25 m, delta 0.04 m/s", {"start_distance_m": 0.25, "start_drift_mps": 0.04})):
+                              ("preset gnss-10hz (h 0.25 m, delta 0.04 m/s)", "gnss-10hz")):
         ticks = _feed(GaitController(table=table, standstill=thresholds), speeds=held)
         share = 100 * np.mean([t.standing for t in ticks])
         rows.append(Row(f"standstill {seconds} s, 10 Hz held speed sigma 0.1 m/s, {label}: % standing", "adult",
                         f"{share:.1f}", "100", share == 100.0,
-                        "" if share == 100 else "held noise is 100x the white noise in distance: scale h, delta"))
+                        "" if share == 100 else "held noise is 100x the white noise in distance: use standstill='gnss-10hz'"))
     times = np.arange(1, 3001) * DT
     ramp = 0.5 * np.maximum(0.0, times - 1.0)
     for name, kwargs in (("clean", {"speeds": ramp}), ("white sigma 0.1", {"speeds": ramp + rng.normal(0, 0.1, 3000)}),

@@ -13,6 +13,7 @@ from hypothesis import strategies as st
 from gaitdata import trajectory as tr
 from gaitdata.controller import GaitController, StandstillThresholds, build_table
 from gaitdata.controller.limits import follow
+from gaitdata.errors import InputValueError
 from gaitdata.scenarios import presets
 from gaitdata.trajectory.output import JOINTS
 from gaitdata.trajectory.scurves import motion_profile
@@ -174,9 +175,14 @@ def test_a_held_10_hz_gnss_speed_needs_the_thresholds_its_correlation_asks(table
     held = np.repeat(rng.normal(0.0, 0.1, 600), 100)
     ticks = _feed(GaitController(table=tables["adult"]), speeds=held)
     assert not all(t.standing for t in ticks)
-    scaled = StandstillThresholds(start_distance_m=0.25, start_drift_mps=0.04)
-    ticks = _feed(GaitController(table=tables["adult"], standstill=scaled), speeds=held)
-    assert all(t.standing for t in ticks)
+    for preset in (StandstillThresholds.gnss_10hz(), "gnss-10hz"):
+        ticks = _feed(GaitController(table=tables["adult"], standstill=preset), speeds=held)
+        assert all(t.standing for t in ticks)
+    start = _feed(GaitController(table=tables["adult"], standstill="gnss-10hz"),
+                  speeds=np.repeat(0.5 * np.arange(1, 31) * 0.1, 100))      # a 0.5 m/s^2 ramp, held at 10 Hz
+    assert any(t.speed_mps > 0.0 for t in start[:1500])                          # taken within 1.5 s
+    with pytest.raises(InputValueError, match="gnss-10hz"):
+        StandstillThresholds.of("gnss-1hz")
 
 
 # -- item 4: emergency stop and faults -------------------------------------------------------------------

@@ -172,8 +172,9 @@ class GaitController:
         The emergency stop's limits (same forms); default: the motor limits (none: a hold freezes at once).
     start_phase : float
         Right-leg phase at reset, cycles (|phase| <= `MAX_PHASE_CYCLES`).
-    standstill : StandstillThresholds or mapping, optional
-        The standstill detector's thresholds.
+    standstill : StandstillThresholds, mapping or str, optional
+        The standstill detector's thresholds, or a preset's name (``"gnss-10hz"``: a speed held at
+        10 Hz, `StandstillThresholds.gnss_10hz`).
     phase_points, tolerance_deg
         Resolution of the table (see `build_table`).
     table : LookupTable, optional

@@ -69,19 +69,43 @@ class StandstillThresholds:
             check_positive(getattr(self, item.name), item.name.replace("_", " "), unit)
 
     @classmethod
+    def gnss_10hz(cls) -> "StandstillThresholds":
+        """Thresholds for a speed updated at 10 Hz and held between updates (GNSS) in a faster loop.
+
+        The held noise is correlated over the hold ``T`` = 0.1 s, so the false-start exponent is
+        ``2 delta h / (sigma^2 T)``, not ``/ (sigma^2 dt)``: 100x smaller at 1 kHz with the defaults
+        (94 % of a minute standing at sigma 0.1 m/s). ``h`` 0.25 m and ``delta`` 0.04 m/s bring it
+        back to the defaults' 20 at sigma 0.1 m/s (a minute standing, tested), at the price of a
+        later start (about 1 s and 0.3 m on a 0.5 m/s^2 ramp).
+        """
+        return cls(start_drift_mps=0.04, start_distance_m=0.25)
+
+    @classmethod
     def of(cls, value) -> "StandstillThresholds":
-        """Thresholds from None (the defaults), an instance, or a mapping of field -> value."""
+        """Thresholds from None (the defaults), an instance, a mapping of field -> value, or a preset's name.
+
+        Presets: ``"gnss-10hz"`` (`gnss_10hz`).
+        """
         if value is None:
             return cls()
         if isinstance(value, cls):
             return value
+        if isinstance(value, str):
+            if value not in _PRESETS:
+                raise InputValueError(f"standstill preset {value!r} is not known; use {', '.join(sorted(_PRESETS))}")
+            return getattr(cls, _PRESETS[value])()
         if isinstance(value, dict):
             unknown = sorted(set(value) - {f.name for f in fields(cls)})
             if unknown:
                 raise InputValueError(f"standstill: unknown threshold(s) {', '.join(unknown)}; use "
                                       f"{', '.join(f.name for f in fields(cls))}")
             return cls(**value)
-        raise InputValueError(f"standstill {value!r} must be a StandstillThresholds or a mapping of its fields")
+        raise InputValueError(f"standstill {value!r} must be a StandstillThresholds, a mapping of its fields "
+                              f"or a preset ({', '.join(sorted(_PRESETS))})")
+
+
+#: Named threshold presets (`StandstillThresholds.of`): name -> the classmethod that makes them.
+_PRESETS = {"gnss-10hz": "gnss_10hz"}
 
 
 class StandstillDetector:
