@@ -158,7 +158,7 @@ def standstill_rows(ctx: Context) -> list[Row]:
         share = 100 * np.mean([t.standing for t in ticks])
         rows.append(Row(f"standstill {seconds} s, 10 Hz held speed sigma 0.1 m/s, {label}: % standing", "adult",
                         f"{share:.1f}", "100", share == 100.0,
-                        "" if share == 100 else "held noise is 100x the white noise in distance: use standstill='gnss-10hz'"))
+                        "" if share == 100 else "held noise: 100x the white noise in distance; standstill='gnss-10hz'"))
     times = np.arange(1, 3001) * DT
     ramp = 0.5 * np.maximum(0.0, times - 1.0)
     for name, kwargs in (("clean", {"speeds": ramp}), ("white sigma 0.1", {"speeds": ramp + rng.normal(0, 0.1, 3000)}),
