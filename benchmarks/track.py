@@ -15,7 +15,8 @@ from the repository root. One table, a row per figure, each with its target and 
 - limiter: envelope excursion (300 deg/s, 4,000 deg/s^2 at 5 km/h; the run's own peaks at
   8 km/h), catch-up time against ruckig's (if installed);
 - offline / online: largest difference through each preset's start and stop and in its
-  steady gait;
+  steady gait; for CPFA also with the planner's look-ahead window (its run weight over time) and
+  the controller's tracker each switched off, which separates the two causes at 8 km/h;
 - update time, us per tick (plain and with motor limits);
 - the C controller (`benchmarks/track_c.py`): the compact table's error against the planner and
   its flash (``size`` of a ``gcc -Os`` object), the whole controller's flash, the state, the C
@@ -299,6 +300,35 @@ def offline_rows(ctx: Context) -> list[Row]:
     return rows
 
 
+def offline_cause_rows(ctx: Context) -> list[Row]:
+    """CPFA's offline / online difference with the planner's look-ahead window and the tracker each switched off."""
+    from unittest import mock
+
+    preset = next(p for p in presets() if p.name == "euroncap-cpfa")
+    profile, phases = preset.profile()
+    options = preset.plan_options()
+    table = build_table(ctx.model, **options)
+    rows = []
+    for window in (True, False):
+        with mock.patch.object(trajectory.RunWeightSchedule, "run_weight_at",
+                               trajectory.RunWeightSchedule.run_weight_at if window else lambda *args: None):
+            planned = trajectory.plan_trajectory(ctx.model, profile, 1000.0, duration_s=phases["duration_s"],
+                                                 **options)
+        time_s, steady = planned.time_s, phases["steady_s"]
+        in_steady = (time_s > steady[0] + 2.0) & (time_s < steady[1] - 0.5)
+        for filter_hz in (5.0, None):
+            controller = GaitController(table=table, speed_filter_hz=filter_hz)
+            ticks = [controller.update(DT if k else 0.0, speed_mps=float(v)) for k, v in enumerate(planned.speed_mps)]
+            difference = np.abs(_angles(ticks) - planned.to_numpy()[:, 3:]).max(axis=1)
+            ends, middle = difference[~in_steady].max(), difference[in_steady].max()
+            case = (f"{'window' if window else 'w(v)'}, {'5 Hz' if filter_hz else 'unfiltered'}")
+            met = ends <= 1.0 and middle <= 0.05
+            rows.append(Row("offline - online, CPFA, planner run weight / controller: start and stop / steady, deg",
+                            case, f"{ends:.3f} / {middle:.3f}", "<= 1 / 0.05", met,
+                            "" if met else "look-ahead window" if window else "the tracker's transient in the band"))
+    return rows
+
+
 def timing_rows(ctx: Context) -> list[Row]:
     table = ctx.tables["adult"]
     rng = np.random.default_rng(0)
@@ -345,7 +375,8 @@ def c_rows(ctx: Context) -> list[Row]:
 
 
 #: The table's rows, in order (append functions returning `Row`s for more).
-ROWS = [distance_rows, stop_rows, standstill_rows, emergency_rows, limiter_rows, offline_rows, timing_rows, c_rows]
+ROWS = [distance_rows, stop_rows, standstill_rows, emergency_rows, limiter_rows, offline_rows, offline_cause_rows,
+        timing_rows, c_rows]
 
 
 def figure(ctx: Context, path: Path) -> str:

@@ -426,6 +426,30 @@ def test_offline_and_online_agree_through_every_presets_start_and_stop(model, na
         assert np.abs(rows[in_steady] - same_phase).max() <= 0.05
 
 
+@pytest.mark.parametrize("name", ["euroncap-cpfa", "fmvss127-crossing-left"])
+def test_at_8_kmh_only_the_look_ahead_and_the_filter_separate_offline_and_online(model, name, monkeypatch):
+    """The 8 km/h presets (0 -> 8 km/h within 1.5 m, ending inside the walk -> run band): 0.05 deg everywhere.
+
+    With the planner's constant-speed run weight w(v) (its time window, which looks half a stride
+    ahead, switched off) and the controller unfiltered (``speed_filter_hz=None``) the two agree
+    through start, steady gait and stop: the table, the phase from distance and the stride rule are
+    the planner's inside the band. What separates them by default is those two alone (measured:
+    8.28 deg / 0.69 deg steady as they are; 2.73 / 0.185 with w(v) and the 5 Hz tracker, whose
+    32 ms transient at each change of jerk the band's steep blend magnifies; 0.009 / 0.006 here).
+    """
+    preset = next(p for p in presets() if p.name == name)
+    profile, phases = preset.profile()
+    options = preset.plan_options()
+    table = build_table(model, **options)
+    monkeypatch.setattr(tr.RunWeightSchedule, "run_weight_at", lambda self, time_s, speeds: None)
+    planned = tr.plan_trajectory(model, profile, 1000.0, duration_s=phases["duration_s"], **options)
+    assert table.plan.transition_mps[0] < preset.speed_mps < table.plan.transition_mps[1]
+    controller = GaitController(table=table, speed_filter_hz=None)
+    ticks = [controller.update(DT if k else 0.0, speed_mps=float(v)) for k, v in enumerate(planned.speed_mps)]
+    assert np.abs(_angles(ticks) - planned.to_numpy()[:, 3:]).max() <= 0.05
+    assert np.abs(planned.phase - np.array([t.phase for t in ticks])).max() <= 2e-4      # cycles
+
+
 @pytest.mark.parametrize("speed", [0.8, KMH[5], KMH[8], 3.0])
 def test_steady_gait_agrees_with_the_plan_within_0_05_deg(model, tables, speed):
     """At a constant speed (reset there) for 10 s: the controller within 0.05 deg of plan_trajectory."""

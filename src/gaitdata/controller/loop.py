@@ -49,7 +49,8 @@ where the jerk changes, its speed error dies out with time constant ``1 / omega`
 32 ms at 5 Hz). The legs' distance follows the carrier's within millimetres through every start.
 Offline and online differ where the offline planner looks ahead: a crossing of the walk -> run
 band faster than two strides, which the planner spreads over a stride centred on it
-(`gaitdata.trajectory.transition`), and the start detector's evidence on a noisy sensor.
+(`gaitdata.trajectory.transition`), the tracker's transient inside that band (where the angles
+change steeply with speed), and the start detector's evidence on a noisy sensor (docs/driving.md).
 """
 
 from __future__ import annotations
