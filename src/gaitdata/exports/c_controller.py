@@ -42,7 +42,7 @@ from .c_table import REAL_MACROS_C, REAL_TYPES_H, describe, table_header, table_
 __all__ = ["c_files", "CONTROLLER_FUNCTIONS", "real_literal"]
 
 #: The controller's entry points the ``.h`` declares (every one takes any input).
-CONTROLLER_FUNCTIONS = ("gd_default_config", "gd_init", "gd_reset", "gd_update_speed", "gd_update_distance",
+CONTROLLER_FUNCTIONS = ("gd_default_config", "gd_gnss_10hz_config", "gd_init", "gd_reset", "gd_update_speed", "gd_update_distance",
                         "gd_update", "gd_stop", "gd_resume", "gd_emergency_stop", "gd_setpoints_now")
 
 _HEADER_CONTROLLER = r"""
@@ -96,6 +96,7 @@ typedef struct {                    /* the whole state; the caller owns it (no h
 } gd_controller;
 
 void gd_default_config(gd_config *config);          /* the Python controller's defaults */
+void gd_gnss_10hz_config(gd_config *config);        /* the defaults, standstill="gnss-10hz" (a speed held at 10 Hz) */
 int gd_init(gd_controller *c, const gd_config *config, gd_real start_phase);
 int gd_reset(gd_controller *c, gd_real speed_mps, gd_real phase);   /* phase NaN: keep the current one */
 int gd_update_speed(gd_controller *c, gd_real dt_s, gd_real speed_mps, gd_setpoints *out);
@@ -152,6 +153,12 @@ void gd_default_config(gd_config *config) {
     config->stop_drift_mps = @STOP_DRIFT_MPS@;
     config->stop_distance_m = @STOP_DISTANCE_M@;
     config->zero_dwell_s = @ZERO_DWELL_S@;
+}
+
+void gd_gnss_10hz_config(gd_config *config) {      /* StandstillThresholds.gnss_10hz() */
+    gd_default_config(config);
+    config->start_drift_mps = @GNSS_START_DRIFT_MPS@;
+    config->start_distance_m = @GNSS_START_DISTANCE_M@;
 }
 
 static int gd_positive(gd_real x) { return x > GD_R(0.0) && x <= GD_INF; }          /* inf allowed */
@@ -777,6 +784,8 @@ def _constants() -> dict:
         "MIN_STOP_S": real_literal(stop_module._MIN_STOP_S), "STAND_AFTER_S": real_literal(stop_module.STAND_AFTER_S),
         "EASING_JERK_MPS3": real_literal(stop_module.EASING_JERK_MPS3), "EASING_S": real_literal(stop_module.EASING_S),
         "SPEED_FILTER_HZ": real_literal(loop.SPEED_FILTER_HZ),
+        "GNSS_START_DRIFT_MPS": real_literal(StandstillThresholds.gnss_10hz().start_drift_mps),
+        "GNSS_START_DISTANCE_M": real_literal(StandstillThresholds.gnss_10hz().start_distance_m),
         "START_DRIFT_MPS": real_literal(thresholds.start_drift_mps),
         "START_DISTANCE_M": real_literal(thresholds.start_distance_m),
         "CLEAN_START_DISTANCE_M": real_literal(thresholds.clean_start_distance_m),

@@ -19,9 +19,6 @@ RATE_HZ = 1000.0
 DT = 1.0 / RATE_HZ
 #: Largest angle difference C - Python, deg (the issue's: float64 0.01, float32 0.05).
 TOLERANCE_DEG = {True: 0.01, False: 0.05}
-#: float32 with motor limits: the follower's braking speed A dt (sqrt(1/4 + 2 e / (A dt^2)) - 1/2) grows like
-#: sqrt(e) near e = 0, so the float32 table's 1e-4 deg rounding becomes up to 0.07 deg while a limit acts.
-LIMITED_FLOAT32_DEG = 0.1
 ANGLES = slice(5, 11)
 FUZZ = Path(__file__).parent / "c" / "fuzz.c"
 SANITIZE = ("-fsanitize=address,undefined,float-cast-overflow", "-fno-sanitize-recover=all", "-fno-omit-frame-pointer",
@@ -88,6 +85,10 @@ def _histories() -> list:
                 [("init", 0.25), *[("d", DT, float(np.round(x * 1000.0) / 1000.0)) for x in distance]]))
     out.append(("speed noise 0.05 m/s", "adult", [("init", 0.0), *_speed_ticks(fast + rng.normal(0, 0.05, fast.size))]))
     out.append(("standstill noise 0.1 m/s", "child", [("init", 0.0), *_speed_ticks(rng.normal(0, 0.1, 4000))]))
+    held_noise = np.repeat(rng.normal(0.0, 0.1, 30), 100)      # a 10 Hz speed held at 1 kHz, then a start
+    held_start = np.repeat(np.minimum(np.arange(1, 31) * 0.05, 1.2), 100)
+    out.append(("standstill preset gnss-10hz: held noise, then a held ramp", "adult",
+                [("gnss10",), ("init", 0.0), *_speed_ticks(np.concatenate([held_noise, held_start]))]))
     jitter = rng.integers(-2, 3, 3000) * 0.001
     out.append(("encoder jitter +-2 counts", "adult", [("init", 0.0), *[("d", DT, float(x)) for x in jitter]]))
     held = walk.copy()
@@ -160,9 +161,8 @@ def test_c_controller_follows_the_python_controller(cc, tables, programs, name, 
     assert c.shape == python.shape and (c[:, 0] == 0).all()
     difference = np.abs(c[:, ANGLES] - python[:, ANGLES])
     worst = int(np.argmax(difference.max(axis=1)))
-    limited = any(item[0] == "limits" for item in history)
-    tolerance = LIMITED_FLOAT32_DEG if limited and not double else TOLERANCE_DEG[double]
-    assert difference.max() <= tolerance, (name, worst, c[worst], python[worst])
+    # (motor limits too: the float32 follower stays within 0.005 deg of Python's; main had 0.066 and a 0.1 allowance)
+    assert difference.max() <= TOLERANCE_DEG[double], (name, worst, c[worst], python[worst])
     if not double:
         phase = lambda rows: rows[:, 2] + rows[:, 3]   # noqa: E731
         assert np.abs(phase(c) - phase(python)).max() <= 1e-5        # cycles: the compensated sum keeps it

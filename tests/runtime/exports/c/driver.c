@@ -2,6 +2,7 @@
  *
  * Lines (numbers as text):
  *   filter HZ | limits V A | elimits V A     configuration (before init; V, A deg/s, deg/s^2; inf allowed)
+ *   gnss10                                  gd_gnss_10hz_config (first: it sets the defaults too)
  *   init PHASE                              gd_init with that configuration
  *   s DT SPEED | d DT DISTANCE | n DT       one tick: speed, distance or no input; prints a row
  *   stop T | resume | hold | stand T | reset SPEED PHASE | size
@@ -36,7 +37,8 @@ int main(void) {
     while (fgets(line, sizeof line, stdin)) {
         int n = sscanf(line, "%31s %63s %63s", word, a, b);
         if (n < 1) continue;
-        if (!strcmp(word, "filter")) config.speed_filter_hz = number(a);
+        if (!strcmp(word, "gnss10")) gd_gnss_10hz_config(&config);
+        else if (!strcmp(word, "filter")) config.speed_filter_hz = number(a);
         else if (!strcmp(word, "limits") || !strcmp(word, "elimits")) {
             for (k = 0; k < GD_JOINTS; ++k) {
                 if (word[0] == 'l') { config.max_velocity_dps[k] = number(a); config.max_accel_dps2[k] = number(b); }
