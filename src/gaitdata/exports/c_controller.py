@@ -43,7 +43,8 @@ __all__ = ["c_files", "CONTROLLER_FUNCTIONS", "real_literal"]
 
 #: The controller's entry points the ``.h`` declares (every one takes any input).
 CONTROLLER_FUNCTIONS = ("gd_default_config", "gd_gnss_10hz_config", "gd_init", "gd_reset", "gd_update_speed",
-                        "gd_update_distance", "gd_update", "gd_stop", "gd_resume", "gd_emergency_stop", "gd_setpoints_now")
+                        "gd_update_distance", "gd_update", "gd_stop", "gd_resume", "gd_emergency_stop",
+                        "gd_setpoints_now")
 
 _HEADER_CONTROLLER = r"""
 /* ---- the controller (gaitdata.controller.GaitController, step by step) ------------------- */
