@@ -414,7 +414,7 @@ def figure(ctx: Context, path: Path) -> str:
     for ax in axes:
         ax.axvspan(crossing[0], crossing[-1], color="0.9", label="inside the walk -> run band")
     axes[1].legend(fontsize=8)
-    fig.suptitle("Where offline and online must differ: the walk -> run crossing the planner spreads over a stride")
+    fig.suptitle("Offline and online at CPFA: the planner spreads the walk -> run crossing over a stride")
     fig.tight_layout()
     fig.savefig(path, dpi=90, metadata={"Software": None})
     plt.close(fig)
