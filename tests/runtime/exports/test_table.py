@@ -153,3 +153,18 @@ def test_a_failed_csv_write_leaves_both_previous_files(table, tmp_path, monkeypa
         write_table(table, tmp_path / "t.csv", "csv")
     assert (tmp_path / "t.csv").read_text() == "old\n" and (tmp_path / "t.stride.csv").read_text() == "old stride\n"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["t.csv", "t.stride.csv"]
+
+
+def test_the_lookup_and_compact_tables_share_one_metadata_layout(table, compact_adult):
+    """Both exports' metadata: the same shared fields in the same order, each export's own fields between."""
+    from gaitdata.exports import compact_metadata
+
+    lookup, compact = table_metadata(table, options={"x": 1}), compact_metadata(compact_adult, options={"x": 1})
+    head = ["format", "format_version", "gaitdata_version", "coefficients", "table", "units", "angles", "phase"]
+    for metadata in (lookup, compact):
+        assert list(metadata)[:len(head)] == head and list(metadata)[-2:] == ["options", "plan"]
+        assert list(metadata["units"])[:3] == ["speed", "phase", "angle"] and list(metadata["units"])[-1] == \
+            "stride_frequency"
+        assert metadata["options"] == {"x": 1} and metadata["angles"].startswith("hip = thigh to the vertical")
+    assert lookup["phase"] == compact["phase"] and lookup["coefficients"] == compact["coefficients"]
+    assert "interpolation" in lookup and "rule" in compact and "max_error_deg" not in compact["plan"]
