@@ -345,10 +345,22 @@ def gait_note(model, preset: Preset, *, gait: str | None = None) -> str | None:
         agrees = (word == "running") == runs
         where += f"; the protocol says '{word}'" + ("" if agrees else f", the data say {'run' if runs else 'walk'}")
         if not agrees and not runs:
-            where += "; a run is an explicit, labelled choice (gait='run', --gait run)"
+            where += _explicit_run_note(model, preset)
     if gait is not None and gait != ("run" if runs else "walk"):
         where += f"; gait {gait}: an explicit choice against the preset's, labelled as such"
     return where
+
+
+def _explicit_run_note(model, preset: Preset) -> str:
+    """What an explicit run of a walking preset does: a labelled choice, or refused below the running data."""
+    if "run" not in model.gaits(population=preset.target_class):
+        return "; there is no running model for this target"
+    leg = model.leg_length_m(population=preset.target_class, gait="run", height_cm=preset.height_m * 100.0)
+    run_lo, _ = model.speed_domain_mps(population=preset.target_class, gait="run", leg_length_m=leg)
+    if preset.speed_mps < run_lo:
+        return (f"; an explicit run (gait='run', --gait run) is refused: the running data start at {run_lo:.2f} m/s "
+                f"({run_lo * KMH_PER_MPS:.1f} km/h) for this size")
+    return "; a run is an explicit, labelled choice (gait='run', --gait run)"
 
 
 def steady_parameters(model, preset: Preset, *, gait: str | None = None):

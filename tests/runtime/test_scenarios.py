@@ -114,6 +114,10 @@ def test_the_readme_states_the_presets_froude_numbers_as_computed(model):
     for name, words in (("CPFA", "1.80 m adult at 8 km/h has"), ("CPNCO", "1.154 m child at 5 km/h has")):
         froude, _ = sc.froude_number(model, sc.get_preset(name))
         assert f"{words} Froude number {froude:.2f} (dimensionless speed {froude ** 0.5:.2f})" in readme
+    child = sc.get_preset("CPNCO")
+    leg = model.leg_length_m(population="child", gait="run", height_cm=child.height_m * 100)
+    run_lo, _ = model.speed_domain_mps(population="child", gait="run", leg_length_m=leg)
+    assert f"start at {run_lo:.2f} m/s for that size" in readme   # why the child's explicit run is refused
 
 
 @pytest.mark.parametrize("name", ["CPNA", "CPFA", "CPNCO", "S8.3.2"])

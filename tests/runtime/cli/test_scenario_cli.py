@@ -59,7 +59,7 @@ def test_scenario_run_options(capsys, tmp_path):
     checks = json.loads(err.strip().splitlines()[-1])
     assert checks["still_when_standing"] is True
     assert "the right leg swings first" in err and "safe stop at t = 3.000 s" in err
-    assert "run is an explicit, labelled choice" in err
+    assert "an explicit run (gait='run', --gait run) is refused: the running data start at" in err
     line = _one_error(capsys, "scenario", "run", "CPNC", "--gait", "run")
     assert "outside the refit child run model's domain" in line
     assert "unknown scenario 'nope'" in _one_error(capsys, "scenario", "run", "nope")
