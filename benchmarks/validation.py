@@ -90,6 +90,10 @@ def main(argv=None) -> int:
     print("\n## Leave one subject (group) out: RMS error of the held-out units vs 1 between-subject SD\n")
     _print_table(summary.drop(columns=["kind"]).assign(quantity=summary["quantity"] + np.where(
         summary["kind"] == "cycle_rmse_best_shift", " (best shift)", "")))
+    refused = validation.refused_units(rows)
+    print(f"\n{len(refused)} held-out unit(s) not scored (their held-out model refuses the speed):")
+    for r in refused.itertuples(index=False):
+        print(f"  - {r.dataset} {r.unit} ({r.population} {r.gait}) at {r.speed_mps:.4f} m/s: {r.reason}")
     coverage = validation.coverage_table(rows)
     lo, hi = validation.COVERAGE_TARGET
     print(f"\n## Coverage of the 95 % prediction intervals for a new person (target {lo:.0%}-{hi:.0%} each)\n")

@@ -119,3 +119,30 @@ def test_a_groups_person_sd_at_one_speed_removes_its_spread_of_speeds():
     assert person_sd_at_speed(0.05, 0.3, 0.1) == pytest.approx(np.sqrt(0.05**2 - 0.03**2))
     assert person_sd_at_speed(0.05, np.nan, 0.1) == 0.05 and person_sd_at_speed(0.05, 0.3, None) == 0.05
     assert person_sd_at_speed(0.05, 1.0, 0.1) == pytest.approx(MIN_CONDITIONAL_SD_SHARE * 0.05)
+
+
+def test_a_unit_its_held_out_model_refuses_is_listed_not_dropped(monkeypatch):
+    """A held-out unit whose speed its held-out model refuses has no rows, and `refused_units` names it with why."""
+    from gaitdata import GaitModel
+    from gaitdata.errors import SpeedDomainError
+    from gaitdata.pipeline.validation import compare
+
+    data = compare.data  # the units module (the package's `units` is its function)
+    name = min(data.DATASETS, key=lambda key: len(data.units(key)))
+    units = data.units(name)
+    model = GaitModel.load()
+    monkeypatch.setattr(compare, "model_without", lambda unit: model)  # the fit itself is not what is tested
+    refused_id, real_predict = units[0].unit_id, compare.predict
+
+    def predict(model, unit):
+        if unit.unit_id == refused_id:
+            raise SpeedDomainError(f"speed {unit.speed_mps} m/s refused (test)")
+        return real_predict(model, unit)
+
+    monkeypatch.setattr(compare, "predict", predict)
+    rows = compare._validation_rows([name], None)
+    refused = validation.refused_units(rows)
+    assert list(refused["unit"]) == [u.unit_id for u in units if u.unit_id == refused_id]
+    assert refused["reason"].str.contains("refused (test)", regex=False).all()
+    assert refused_id not in set(rows["unit"]) and len(set(rows["unit"])) == len({u.unit_id for u in units}) - 1
+    assert len(validation.refused_units(validation.summary_table(rows))) == len(refused)

@@ -37,7 +37,9 @@ def compute(build: Path, *, datasets=None):
         summary = validation.summary_table(validation.validation_rows(datasets))
     except Exception as exc:  # noqa: BLE001 - shown on the page and required by the report test
         return None, f"{type(exc).__name__}: {exc}"
+    refused = summary.attrs.get("refused")
     summary = summary[list(COLUMNS)]
+    summary.attrs["refused"] = refused
     save_table(summary, TABLE_NAME, directory=Path(build) / "tables")
     return summary, None
 
@@ -76,6 +78,12 @@ def section(summary, error: str | None) -> list[str]:
         + ". Computed in this build by <code>gaitdata.pipeline.validation</code> (as "
         "<code>benchmarks/validation.py</code> prints it); also " + f"<a href='tables/{TABLE_NAME}.csv'>"
         f"tables/{TABLE_NAME}.csv</a>.</p>")
+    refused = validation.refused_units(summary)
+    if len(refused):
+        parts.append(f"<p><b>{len(refused)}</b> held-out unit(s) not scored: the model fitted without them refuses "
+                     "their speed, as it would refuse a user (an extrapolation that breaks a physical relation): "
+                     + "; ".join(f"{_E(r.dataset)} {_E(str(r.unit))} at {r.speed_mps:.3f} m/s"
+                                 for r in refused.itertuples(index=False)) + ".</p>")
     counts = summary.groupby("dataset", sort=False).agg(comparisons=("within", "size"), within=("within", "sum"),
                                                         within_floor=("within_floor", "sum"))
     parts.append("<div class='scroll'><table><tr><th>data set</th><th>pooled comparisons</th><th>within 1 SD</th>"

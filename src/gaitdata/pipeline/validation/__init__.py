@@ -26,6 +26,7 @@ from .compare import (
     leg_length_for,
     model_without,
     predict,
+    refused_units,
     summary_table,
     unit_comparisons,
     validation_rows,
@@ -35,7 +36,7 @@ from .units import DATASETS, Unit, foot_flat_window, loader_patches, units
 __all__ = [
     "DATASETS", "Unit", "units", "loader_patches", "foot_flat_window",
     "Prediction", "held_out", "model_without", "leg_length_for", "predict", "unit_comparisons",
-    "validation_rows", "summary_table", "cycle_rmse", "coverage_table", "COVERAGE_TARGET",
+    "validation_rows", "refused_units", "summary_table", "cycle_rmse", "coverage_table", "COVERAGE_TARGET",
     "interval_share",
     "BODY_CHECK_SPEEDS_MPS", "BODY_CHECK_HEIGHTS_M", "THIGH_TO_HEIGHT", "SHANK_TO_HEIGHT", "body_checks",
     "cycle_body_check", "measured_body_checks", "physical_checks", "PHYSICAL_PRODUCT_TOLERANCE",

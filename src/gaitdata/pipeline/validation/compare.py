@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
-from ...errors import ExtrapolationWarning
+from ...errors import ExtrapolationWarning, SpeedDomainError
 from ...model import GaitModel
 from ...scaling import G_MPS2
 from ...trajectory import plan_cycle
@@ -33,7 +33,8 @@ from . import units as data
 
 __all__ = [
     "Prediction", "held_out", "model_without", "leg_length_for", "predict", "unit_comparisons",
-    "validation_rows", "summary_table", "coverage_table", "COVERAGE_TARGET", "cycle_rmse", "periodic_interp",
+    "validation_rows", "refused_units", "summary_table", "coverage_table", "COVERAGE_TARGET", "cycle_rmse",
+    "periodic_interp",
     "quiet_plan", "interval_share",
 ]
 
@@ -298,8 +299,12 @@ def validation_rows(datasets=None, *, progress=None) -> pd.DataFrame:
         return _validation_rows(datasets, progress)
 
 
+#: Columns of `refused_units`.
+REFUSED_COLUMNS = ("dataset", "unit", "population", "gait", "speed_mps", "reason")
+
+
 def _validation_rows(datasets, progress) -> pd.DataFrame:
-    rows = []
+    rows, refused = [], []
     models: dict = {}  # one document per set of held-out rows (a subject's speeds share it)
     for name in datasets or data.DATASETS:
         units = data.units(name)
@@ -310,11 +315,31 @@ def _validation_rows(datasets, progress) -> pd.DataFrame:
                 if progress:
                     progress(f"{name} {unit.unit_id}")
                 models[key] = model_without(unit if unit.used_by_fit else None)
-            for row in unit_comparisons(unit, predict(models[key], unit)):
+            try:
+                prediction = predict(models[key], unit)
+            except SpeedDomainError as exc:
+                # The held-out model refuses this unit's speed (an extrapolation that breaks a
+                # physical relation): a user would get the same refusal, so the unit is listed, not scored.
+                refused.append(dict(zip(REFUSED_COLUMNS, (unit.dataset, unit.unit_id, unit.population, unit.gait,
+                                                          unit.speed_mps, str(exc)))))
+                continue
+            for row in unit_comparisons(unit, prediction):
                 if not np.isfinite(row["n_training_units"]):  # a file without prediction entries
                     row["n_training_units"] = n_units - 1 if unit.used_by_fit else n_units
                 rows.append(row)
-    return pd.DataFrame(rows)
+    frame = pd.DataFrame(rows)
+    frame.attrs["refused"] = pd.DataFrame(refused, columns=list(REFUSED_COLUMNS))
+    return frame
+
+
+def refused_units(rows: pd.DataFrame) -> pd.DataFrame:
+    """The held-out units whose held-out model refused their speed (`REFUSED_COLUMNS`; none: empty).
+
+    Such a unit has no comparison rows: the model, fitted without it, would refuse a user at that
+    speed too (``SpeedDomainError``: beyond what gaitdata extrapolates).
+    """
+    refused = rows.attrs.get("refused")
+    return refused if refused is not None else pd.DataFrame(columns=list(REFUSED_COLUMNS))
 
 
 def summary_table(rows: pd.DataFrame) -> pd.DataFrame:
@@ -345,7 +370,9 @@ def summary_table(rows: pd.DataFrame) -> pd.DataFrame:
                     "within": bool(rmse <= tolerance), "floor": floor,
                     "within_floor": bool(rmse <= tolerance * floor),
                     "mean_shift_pct": float(d["shift_pct"].mean()) if kind == "cycle_rmse_best_shift" else np.nan})
-    return pd.DataFrame(out)
+    summary = pd.DataFrame(out)
+    summary.attrs["refused"] = refused_units(rows)  # the units not scored, said where the summary is shown
+    return summary
 
 
 #: Coverage the 95 % intervals should reach per data set and population (a range: too wide is a miss too).
