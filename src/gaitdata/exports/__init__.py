@@ -10,7 +10,14 @@
 
 from __future__ import annotations
 
-from .compact import COMPACT_FORMAT, COMPACT_FORMAT_VERSION, c_pair_paths, compact_document, compact_metadata
+from .compact import (
+    COMPACT_FORMAT,
+    COMPACT_FORMAT_VERSION,
+    c_pair_paths,
+    compact_document,
+    compact_metadata,
+    export_metadata,
+)
 from .osi import BONES, MAPPING, OSI_SOURCE, RELATIVE_TO, OsiBones, osi_bones
 from .table import (
     C_FORMAT_VERSION,
@@ -28,5 +35,5 @@ from .table import (
 
 __all__ = ["write_table", "table_metadata", "table_document", "c_header", "c_source", "max_error_deg", "stride_path",
            "TABLE_FORMATS", "INTERPOLATION", "REFERENCE_C", "C_FORMAT_VERSION", "c_pair_paths", "compact_metadata",
-           "compact_document", "COMPACT_FORMAT", "COMPACT_FORMAT_VERSION",
+           "compact_document", "COMPACT_FORMAT", "COMPACT_FORMAT_VERSION", "export_metadata",
            "osi_bones", "OsiBones", "BONES", "MAPPING", "OSI_SOURCE", "RELATIVE_TO"]
