@@ -376,7 +376,7 @@ def atomic_group(paths, mode: str = "wb", **open_kwargs):
         A path is not a regular file, two paths name one file, or a write fails.
     """
     paths = [Path(p) for p in paths]
-    targets = []
+    targets: list[Path] = []
     for path in paths:
         if stream_descriptor(path) is not None:
             raise OutputError(f"cannot write {path}: it is an open stream, not a regular file (these "

@@ -116,7 +116,8 @@ class ExtrapolationWarning(GaitDataWarning):
     """A value was computed outside the speed domain of the data behind its fit."""
 
 
-def one_line_warning(message, category, filename, lineno, line=None) -> str:
+def one_line_warning(message: Warning | str, category: type[Warning], filename: str, lineno: int,
+                     line: str | None = None) -> str:
     """A warning as one line without a source path: ``gaitdata: warning: ...`` (a `warnings.formatwarning`)."""
     text = str(message)
     return f"gaitdata: warning: {text if issubclass(category, GaitDataWarning) else f'{category.__name__}: {text}'}\n"

@@ -182,7 +182,7 @@ def main(argv: list[str] | None = None) -> int:
         return _error(f"internal error {type(exc).__name__}: {exc}; files already written are left as they were "
                       "(set GAITDATA_DEBUG=1 for the traceback, and please report it)", 1)
     except _Terminated as ended:
-        status, what = _ENDING_SIGNALS[ended.signum]
+        status, what = _ENDING_SIGNALS[signal.Signals(ended.signum)]
         print(f"gaitdata: {what}; files already written are left as they were", file=sys.stderr)
         return status
     finally:

@@ -55,7 +55,8 @@ def say(text: str) -> None:
         return
     if text not in _said:
         _said.add(text)
-        _pending.append(text)
+        if _pending is not None:
+            _pending.append(text)
 
 
 def flush() -> None:

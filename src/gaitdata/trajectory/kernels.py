@@ -412,7 +412,7 @@ class PlanEvaluator:
                 pieces = 0.0
                 for g, weight in weights.items():
                     tables = plan.gaits[g]
-                    w = weight if np.ndim(weight) == 0 else weight[part][None, :, None, None]
+                    w = weight if np.ndim(weight) == 0 else np.asarray(weight)[part][None, :, None, None]
                     pieces = pieces + w * chain_pieces(tables.chain, joint, tables.coordinate[part],
                                                        tables.rotation[joint])
                 a0[part], a1[part] = curvature_corrections(pieces, widths[part], rises[part])

@@ -191,7 +191,7 @@ class Writable:
         inner = getattr(self, "_setpoints", None)   # a view of other setpoints (OSI bones): theirs
         if isinstance(inner, Writable):
             return inner.coefficients
-        return dict(self.plan).get("coefficients") or {}
+        return dict(getattr(self, "plan", {})).get("coefficients") or {}
 
     def to_csv(self, path_or_handle, **options) -> Path | None:
         """Write CSV (header row, one ``%.6f`` row per sample), block by block.
