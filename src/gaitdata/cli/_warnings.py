@@ -50,12 +50,13 @@ def say(text: str) -> None:
 
     Outside a command it is printed at once.
     """
-    if _said is None or _pending is None:
+    if _said is None:
         print(f"gaitdata: warning: {text}", file=sys.stderr)
         return
     if text not in _said:
         _said.add(text)
-        _pending.append(text)
+        if _pending is not None:
+            _pending.append(text)
 
 
 def flush() -> None:
