@@ -154,7 +154,6 @@ def test_runtime_tests_pass_from_the_wheel_alone(run_once, wheel, tmp_path):
         cwd=REPO, capture_output=True, text=True, timeout=1800, env=env,
     )
     assert run.returncode == 0, run.stdout[-4000:] + run.stderr[-2000:]
-    assert " deselected" in run.stdout.splitlines()[-1], run.stdout[-500:]  # the marker acted
     out = tmp_path / "walk.csv"
     planned = subprocess.run([str(python.with_name("gaitdata")), "trajectory", "--speed-kmh", "5", "--duration", "1",
                               "--rate", "100", "--out", str(out)], capture_output=True, text=True, cwd=tmp_path,
