@@ -25,6 +25,7 @@ import io
 import json
 import math
 import os
+import re
 from pathlib import Path
 
 import numpy as np
@@ -476,7 +477,9 @@ def test_table(model, tmp_path, kind, population, height, fmt, points, tolerance
             assert lo <= numbers[f"{joint}_deg"].min() and numbers[f"{joint}_deg"].max() <= hi
         numbers = [v for row in numbers for v in row]
     else:
-        assert "gd_angles_deg" in text and "nan" not in text.lower().replace("nan(", "")
+        # no NaN written as a number: comments may say how a NaN input is read, code may call isnan()
+        code = re.sub(r"/\*.*?\*/|//[^\n]*", "", text, flags=re.S).lower()
+        assert "gd_angles_deg" in text and not re.search(r"(?<![a-z_])nan(?![a-z_(])", code)
         numbers = []
     assert all(math.isfinite(v) for v in numbers)
 
@@ -584,5 +587,12 @@ def test_known_hostile_commands(argv, tmp_path):
     """The commands issues 8 and 16 name: one line each (or a finite answer), no numpy warnings, no traceback."""
     writes = argv[0] in ("trajectory", "table", "scenario")
     status, out, err = _run(argv + (["--out", str(tmp_path / "x.csv")] if writes else []))
+    if "--check" in argv:  # the acceptance checks are one JSON line on stderr, as `--help` says
+        checks = [line for line in err.splitlines() if line.startswith("{")]
+        assert status != 0 or len(checks) == 1, err
+        for line in checks:
+            verdict = json.loads(line)
+            assert all(v is None or isinstance(v, (bool, str)) or math.isfinite(v) for v in verdict.values()), line
+        err = "\n".join(line for line in err.splitlines() if not line.startswith("{"))
     _judge("known commands", "hostile", status, out, err)
     assert "RuntimeWarning" not in err
