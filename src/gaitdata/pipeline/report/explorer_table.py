@@ -25,12 +25,12 @@ import warnings
 
 import numpy as np
 
+from ..._structure import PHYSICAL_RANGES
 from ...errors import ExtrapolationWarning, GaitDataError
-from ...parameters import POPULATIONS
+from ...parameters import POPULATIONS, RANGES
 
-__all__ = ["HEIGHTS_CM", "SPEED_POINTS", "SIGNIFICANT_DIGITS", "LEG_LENGTH", "heights_cm", "explorer_table",
-           "interpolate",
-           "interpolation_errors"]
+__all__ = ["HEIGHTS_CM", "SPEED_POINTS", "SIGNIFICANT_DIGITS", "LEG_LENGTH", "DERIVED_INPUTS", "CYCLE_PCT",
+           "heights_cm", "explorer_table", "interpolate", "interpolation_errors"]
 
 #: Height range (cm) per population, with nodes every 10 cm; the statures at which a model's
 #: leg-length ratio changes slope (children's proportions by stature) and the middles between them
@@ -42,6 +42,16 @@ SPEED_POINTS = 61
 SIGNIFICANT_DIGITS = 7
 #: Not a parameter of ``gaitdata params``'s ``values`` but printed beside them.
 LEG_LENGTH = "leg_length_m"
+#: The values each derived value is computed from (`gaitdata.parameters.derived_values`): a derived value
+#: is flagged where one of them lies outside its own data.
+DERIVED_INPUTS = {
+    **{name: (parts.peak, parts.trough) for name, parts in RANGES.items()},
+    "stride_length_m": ("step_length_m",), "stride_frequency_hz": ("step_frequency_steps_per_s",),
+    "cadence_steps_per_min": ("step_frequency_steps_per_s",),
+    "step_length_times_frequency_mps": ("step_length_m", "step_frequency_steps_per_s"),
+}
+#: One gait cycle, % (a timing outside it is flagged: an extremum's time read beyond the cycle).
+CYCLE_PCT = (0.0, 100.0)
 
 
 def _round(values) -> list:
@@ -66,7 +76,9 @@ def _gait_node(model, population: str, model_set: str, gait: str, height_cm: flo
     params = _params(model, speeds, population=population, gait=gait, model_set=model_set, height_cm=height_cm)
     values = {name: _round(params[name]) for name in params}
     values[LEG_LENGTH] = _round(np.full(speeds.size, params.leg_length_m))
+    intervals = {name: [_round(lo_hi[0]), _round(lo_hi[1])] for name, lo_hi in params.prediction_intervals.items()}
     return {"lo_mps": lo, "hi_mps": hi, "values": values, "units": dict(params.units, **{LEG_LENGTH: "m"}),
+            "intervals": intervals,
             "data_mps": {name: [float(a), float(b)] for name, (a, b) in params.outside_data.items()}}
 
 
@@ -97,9 +109,12 @@ def _combination(model, population: str, model_set: str) -> dict:
         nodes = [_gait_node(model, population, model_set, gait, h) for h in heights]
         names = sorted(set().union(*(n["values"] for n in nodes)))
         data_names = sorted(set().union(*(n["data_mps"] for n in nodes)))
+        banded = sorted(set().union(*(n["intervals"] for n in nodes)))
+        empty = [[None] * SPEED_POINTS] * 2
         entry["gaits"][gait] = {
             "lo_mps": _round([n["lo_mps"] for n in nodes]), "hi_mps": _round([n["hi_mps"] for n in nodes]),
             "values": {name: [n["values"].get(name, [None] * SPEED_POINTS) for n in nodes] for name in names},
+            "intervals": {name: [n["intervals"].get(name, empty) for n in nodes] for name in banded},
             "data_mps": {name: [n["data_mps"].get(name) for n in nodes] for name in data_names},
             "units": {k: v for n in nodes for k, v in n["units"].items()},
         }
@@ -125,8 +140,11 @@ def explorer_table(model) -> dict:
     """
     combinations = {f"{population}/{model_set}": _combination(model, population, model_set)
                     for population in POPULATIONS for model_set in model.model_sets}
+    ranges = {unit: list(lo_hi) for unit, lo_hi in PHYSICAL_RANGES.items()}
     return {"speed_points": SPEED_POINTS, "values_version": model.values_version,
-            "content_sha256": model.content_sha256, "combinations": combinations}
+            "content_sha256": model.content_sha256, "combinations": combinations,
+            "derived_inputs": {k: list(v) for k, v in DERIVED_INPUTS.items()}, "physical_ranges": ranges,
+            "cycle_pct": list(CYCLE_PCT)}
 
 
 def _bracket(nodes, x: float) -> tuple[int, float]:

@@ -19,43 +19,23 @@ from __future__ import annotations
 import csv
 import html
 import json
-import shutil
 from collections.abc import Sequence
 from pathlib import Path
 
 from .. import paths
-from . import captions, dictionary, explorer, numbers, presets, validation_summary
+from . import captions, dictionary, explorer, layout, numbers, presets, validation_summary
 from .summaries import SEVERITY_ORDER
 
-__all__ = ["MISSING_SOURCES_TABLE", "STYLE", "write_index", "copy_missing_sources"]
+__all__ = ["MISSING_SOURCES_TABLE", "STYLE", "write_index", "copy_missing_sources", "missing_sources_note"]
 
 #: Name of the copy of ``data/raw/yi2013/missing_sources.csv`` in ``build/tables``.
 MISSING_SOURCES_TABLE = "yi2013_missing_sources"
 
-#: The page's whole style sheet (inline: the page must work offline).
-STYLE = """
-body{font-family:sans-serif;max-width:1180px;margin:1.5em auto;padding:0 16px;line-height:1.4;color:#222}
-h1{font-size:1.7em;margin-bottom:.2em} h2{margin-top:2em;border-bottom:1px solid #ccc;padding-bottom:.2em}
-nav.contents{background:#f6f6f6;padding:.5em 1em;border:1px solid #ddd}
-nav.contents ol{columns:2;margin:.3em 0}
-.scroll{overflow-x:auto;max-width:100%}
-table{border-collapse:collapse;margin:.5em 0;font-size:13px}
-td,th{border:1px solid #ccc;padding:3px 6px;text-align:left;vertical-align:top}
-th{background:#f0f0f0} td.num{text-align:right;white-space:nowrap}
-td.na{color:#777;font-style:italic}
-.wrap td{overflow-wrap:anywhere}
-figure{margin:1.5em 0;border-top:1px solid #eee;padding-top:.8em}
-figure img{max-width:100%;height:auto;border:1px solid #ddd}
-figcaption{font-size:14px;max-width:1100px} .check-ok{color:#1a7f37} .check-bad{color:#b00020}
-.start li{margin:.25em 0} code{background:#f3f3f3;padding:0 3px}
-details{margin:.4em 0} summary{cursor:pointer}
-"""
+#: The page's style sheet (the one of every report page, `layout.STYLE`).
+STYLE = layout.STYLE
 
 _E = html.escape
-
-
-def _a(href: str, text: str) -> str:
-    return f"<a href='{_E(href)}'>{_E(text)}</a>"
+_a = layout.link
 
 
 def _read_csv(path: Path) -> tuple[list[str], list[dict], list[str]]:
@@ -68,20 +48,45 @@ def _read_csv(path: Path) -> tuple[list[str], list[dict], list[str]]:
     return list(reader.fieldnames or []), rows, comments
 
 
+def _missing_sources_source() -> Path:
+    return paths.raw_dir() / "yi2013" / "missing_sources.csv"
+
+
+def missing_sources_note() -> str:
+    """The ``#`` comment lines that open ``data/raw/yi2013/missing_sources.csv``, as one paragraph."""
+    _, _, comments = _read_csv(_missing_sources_source())
+    return " ".join(comments)
+
+
 def copy_missing_sources(build: Path) -> Path:
-    """Copy ``data/raw/yi2013/missing_sources.csv`` to ``build/tables`` (the report lists it)."""
+    """Write ``data/raw/yi2013/missing_sources.csv`` to ``build/tables`` as a plain CSV (the report lists it).
+
+    The copy has no ``#`` comment lines (plain ``pandas.read_csv`` opens it; the comment is the
+    report's text, `missing_sources_note`) and snake_case column names (``what the paper took
+    from it`` is ``used_for``).
+    """
+    columns, rows, _ = _read_csv(_missing_sources_source())
+    names = [_snake(c) for c in columns]
     target = build / "tables" / f"{MISSING_SOURCES_TABLE}.csv"
     target.parent.mkdir(parents=True, exist_ok=True)
-    shutil.copyfile(paths.raw_dir() / "yi2013" / "missing_sources.csv", target)
+    with target.open("w", encoding="utf-8", newline="") as handle:
+        writer = csv.writer(handle, lineterminator="\n")
+        writer.writerow(names)
+        writer.writerows([[row[c] for c in columns] for row in rows])
     return target
 
 
-def _table(header: Sequence[str], rows: Sequence[Sequence[str]], *, css: str = "") -> str:
-    """An HTML table of already-escaped cells, in a horizontally scrolling box."""
-    head = "".join(f"<th>{h}</th>" for h in header)
-    body = "".join("<tr>" + "".join(cell if cell.startswith("<td") else f"<td>{cell}</td>" for cell in row) + "</tr>"
-                   for row in rows)
-    return f"<div class='scroll'><table class='{css}'><tr>{head}</tr>{body}</table></div>"
+#: Columns of the raw missing-sources list renamed in the build's copy.
+_SNAKE = {"what the paper took from it": "used_for"}
+
+
+def _snake(column: str) -> str:
+    return _SNAKE.get(column, "_".join(column.lower().split()))
+
+
+def _table(header: Sequence[str], rows: Sequence[Sequence[str]], *, css: str = "", label: str = "table") -> str:
+    """An HTML table of already-escaped cells, in a labelled box that scrolls sideways (`layout.scroll_table`)."""
+    return layout.scroll_table(header, rows, label=label, css=css)
 
 
 def _number(value) -> str:
@@ -94,6 +99,7 @@ def _intro(model, export_path: Path | None) -> list[str]:
     from ... import __version__
 
     source = _E(str(export_path.name if export_path else "the committed coefficient JSON"))
+    source = layout.link(f"{layout.DATA_DIR}/{paths.COEFFICIENTS_FILENAME}", source)
     return [
         "<h1>gaitdata: gait parameters for pedestrian mannequins, after Yi et al. 2013</h1>",
         "<p>Vehicle pre-collision tests drive a pedestrian mannequin across the car's path; its motors must "
@@ -103,7 +109,8 @@ def _intro(model, export_path: Path | None) -> list[str]:
         "1-12). gaitdata reproduces that work from the source data that could be had, audits the published "
         "tables, refits them to measured data, and ships the result as one versioned coefficient file with a "
         "library and command line that plan the motors' joint trajectories.</p>",
-        f"<p>Written by <code>gaitdata reproduce</code> (gaitdata {_E(__version__)}); numbers from {source}, "
+        f"<p>Written by <code>gaitdata reproduce</code> (gaitdata {_E(__version__)}); numbers from {source} "
+        "(this build's copy), "
         f"values {_E(model.values_version)}, content sha256 {_E(model.content_sha256[:16])}.</p>",
     ]
 
@@ -141,14 +148,14 @@ def _start_here() -> list[str]:
 
 
 def _scenario_cell(column, name: str) -> str:
-    """A value; a refit column's value taken from the published set is marked * (its provenance says so)."""
+    """A value; a refit column's value taken from the published set is marked *, an extrapolated one †."""
     if column.absent or column.values.get(name) is None:
         return "<td class='na'>—</td>"
     origin = column.provenance.get(name, "")
     borrowed = column.model_set != "yi2013" and origin.startswith("yi2013")
     marks = ("*" if borrowed else "") + ("†" if name in column.outside_data else "")
     text = f"{float(column.values[name]):.3g}" + marks
-    return f"<td class='num' title='{_E(origin)}'>{_E(text)}</td>"
+    return f"<td class='num'>{_E(text)}</td>"
 
 
 def _interval_cell(column, name: str) -> str:
@@ -158,6 +165,17 @@ def _interval_cell(column, name: str) -> str:
     return f"<td class='num'>{_E(f'{lo:.3g} to {hi:.3g}')}</td>"
 
 
+def _provenance_cell(scenario, name: str) -> str:
+    """Where the refit columns' values of a parameter come from, in words (every distinct provenance once)."""
+    origins = [c.provenance.get(name, "") for c in scenario.columns if c.model_set != "yi2013" and not c.absent]
+    return _E("; ".join(dict.fromkeys(o for o in origins if o))) or "<td class='na'>—</td>"
+
+
+def _leg_rule(model) -> str:
+    """The adult's leg length / height the model applies (a computation, not a typed ratio)."""
+    return f"{model.leg_length_m(population='adult', height_cm=180.0) / 1.80:.3f}"
+
+
 def _scenario_section(model) -> list[str]:
     from ...parameters import DEFINITIONS
 
@@ -165,9 +183,10 @@ def _scenario_section(model) -> list[str]:
              "<p>An adult of 1.80 m and a child of 1.154 m at 3, 5 and 8 km/h, as <code>gaitdata params</code> "
              "gives them: <i>published</i> (Yi et al. 2013) against <i>refit</i>, with the refit's 95 % prediction "
              "interval (PI: where a new person's value falls; derived values have none). Both sets are scaled to the "
-             "body height by dynamic similarity (leg length from height by the JSON's ratio: 0.530 for adults, the "
-             "children's of Snyder 1977 by stature). The gait row says which model "
-             "answered; a model that cannot answer (no child model, a speed outside its data) says why below. Every "
+             f"body height by dynamic similarity (leg length from height by the JSON's rule: {_leg_rule(model)} x "
+             "height for adults, the children's proportion of Snyder 1977 by stature). The gait row says which model "
+             "answered; a model that cannot answer (no child model, a speed outside its data) says why below. The "
+             "<i>source</i> column says where each refit value comes from. Every "
              "preset, with its own start, stop and motor peaks: " + _a(presets.PAGE_NAME, "the presets page")
              + "; any height and speed: " + _a(explorer.PAGE_NAME, "the explorer") + ".</p>"]
     for scenario in numbers.scenario_table(model):
@@ -178,47 +197,56 @@ def _scenario_section(model) -> list[str]:
             if c.model_set != "yi2013":
                 header.append(f"{c.speed_kmh:g} km/h<br>refit 95 % PI")
                 rows[0].append("")
+        header.append("source (refit)")
+        rows[0].append("")
         for name in numbers.SCENARIO_PARAMETERS:
-            row = [f"<span title='{_E(DEFINITIONS.get(name, ''))}'>{_E(name)}</span>", _E(scenario.units.get(name, ""))]
+            row = [_E(name), _E(scenario.units.get(name, ""))]
             for c in scenario.columns:
                 row.append(_scenario_cell(c, name))
                 if c.model_set != "yi2013":
                     row.append(_interval_cell(c, name))
-            rows.append(row)
-        parts.append(f"<h3 id='numbers-{_E(scenario.population)}'>{_E(scenario.population)}, "
-                     f"{scenario.height_cm / 100:g} m</h3>")
-        parts.append(_table(header, rows))
+            rows.append(row + [_provenance_cell(scenario, name)])
+        label = f"{scenario.population}, {scenario.height_cm / 100:g} m"
+        parts.append(f"<h3 id='numbers-{_E(scenario.population)}'>{_E(label)}</h3>")
+        parts.append(_table(header, rows, label=f"parameters of the {label}"))
         notes = sorted({n for c in scenario.columns for n in c.notes}
                        | {c.absent for c in scenario.columns if c.absent})
         if notes:
             parts.append("<ul>" + "".join(f"<li>{_E(n)}</li>" for n in notes) + "</ul>")
     parts.append("<p>* in a refit column: the refit has no value of its own and answers from the published set "
                  "(hip_range_deg, Table 1's hip joint range; the mannequin moves thigh_range_deg). † the speed lies "
-                 "outside the data behind that value: extrapolated (the notes say which). Hover a value for its "
-                 "provenance.</p>")
+                 "outside the data behind that value: extrapolated (the notes say which).</p>")
+    parts.append("<details><summary>what each parameter is</summary><dl>" + "".join(
+        f"<dt><code>{_E(name)}</code></dt><dd>{_E(DEFINITIONS.get(name, ''))}</dd>"
+        for name in numbers.SCENARIO_PARAMETERS) + "</dl></details>")
     return parts
 
 
 def _paper_section(model) -> list[str]:
+    leg = model.leg_length_m(population="adult")
     parts = ["<h2 id='tables'>Tables 1 and 2 beside the refit</h2>",
              "<p>Each row as printed, as used (X in m/s; the printed cm/s is wrong for most Table 1 rows), its errata, "
-             "and the refit: a polynomial in dimensionless speed v̂ = v / √(gL) and, derived at the 169 cm reference "
-             "adult (L = 0.896 m), in m/s; both evaluated at one speed. Units: m, steps/s, deg, % gait cycle.</p>"]
+             "and the refit: a polynomial in dimensionless speed v̂ = v / √(gL) and, derived at the reference adult "
+             f"(L = {leg:.3f} m), in m/s; both evaluated at one speed. Each polynomial says what it gives: the "
+             "dimensionless step length s / L and cadence f √(L / g) (Hof 1996), an angle in deg, a timing in % gait "
+             "cycle; the m/s form gives the parameter in its unit (m, steps/s, deg, % gait cycle) at that leg "
+             "length. The published and refit values at the check speed are in the parameter's unit.</p>"]
     rows_by_table: dict[int, list] = {}
     for row in numbers.paper_tables(model):
         rows_by_table.setdefault(row.table, []).append(row)
     for table, rows in rows_by_table.items():
         speed = rows[0].check_speed_mps
-        header = ["parameter", "printed (X in its printed unit)", "as used (v in m/s)", "errata",
-                  "refit, dimensionless speed", "refit in m/s at 169 cm (derived)", "refit data", "refit domain",
-                  f"published at {speed:g} m/s", f"refit at {speed:g} m/s"]
-        body = [[_E(r.parameter), _E(f"{r.printed} [X in {r.printed_x_unit}]"), _E(r.used),
+        header = ["parameter (unit)", "printed (X in its printed unit)", "as used (v in m/s)", "errata",
+                  "refit in dimensionless speed: what it gives", f"refit in m/s at L = {leg:.3f} m (derived)",
+                  "refit data", "refit domain", f"published at {speed:g} m/s", f"refit at {speed:g} m/s"]
+        body = [[_E(f"{r.parameter} ({r.unit})"), _E(f"{r.printed} [X in {r.printed_x_unit}]"), _E(r.used),
                  _E("; ".join(r.errata)) or "none flagged", _E(r.refit_dimensionless), _E(r.refit_mps),
                  _E(r.refit_statistics), _E(r.refit_domain_mps), _number(r.published_value),
                  _number(r.refit_value) if not r.refit_origin.startswith("yi2013") else
                  "<td class='na'>(published: not refitted)</td>"] for r in rows]
-        parts.append(f"<h3>Table {table}: adult {'walking' if table == 1 else 'running'}</h3>")
-        parts.append(_table(header, body, css="wrap"))
+        title = f"Table {table}: adult {'walking' if table == 1 else 'running'}"
+        parts.append(f"<h3>{title}</h3>")
+        parts.append(_table(header, body, css="wrap", label=title))
     return parts
 
 
@@ -258,21 +286,35 @@ def _figure_check(build: Path, name: str) -> str:
             + "".join(f"<li>{_E(p['kind'])}: {_E(p['detail'])}</li>" for p in problems) + "</ul>")
 
 
+def _figure_data_links(build: Path, caption) -> str:
+    """``data: tables/x.csv, ...``: the tables that hold the figure's numbers (those of this build)."""
+    present = [name for name in caption.tables if (build / "tables" / f"{name}.csv").is_file()]
+    if not present:
+        return "<b>Data:</b> no table (the figure draws the library's output directly)"
+    return "<b>Data tables:</b> " + ", ".join(_a(f"tables/{name}.csv", f"tables/{name}.csv") for name in present)
+
+
 def _figures_section(build: Path) -> list[str]:
     names = [p.stem for p in (build / "figures").glob("*.png")] if (build / "figures").is_dir() else []
     parts = [f"<h2 id='figures'>Figures ({len(names)})</h2>",
-             "<p>In the paper's order. Published equations are solid where the paper fitted them and dotted "
-             "beyond; measured values are filled markers, derived ones hollow; this package's fits are dashed.</p>"]
-    for number, name in enumerate(captions.figure_order(names), 1):
+             "<p>In the paper's order: <i>Paper Fig. N</i> is the paper's Figure N redrawn; <i>Check</i> is one of "
+             "this package's own figures (a table of the paper against data, the audit, the planned motion). "
+             "Published equations are solid where the paper fitted them and dotted beyond; measured values are "
+             "filled markers, derived ones hollow; this package's fits are dashed.</p>"]
+    for name in captions.figure_order(names):
         c = captions.FIGURES.get(name)
         src = f"figures/{name}.png"
-        text = (f"<b>{number}. {_E(c.title)}</b> ({_E(c.paper)}). {_E(c.shows)}<br><b>Data:</b> {_E(c.data)}<br>"
-                f"<b>Published:</b> {_E(c.published)}<br><b>Derived:</b> {_E(c.derived)}<br>"
-                + _a(f"html/{Path(c.notebook).stem}.html", f"notebook: {Path(c.notebook).stem}") if c else
-                f"<b>{number}. {_E(name)}</b>: no caption (add it to gaitdata.pipeline.report.captions.FIGURES)")
+        if c is None:
+            text = f"<b>{_E(name)}</b>: no caption (add it to gaitdata.pipeline.report.captions.FIGURES)"
+        else:
+            c = captions.render(c)
+            text = (f"<b>{_E(c.label)}: {_E(c.title)}</b> ({_E(c.paper)}). {_E(c.shows)}<br><b>Measured data:</b> "
+                    f"{_E(c.data)}<br><b>Published:</b> {_E(c.published)}<br><b>Derived:</b> {_E(c.derived)}<br>"
+                    + _figure_data_links(build, c) + " · "
+                    + _a(f"html/{Path(c.notebook).stem}.html", f"notebook: {Path(c.notebook).stem}"))
         parts.append(f"<figure id='fig-{_E(name)}'><a href='{_E(src)}'><img src='{_E(src)}' "
-                     f"alt='{_E(c.title if c else name)}'></a><figcaption>{text}<br>{_figure_check(build, name)}"
-                     f" · {_a(src, src)}</figcaption></figure>")
+                     f"alt='{_E(captions.alt_text(name))}'></a><figcaption>{text}<br>{_figure_check(build, name)}"
+                     f" · {_a(src, 'the figure: ' + src)}</figcaption></figure>")
     return parts
 
 
@@ -281,10 +323,11 @@ def _missing_section(build: Path) -> list[str]:
     parts = ["<h2 id='missing'>What the paper used that could not be had</h2>"]
     if not path.is_file():
         return parts + ["<p>(missing_sources.csv was not copied into this build)</p>"]
-    columns, rows, comments = _read_csv(path)
-    parts.append("<p>" + _E(" ".join(comments)) + " A gap stays a gap: nothing was estimated to fill it. ("
+    columns, rows, _ = _read_csv(path)
+    parts.append("<p>" + _E(missing_sources_note()) + " A gap stays a gap: nothing was estimated to fill it. ("
                  + _a(f"tables/{MISSING_SOURCES_TABLE}.csv", "as CSV") + ")</p>")
-    parts.append(_table([_E(c) for c in columns], [[_E(r[c]) for c in columns] for r in rows], css="wrap"))
+    parts.append(_table([_E(c) for c in columns], [[_E(r[c]) for c in columns] for r in rows], css="wrap",
+                        label="missing sources"))
     return parts
 
 
@@ -311,7 +354,7 @@ def _notebooks_section(build: Path, seconds: dict, skipped: Sequence[str], catal
         rows.append([str(number), link, _a(f"notebooks/{name}", name) if copy.is_file() else "", _E(took)])
     return ["<h2 id='notebooks'>Notebooks</h2>", "<p>Each says in its first cell what the paper shows, which of "
             "the paper's data are missing and which real data are shown instead.</p>",
-            _table(["#", "notebook (HTML page)", "executed copy", "seconds (last run)"], rows)]
+            _table(["#", "notebook (HTML page)", "executed copy", "seconds (last run)"], rows, label="notebooks")]
 
 
 def _dictionary_section(build: Path) -> list[str]:
@@ -329,10 +372,12 @@ def _dictionary_section(build: Path) -> list[str]:
             info = dictionary.describe(path.stem, column)
             body.append([f"<code>{_E(column)}</code>", _E(info.unit if info else "?"),
                          _E(info.text if info else "not described")])
-        parts.append(f"<details id='table-{_E(path.stem)}'><summary>{_a('tables/' + path.name, path.name)}: "
+        parts.append(f"<details id='table-{_E(path.stem)}'><summary><code>{_E(path.name)}</code>: "
                      f"{_E(about)} ({len(rows)} rows x {len(columns)} columns"
-                     + (f"; {_E(entry.notebook)}" if entry else "") + ")</summary>"
-                     + _table(["column", "unit", "what it holds"], body) + "</details>")
+                     + (f"; {_E(entry.notebook)}" if entry else "") + ")</summary><p>"
+                     + _a('tables/' + path.name, f"download tables/{path.name}") + "</p>"
+                     + _table(["column", "unit", "what it holds"], body, label=f"columns of {path.name}")
+                     + "</details>")
     return parts
 
 
@@ -371,19 +416,17 @@ def write_index(build: Path, *, seconds: dict[str, float], skipped: Sequence[str
     if model is None:
         model = GaitModel.load(export_path) if export_path is not None else GaitModel.load()
     copy_missing_sources(build)
-    parts = ["<!DOCTYPE html>", "<html lang='en'><head><meta charset='utf-8'>",
-             "<meta name='viewport' content='width=device-width, initial-scale=1'>",
-             "<title>gaitdata: reproduction and audit of Yi et al. 2013</title>",
-             f"<style>{STYLE}</style></head><body>"]
-    parts += _intro(model, export_path) + _start_here() + _scenario_section(model) + _paper_section(model)
+    facts = layout.about(model)
+    files = layout.downloads(build, model, export_path, tables=pages)
+    parts = _intro(model, export_path) + _start_here() + _scenario_section(model) + _paper_section(model)
     if pages:  # the pages linked from "start here"
-        explorer.write_explorer(build, model)
-        presets.write_presets(build, model)
+        explorer.write_explorer(build, model, facts=facts, files=files)
+        presets.write_presets(build, model, facts=facts, files=files)
     parts += validation_summary.section(*(validation_summary.compute(build) if validation else
                                           (None, "left out (gaitdata reproduce --no-validation)")))
     parts += _errata_section(build) + _figures_section(build) + _missing_section(build)
     parts += _notebooks_section(build, seconds, skipped, catalogue) + _dictionary_section(build)
-    parts.append("</body></html>")
     path = build / "index.html"
-    path.write_text("\n".join(parts) + "\n", encoding="utf-8")
+    path.write_text(layout.page("gaitdata: reproduction and audit of Yi et al. 2013", parts, facts=facts,
+                                files=files, index=True), encoding="utf-8")
     return path

@@ -22,7 +22,8 @@ from ...parameters import HIP_EXTREMA, KNEE_EXTREMA
 from .summaries import coefficients_in_mps
 
 __all__ = ["SCENARIOS", "SCENARIO_SPEEDS_KMH", "SCENARIO_PARAMETERS", "PREDICTION_INTERVAL", "CHECK_SPEEDS_MPS",
-           "Scenario", "ScenarioColumn", "scenario_table", "PaperRow", "paper_tables", "polynomial_text"]
+           "Scenario", "ScenarioColumn", "scenario_table", "PaperRow", "paper_tables", "polynomial_text",
+           "DIMENSIONLESS_OUTPUT"]
 
 #: Populations and body heights (cm) of the test scenarios (Euro NCAP adult and child targets).
 SCENARIOS: tuple[tuple[str, float], ...] = (("adult", 180.0), ("child", 115.4))
@@ -153,15 +154,37 @@ class PaperRow:
     refit_origin: str
 
 
-def _refit_columns(spec: dict | None, leg_length_m: float, domain_mps) -> tuple[str, str, str, str]:
+#: What a refit polynomial in dimensionless speed gives, by how its parameter scales (Hof 1996).
+DIMENSIONLESS_OUTPUT = {"length": "s / L", "frequency": "f √(L / g)"}
+
+
+def _output(name: str, unit: str, scaling: str) -> str:
+    """What the dimensionless polynomial of ``name`` gives: s / L, f √(L/g), or the value in its unit."""
+    return DIMENSIONLESS_OUTPUT.get(scaling, f"{name} ({unit})")
+
+
+def _refit_columns(spec: dict | None, leg_length_m: float, domain_mps, *, name: str, unit: str,
+                   origin: str) -> tuple[str, str, str, str]:
+    """The refit's polynomial in dimensionless speed, in m/s at ``leg_length_m``, its domain and statistics.
+
+    Each polynomial says what it gives (``s / L = ...``; ``step_length_m (m) = ...``). A parameter
+    the refit has no polynomial for says what ``gaitdata params`` gives instead: a value derived
+    from the refit's extrema (a range: flexion - extension) or the published set's.
+    """
     if spec is None:
-        return "not refitted", "", "", ""
+        if origin == "derived":
+            text = "no polynomial: derived from the refit's extrema (flexion - extension at the speed)"
+        else:
+            text = "not refitted: gaitdata params answers from the published set"
+        return text, "", "", ""
     coefficients = spec["coefficients"]
     if spec.get("variable") == "dimensionless_speed":
-        dimensionless = polynomial_text(coefficients, "v̂") + "  (v̂ = v / √(gL))"
-        mps = polynomial_text(coefficients_in_mps(coefficients, spec.get("scaling", "none"), leg_length_m), "v")
+        scaling = spec.get("scaling", "none")
+        dimensionless = (f"{_output(name, unit, scaling)} = " + polynomial_text(coefficients, "v̂")
+                         + "  (v̂ = v / √(gL))")
+        mps = f"{name} ({unit}) = " + polynomial_text(coefficients_in_mps(coefficients, scaling, leg_length_m), "v")
     else:
-        dimensionless, mps = "", polynomial_text(coefficients, "v")
+        dimensionless, mps = "", f"{name} ({unit}) = " + polynomial_text(coefficients, "v")
     stats = spec.get("statistics", {})
     statistics = f"n = {stats['n']}, R² = {stats['r_squared']:.3f}" if "n" in stats else ""
     return dimensionless, mps, f"{domain_mps[0]:.2f}-{domain_mps[1]:.2f} m/s", statistics
@@ -199,9 +222,9 @@ def paper_tables(model) -> list[PaperRow]:
             spec = published[name]
             printed = spec.get("printed", {})
             refit_spec = refit_block.get("parameters", {}).get(name)
-            refit_text = _refit_columns(refit_spec, leg, domain)
             published_value, _ = _value(model, speed, name, gait, "yi2013")
             refit_value, origin = _value(model, speed, name, gait, "refit")
+            refit_text = _refit_columns(refit_spec, leg, domain, name=name, unit=spec.get("unit", ""), origin=origin)
             rows.append(PaperRow(
                 table, name, spec.get("unit", ""),
                 " ".join(x for x in (printed.get("row", ""), printed.get("label", "")) if x) + ": "

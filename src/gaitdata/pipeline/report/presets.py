@@ -5,44 +5,59 @@ Per preset (`gaitdata.scenarios.presets`, the presets ``gaitdata scenario list``
 from), the speed and its tolerance, the start and stop distances and the phases' times, the
 parameters at the steady speed (`gaitdata.GaitModel.params` with the preset's body and gait),
 the motor peaks over the whole run per joint, the checks of the run, and every note (the
-protocols' words against the model's gait, gaitdata's choices, caveats). Static HTML, no script.
+protocols' words against the model's gait, gaitdata's choices, caveats), and the commands that
+print or plan it (`preset_commands`; the report test runs each). Static HTML, no script; the
+page's shell and style are `gaitdata.pipeline.report.layout`'s.
 """
 
 from __future__ import annotations
 
 import html
+import re
 from pathlib import Path
 
-__all__ = ["PAGE_NAME", "STEADY_PARAMETERS", "FIGURE_DIR", "write_presets"]
+from . import layout
+
+__all__ = ["PAGE_NAME", "STEADY_PARAMETERS", "FIGURE_DIR", "preset_commands", "write_presets"]
 
 PAGE_NAME = "presets.html"
 _E = html.escape
 
-#: The parameters shown at each preset's steady speed.
-STEADY_PARAMETERS = ("step_length_m", "step_frequency_steps_per_s", "cadence_steps_per_min", "stride_frequency_hz",
-                     "hip_flexion_deg", "hip_extension_deg", "thigh_range_deg", "knee_swing_flexion_deg",
-                     "knee_stance_flexion_deg", "knee_swing_flexion_pct")
+#: The parameters shown at each preset's steady speed: every value `gaitdata params` gives (None: all, sorted).
+STEADY_PARAMETERS = None
 _MOTOR_COLUMNS = (("peak_velocity_dps", "peak velocity", "deg/s"), ("peak_accel_dps2", "peak acceleration", "deg/s²"),
                   ("peak_jerk_dps3", "peak jerk", "deg/s³"), ("rms_velocity_dps", "RMS velocity", "deg/s"))
-_STYLE = """
-body{font-family:sans-serif;max-width:1180px;margin:1.5em auto;padding:0 16px;line-height:1.4;color:#222}
-h2{margin-top:2em;border-bottom:1px solid #ccc;padding-bottom:.2em} .scroll{overflow-x:auto;max-width:100%}
-table{border-collapse:collapse;margin:.5em 0;font-size:13px}
-td,th{border:1px solid #ccc;padding:3px 6px;text-align:left;vertical-align:top} th{background:#f0f0f0}
-td.num{text-align:right;white-space:nowrap} code{background:#f3f3f3;padding:0 3px}
-.grid{display:flex;flex-wrap:wrap;gap:1.5em;align-items:flex-start}
-"""
 
 
 def _num(value, digits: int = 4) -> str:
     return "—" if value is None else f"{float(value):.{digits}g}"
 
 
-def _table(header, rows) -> str:
-    head = "".join(f"<th>{_E(h)}</th>" for h in header)
-    body = "".join("<tr>" + "".join(f"<td class='num'>{_E(c)}</td>" if i else f"<td>{_E(c)}</td>"
-                                    for i, c in enumerate(row)) + "</tr>" for row in rows)
-    return f"<div class='scroll'><table><tr>{head}</tr>{body}</table></div>"
+def _table(header, rows, *, label: str, fit: bool = False) -> str:
+    """A table of plain text cells (escaped here); a cell after the first that starts with a number is right-aligned."""
+    cells = [[f"<td class='num'>{_E(c)}</td>" if i and _NUMBER.match(c) else f"<td>{_E(c)}</td>"
+              for i, c in enumerate(row)] for row in rows]
+    return layout.scroll_table([_E(h) for h in header], cells, label=label, css="fit" if fit else "")
+
+
+_NUMBER = re.compile(r"^[-−]?\d")
+#: A reference to the project's own tracker, which a reader of the page cannot open.
+_TRACKER = re.compile(r"\b(?:gaitdata )?issue \d+(?: \(issues show \d+\))?")
+
+
+def _public(note: str) -> str:
+    """A note as a reader can follow it: a tracker reference becomes what it is (gaitdata's requirements text)."""
+    return _TRACKER.sub("gaitdata's requirements text (not a public document)", note)
+
+
+def _arms(preset) -> str:
+    """What the arms do in the plan: still (the rule's factor 0) or the measured arm swing (the planner's default)."""
+    options = preset.plan_options()
+    if options["shoulder_factor"] == 0:
+        return "still (0 deg throughout: the protocol's arms do not move)"
+    return ("swing as measured (the planner's arm model: offset + gain x the opposite hip, lagged; fitted to "
+            "Schreiber 2019 walking and Hamner 2013 running)" if options["shoulder"] == "data"
+            else "follow the opposite hip (the paper's rule)")
 
 
 def _facts(preset, phases) -> list[list[str]]:
@@ -57,10 +72,30 @@ def _facts(preset, phases) -> list[list[str]]:
         ["steady phase", f"{preset.steady_s:.3g} s"],
         ["stop distance (gaitdata's choice)", "—" if preset.stop_distance_m is None
          else f"{preset.stop_distance_m:g} m ({stop[1] - stop[0]:.3g} s)"],
-        ["whole run", f"{phases['duration_s']:.3g} s"], ["arms", "still" if preset.shoulder_factor == 0
-                                                         else "follow the opposite hip"],
+        ["whole run", f"{phases['duration_s']:.3g} s"], ["arms", _arms(preset)],
         ["the protocol's word for the gait", preset.protocol_gait_word or "(none)"],
     ]
+
+
+def _params_command(preset) -> list[str]:
+    """``gaitdata params`` for the preset's steady speed, body and gait (its arguments)."""
+    options = preset.plan_options()
+    command = ["params", "--population", preset.target_class, "--height-cm", f"{preset.height_m * 100:g}",
+               "--speed-kmh", f"{preset.speed_kmh:.6g}"]
+    return command + (["--gait", options["gait"]] if options["gait"] != "auto" else [])
+
+
+def preset_commands(preset) -> list[list[str]]:
+    """The commands the page prints for a preset, as argument lists of ``gaitdata`` (each is run by a test)."""
+    commands = [["scenario", "show", preset.name], ["scenario", "run", preset.name, "--out", f"{preset.name}.csv"]]
+    return commands + ([_params_command(preset)] if preset.moving else [])
+
+
+def _interval(params, name: str) -> str:
+    band = params.prediction_intervals.get(name)
+    if band is None:
+        return "none (derived or published)" if name in params else "—"
+    return f"{float(band[0]):.4g} to {float(band[1]):.4g}"
 
 
 def _steady(model, preset) -> tuple[str, list[list[str]]]:
@@ -69,7 +104,9 @@ def _steady(model, preset) -> tuple[str, list[list[str]]]:
     options = preset.plan_options()
     params = model.params(preset.speed_mps, population=options["population"], height_cm=options["height_cm"],
                           gait=options["gait"])
-    rows = [[name, _num(params[name]), params.units.get(name, "")] for name in STEADY_PARAMETERS if name in params]
+    names = sorted(params) if STEADY_PARAMETERS is None else [n for n in STEADY_PARAMETERS if n in params]
+    rows = [[name, _num(params[name]), _interval(params, name), params.units.get(name, ""),
+             params.provenance.get(name, "")] for name in names]
     return str(params.gait), rows
 
 
@@ -80,7 +117,7 @@ def _motors(sizing) -> list[list[str]]:
 
 
 def _checks(checks: dict) -> list[list[str]]:
-    return [[name, _num(v) if isinstance(v, float) else str(v)] for name, v in checks.items()]
+    return [[name, "—" if v is None else (_num(v) if isinstance(v, float) else str(v))] for name, v in checks.items()]
 
 
 #: Where the presets' figures go, beside presets.html (not figures/: those are the paper's, in its order).
@@ -97,10 +134,15 @@ def _figure(build: Path, preset, report) -> str:
     saved = save(figure_startup(report["trajectory"], title=title), f"preset_{preset.name}",
                  directory=Path(build) / FIGURE_DIR)
     problems = "".join(f"<li>{_E(p.detail)}</li>" for p in saved.problems)
-    return (f"<figure><img src='{FIGURE_DIR}/{_E(saved.path.name)}' alt='{_E(preset.name)}: speed profile and "
-            f"joint angles' style='max-width:100%'><figcaption>Speed and distance, then each joint's planned angle "
-            f"(deg), left and right, against time: the whole run of the preset at 200 Hz.</figcaption></figure>"
+    return (f"<figure><img src='{FIGURE_DIR}/{_E(saved.path.name)}' alt='{_E(preset.name)}: the speed and "
+            f"distance of the whole run, then the hip, knee and shoulder angles, left and right, against time' "
+            f"style='max-width:100%'><figcaption>Speed, then distance, then each joint's planned angle (deg), left "
+            f"and right, against time: the whole run of the preset at 200 Hz.</figcaption></figure>"
             + (f"<p>Figure check: </p><ul>{problems}</ul>" if problems else ""))
+
+
+def _commands(preset) -> str:
+    return "<ul>" + "".join(f"<li><code>gaitdata {_E(' '.join(c))}</code></li>" for c in preset_commands(preset)) + "</ul>"
 
 
 def _preset_section(model, preset, build: Path) -> list[str]:
@@ -114,23 +156,29 @@ def _preset_section(model, preset, build: Path) -> list[str]:
         report = scenario_report(model, preset.name, rate_hz=200)
         gait, steady = _steady(model, preset)
     aliases = ", ".join(preset.aliases)
+    name = preset.name
     return [
-        f"<h2 id='{_E(preset.name)}'>{_E(preset.name)} ({_E(aliases)})</h2><div class='grid'>",
-        _table(["item", "value"], _facts(preset, report["phases"])),
-        f"<div><b>At the steady speed</b> (gait: {_E(gait)}; <code>gaitdata params --population "
-        f"{_E(preset.target_class)} --height-cm {preset.height_m * 100:g} --speed-kmh {preset.speed_kmh:.6g}</code>)"
-        + (_table(["parameter", "value", "unit"], steady) if steady else "<p>The target stands.</p>") + "</div></div>",
+        f"<h2 id='{_E(name)}'>{_E(name)} ({_E(aliases)})</h2>",
+        _table(["item", "value"], _facts(preset, report["phases"]), label=f"{name}: the preset", fit=True),
+        "<p><b>Commands</b> (each prints or plans what this section shows):</p>" + _commands(preset),
+        f"<p><b>At the steady speed</b> (gait: {_E(gait)}): every parameter "
+        "<code>gaitdata params</code> gives, with its 95 % prediction interval for a new person where the refit "
+        "has one, and where it comes from.</p>"
+        + (_table(["parameter", "value", "95 % interval", "unit", "source"], steady, label=f"{name}: parameters",
+                  fit=True) if steady else "<p>The target stands.</p>"),
         _figure(build, preset, report),
         "<p><b>Motor peaks over the whole run</b> (start, steady phase, stop; the motor sizing of "
         "<code>gaitdata scenario</code>):</p>",
-        _table(["joint", *(f"{label}, {unit}" for _, label, unit in _MOTOR_COLUMNS)], _motors(report["sizing"])),
-        "<details><summary>checks of the run</summary>" + _table(["check", "value"], _checks(report["checks"]))
+        _table(["joint", *(f"{label}, {unit}" for _, label, unit in _MOTOR_COLUMNS)], _motors(report["sizing"]),
+               label=f"{name}: motor peaks"),
+        "<details><summary>checks of the run</summary>" + _table(["check", "value"], _checks(report["checks"]),
+                                                                 label=f"{name}: checks", fit=True)
         + "</details>",
-        "<p><b>Notes</b></p><ul>" + "".join(f"<li>{_E(n)}</li>" for n in report["notes"]) + "</ul>",
+        "<p><b>Notes</b></p><ul>" + "".join(f"<li>{_E(_public(n))}</li>" for n in report["notes"]) + "</ul>",
     ]
 
 
-def write_presets(build: Path, model) -> Path:
+def write_presets(build: Path, model, *, facts=None, files=()) -> Path:
     """Write ``build/presets.html`` for the coefficient file ``model``; return its path."""
     from ...scenarios import presets
 
@@ -138,22 +186,19 @@ def write_presets(build: Path, model) -> Path:
     rows = [[p.name, ", ".join(p.aliases), p.target_class, f"{p.height_m:g}", _num(p.speed_kmh),
              "—" if p.acceleration_distance_m is None else f"{p.acceleration_distance_m:g}",
              "—" if p.stop_distance_m is None else f"{p.stop_distance_m:g}"] for p in chosen]
-    parts = ["<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>",
-             "<meta name='viewport' content='width=device-width, initial-scale=1'>",
-             f"<title>gaitdata: the scenario presets (Euro NCAP, FMVSS No. 127)</title><style>{_STYLE}</style>"
-             "</head><body>",
-             "<p><a href='index.html'>&larr; back to the report (index.html)</a></p>",
-             "<h1>The scenario presets: Euro NCAP and FMVSS No. 127</h1>",
-             "<p>Each preset as <code>gaitdata scenario run NAME</code> plans it: the numbers come from the packaged "
-             "presets file (written from data/raw/protocols; the notes say which numbers the protocols fix and which "
-             "gaitdata chooses), the parameters and motor peaks from the coefficient file of this report.</p>",
-             "<nav><ol>" + "".join(f"<li><a href='#{_E(p.name)}'>{_E(p.name)}</a></li>" for p in chosen)
-             + "</ol></nav>",
+    parts = ["<h1>The scenario presets: Euro NCAP and FMVSS No. 127</h1>",
+             "<p>Each preset as <code>gaitdata scenario run euroncap-cpna --out euroncap-cpna.csv</code> plans it "
+             "(every preset's own commands are in its section): the numbers come from the packaged presets file "
+             "(written from data/raw/protocols; the notes say which numbers the protocols fix and which gaitdata "
+             "chooses), the parameters and motor peaks from the coefficient file of this report.</p>",
+             "<nav aria-label='presets'><ol>" + "".join(f"<li><a href='#{_E(p.name)}'>{_E(p.name)}</a></li>"
+                                                       for p in chosen) + "</ol></nav>",
              _table(["preset", "protocol code", "target", "height, m", "speed, km/h", "start distance, m",
-                     "stop distance, m"], rows)]
+                     "stop distance, m"], rows, label="every preset")]
     for preset in chosen:
         parts += _preset_section(model, preset, build)
-    parts.append("</body></html>")
     path = Path(build) / PAGE_NAME
-    path.write_text("\n".join(parts) + "\n", encoding="utf-8")
+    facts = facts or layout.about(model)
+    path.write_text(layout.page("gaitdata: the scenario presets (Euro NCAP, FMVSS No. 127)", parts, facts=facts,
+                                files=files), encoding="utf-8")
     return path

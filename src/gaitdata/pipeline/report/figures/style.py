@@ -91,15 +91,18 @@ class SavedFigure:
         The PNG file.
     problems : sequence of `check.FigureProblem`
         What the figure check found (empty: nothing).
+    alt : str
+        Its alternative text (a notebook page's ``<img alt>``), in the display's metadata.
     """
 
-    def __init__(self, path: Path, problems=()):
+    def __init__(self, path: Path, problems=(), alt: str = ""):
         self.path = Path(path)
         self.problems = list(problems)
+        self.alt = alt
 
-    def _repr_png_(self) -> bytes:
-        """Return the PNG bytes (what Jupyter displays)."""
-        return self.path.read_bytes()
+    def _repr_png_(self):
+        """Return the PNG bytes and their metadata (the alternative text): what Jupyter displays."""
+        return self.path.read_bytes(), {"alt": self.alt or f"figure {self.path.stem.replace('_', ' ')}"}
 
     def __repr__(self) -> str:
         """Name the file without its absolute path, so executed notebooks are the same across builds."""
@@ -163,7 +166,7 @@ def _output_path(name: str, suffix: str, directory: Path | None, kind: str) -> P
     return directory / f"{name}{suffix}"
 
 
-def save(fig: Figure, name: str, *, directory: Path | None = None) -> SavedFigure:
+def save(fig: Figure, name: str, *, directory: Path | None = None, alt: str | None = None) -> SavedFigure:
     """Write ``<directory>/<name>.png`` (fixed dpi, no Software metadata), check it, and return it.
 
     The figure check (`check.check_figure`) runs on the same draw. Its result is written to
@@ -178,6 +181,8 @@ def save(fig: Figure, name: str, *, directory: Path | None = None) -> SavedFigur
     directory : path, optional
         Default `output_dir` ``("figures")``: ``build/figures`` of the run under reproduce, else
         ``scratch/figures``.
+    alt : str, optional
+        Alternative text (default: the figure's caption, `gaitdata.pipeline.report.captions.alt_text`).
 
     Returns
     -------
@@ -197,7 +202,11 @@ def save(fig: Figure, name: str, *, directory: Path | None = None) -> SavedFigur
     if problems:
         warnings.warn(f"figure {name}: {len(problems)} problem(s): " + "; ".join(p.detail for p in problems),
                       stacklevel=2)
-    return SavedFigure(path, problems)
+    if alt is None:
+        from ..captions import alt_text
+
+        alt = alt_text(name)
+    return SavedFigure(path, problems, alt)
 
 
 def save_table(table: pd.DataFrame, name: str, *, directory: Path | None = None,
