@@ -65,7 +65,7 @@ def _walking_references(walk: pd.DataFrame, model) -> dict:
 
 
 def _running_references(run: pd.DataFrame) -> dict:
-    """Table 2 at 3.2 m/s: Hamner 2013, mean of the two subjects (value and slope of each subject's line)."""
+    """Table 2 at 3.2 m/s: Hamner 2013, mean over the runners (value and slope of each runner's line)."""
     v2 = UNIT_CHECK_SPEED_MPS[2]
     groups = [d.sort_values("speed_mps") for _, d in run.groupby("subject")]
     refs = {}
@@ -73,7 +73,7 @@ def _running_references(run: pd.DataFrame) -> dict:
         value = float(np.mean([np.interp(v2, d["speed_mps"], d[name]) for d in groups]))
         slope = float(np.mean([_slope(d["speed_mps"], d[name]) for d in groups]))
         refs[(2, name)] = (value, slope if not name.endswith("_pct") else float("nan"),
-                           "Hamner 2013, 2 subjects, interpolated at 3.2 m/s")
+                           f"Hamner 2013, {len(groups)} runners, interpolated at 3.2 m/s")
     return refs
 
 
@@ -83,8 +83,8 @@ def unit_references(walk: pd.DataFrame, run: pd.DataFrame, model) -> dict:
     Table 1 at 1.2 m/s: step length and frequency from the walking refit in the coefficient
     JSON (value and local slope), joint ranges and timings from Schwartz 2008 (value
     interpolated at equal dimensionless speed, slope of a line through the five groups against
-    their scaled speeds). Table 2 at 3.2 m/s: Hamner 2013, mean of the two subjects (value
-    interpolated, slope of each subject's line through 2-5 m/s).
+    their scaled speeds). Table 2 at 3.2 m/s: Hamner 2013, mean over the runners (value
+    interpolated, slope of each runner's line through 2-5 m/s).
 
     Parameters
     ----------

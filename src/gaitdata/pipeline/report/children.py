@@ -23,7 +23,7 @@ from ...model import GaitModel
 from ...scaling import G_MPS2, from_dimensionless
 from ..models import running
 from ..sources import anthropometry
-from .tables import dimensional_coefficients
+from .tables import dimensional_coefficients, step_params
 
 __all__ = [
     "CHILD_HEIGHTS_CM", "CURVE_POINTS", "ChildrenRunning", "child_leg_lengths_m", "leg_length_assumption",
@@ -109,8 +109,8 @@ def model_curve(model, *, population: str, gait: str, leg_length_m: float, model
     """
     lo, hi = model.speed_domain_mps(population=population, gait=gait, model_set=model_set,
                                     leg_length_m=leg_length_m)
-    params = model.params(np.linspace(lo, hi, points), population=population, gait=gait, model_set=model_set,
-                          leg_length_m=leg_length_m)
+    params = step_params(model, np.linspace(lo, hi, points), population=population, gait=gait,
+                         model_set=model_set, leg_length_m=leg_length_m)
     return params.to_frame(), params.provenance
 
 

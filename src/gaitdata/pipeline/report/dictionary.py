@@ -15,8 +15,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["Column", "Table", "COLUMNS", "TABLES", "UNIT_TOKENS", "UNITLESS", "ROW_UNIT_COLUMNS", "describe", "missing",
-           "unit_problems"]
+__all__ = ["Column", "Table", "COLUMNS", "TABLES", "UNIT_TOKENS", "UNITLESS", "ROW_UNIT_COLUMNS", "UNWRAPPED", "describe",
+           "missing", "unit_problems"]
 
 ROW_UNIT = "the row's unit (column unit)"
 PARAM_UNIT = "the unit of the row's parameter (m, steps/s, deg or % gait cycle)"
@@ -45,17 +45,21 @@ def _c(unit: str, text: str) -> Column:
     return Column(unit, text)
 
 
+#: What a timing column that may pass 100 % says (an extremum or plateau followed into the next cycle).
+UNWRAPPED = ("unwrapped: beyond 100 where it lies just after the next heel contact (subtract 100 for the "
+             "position in the cycle)")
+
 _EXTREMA = {
     f"{joint}_{event}_{kind}": _c(DEG if kind == "deg" else PCT,
-                                  f"{joint.replace('_', ' ')} {event} ({'angle' if kind == 'deg' else 'timing'})")
+                                  f"{joint.replace('_', ' ')} {event} "
+                                  + ("(angle)" if kind == "deg" else f"(timing; {UNWRAPPED})"))
     for joint, events in (("hip", ("flexion", "extension")),
                           ("knee_stance", ("flexion", "extension")), ("knee_swing", ("flexion", "extension")))
     for event in events for kind in ("deg", "pct")
 }
 _PLATEAUS = {
     f"{name}_plateau_{end}_pct": _c(PCT, f"{'first' if end == 'lo' else 'last'} % cycle at which the curve is "
-                                         f"within 1 deg "
-                                     f"of its {name.replace('_', ' ')} extremum")
+                                         f"within 1 deg of its {name.replace('_', ' ')} extremum ({UNWRAPPED})")
     for name in ("hip_flexion", "hip_extension", "hipjoint_flexion", "hipjoint_extension", "knee_stance_flexion",
                  "knee_stance_extension", "knee_swing_flexion", "knee_swing_extension")
     for end in ("lo", "hi")
@@ -103,18 +107,18 @@ COLUMNS: dict[str, Column] = {
     "verdict": _c(TEXT, "the check's outcome"),
     "description": _c(TEXT, "what the row is"),
     "level": _c(DIMLESS, "confidence level of the intervals (0-1)"),
-    "measured_mean": _c(PARAM_UNIT, "mean of the two measured subjects"),
-    "measured_min": _c(PARAM_UNIT, "lower of the two measured subjects"),
-    "measured_max": _c(PARAM_UNIT, "higher of the two measured subjects"),
+    "measured_mean": _c(PARAM_UNIT, "mean of the measured runners"),
+    "measured_min": _c(PARAM_UNIT, "lowest of the measured runners"),
+    "measured_max": _c(PARAM_UNIT, "highest of the measured runners"),
     "difference": _c(PARAM_UNIT, "published minus measured mean"),
     "tolerance": _c(PARAM_UNIT, "tolerance around the measured range"),
-    "outside_range": _c(FLAG, "published value outside both measured subjects"),
+    "outside_range": _c(FLAG, "published value outside every measured runner"),
     "outside": _c(FLAG, "published value outside the measured range widened by the tolerance"),
     "published_pct": _c(PCT, "published % cycle"),
     "measured_pct": _c(PCT, "measured % cycle (extremum of a mean curve)"),
     "difference_pct": _c(PCT, "published minus measured, the short way round the cycle"),
-    "plateau_lo_pct": _c(PCT, "first % cycle within 1 deg of the measured extremum"),
-    "plateau_hi_pct": _c(PCT, "last % cycle within 1 deg of the measured extremum"),
+    "plateau_lo_pct": _c(PCT, f"first % cycle within 1 deg of the measured extremum ({UNWRAPPED})"),
+    "plateau_hi_pct": _c(PCT, f"last % cycle within 1 deg of the measured extremum ({UNWRAPPED})"),
     "y_unit": _c(TEXT, "unit of the values read"),
     "x_unit_printed": _c(TEXT, "speed unit the paper prints"),
     "refit_source": _c(TEXT, "where the refit value comes from"),
@@ -150,29 +154,55 @@ _AUDIT = "audit.ipynb"
 #: Every table the notebooks write (``build/tables/<name>.csv``) and the missing-sources list.
 TABLES: dict[str, Table] = {
     "yi2013_missing_sources": Table(
-        "The sources Yi et al. 2013 used whose numbers could not be had (copied from "
-        "data/raw/yi2013/missing_sources.csv by gaitdata reproduce).", "(reproduce)", {
+        "The sources Yi et al. 2013 used whose numbers could not be had (written from "
+        "data/raw/yi2013/missing_sources.csv by gaitdata reproduce: a plain CSV, snake_case names; the raw "
+        "file's comment lines are the report's text).", "(reproduce)", {
             "reference": _c(TEXT, "the paper's reference number"), "study": _c(TEXT, "the study, as far as known"),
-            "what the paper took from it": _c(TEXT, "what the paper used it for"),
+            "used_for": _c(TEXT, "what the paper took from it"),
             "status": _c(TEXT, "what could be had instead, if anything")}),
     "table1_steps_published_vs_refit": Table(
-        "Table 1's step rows against the refit, at fixed speeds, with the refit's bands and coefficients.",
+        "Table 1's step rows against the refit of the coefficient JSON (what gaitdata params gives), at fixed "
+        "speeds at its reference adult, with the refit's confidence band, prediction interval and coefficients.",
         "figures1_2_table1_steps.ipynb", {
-            "refit_ci_low": _c(PARAM_UNIT, "refit 95 % confidence band, low"),
+            "refit": _c(PARAM_UNIT, "the JSON refit (GaitModel.params, walking)"),
+            "refit_ci_low": _c(PARAM_UNIT, "refit 95 % confidence band of the mean curve (the entry's covariance), low"),
             "refit_ci_high": _c(PARAM_UNIT, "refit 95 % confidence band, high"),
-            "refit_pi_low": _c(PARAM_UNIT, "refit 95 % prediction band (a new group mean), low"),
-            "refit_pi_high": _c(PARAM_UNIT, "refit 95 % prediction band, high"),
+            "refit_pi_low": _c(PARAM_UNIT, "refit 95 % prediction interval for a new person, low (empty outside the "
+                                           "refit's domain)"),
+            "refit_pi_high": _c(PARAM_UNIT, "refit 95 % prediction interval, high"),
             "published_minus_refit": _c(PARAM_UNIT, "published minus refit"),
             "published_in_refit_ci": _c(FLAG, "published value inside the refit's confidence band"),
-            "in_refit_domain": _c(FLAG, "speed inside the refit's data domain"),
+            "in_refit_domain": _c(FLAG, "speed inside the refit's walking domain"),
             "refit_domain_low_mps": _c(MPS, "refit domain, low end"),
             "refit_domain_high_mps": _c(MPS, "refit domain, high end"),
             **{f"published_c{k}": _c(f"{PARAM_UNIT} per (m/s)^{k}", f"published coefficient of speed^{k} (X in m/s)")
                for k in range(3)},
             **{f"refit_c{k}_derived": _c(f"{PARAM_UNIT} per (m/s)^{k}",
                                          f"refit coefficient of speed^{k} in m/s at the reference leg (DERIVED)")
+               for k in range(4)},
+            "refit_n": _c(COUNT, "points the refit was fitted to (subjects x speeds and group means)"),
+            "refit_r_squared": _c(DIMLESS, "refit R²"), "refit_degree": _c(COUNT, "the refit polynomial's degree"),
+        }),
+    "table1_steps_published_vs_group_quadratic": Table(
+        "Table 1's step rows against a dimensionless quadratic over the adult and children's group means (a "
+        "comparison fit of Table 1's own data kind and degree, not the refit), with its bands and coefficients.",
+        "figures1_2_table1_steps.ipynb", {
+            "quadratic": _c(PARAM_UNIT, "the group-mean quadratic at the speed"),
+            "quadratic_ci_low": _c(PARAM_UNIT, "its 95 % confidence band, low"),
+            "quadratic_ci_high": _c(PARAM_UNIT, "its 95 % confidence band, high"),
+            "quadratic_pi_low": _c(PARAM_UNIT, "its 95 % prediction band (a new group mean), low"),
+            "quadratic_pi_high": _c(PARAM_UNIT, "its 95 % prediction band, high"),
+            "published_minus_quadratic": _c(PARAM_UNIT, "published minus the quadratic"),
+            "published_in_quadratic_ci": _c(FLAG, "published value inside the quadratic's confidence band"),
+            "in_groups_domain": _c(FLAG, "speed inside the group means' speeds"),
+            "groups_domain_low_mps": _c(MPS, "lowest group speed"),
+            "groups_domain_high_mps": _c(MPS, "highest group speed"),
+            **{f"published_c{k}": _c(f"{PARAM_UNIT} per (m/s)^{k}", f"published coefficient of speed^{k} (X in m/s)")
                for k in range(3)},
-            "refit_n": _c(COUNT, "group means in the refit"), "refit_r_squared": _c(DIMLESS, "refit R²"),
+            **{f"quadratic_c{k}_derived": _c(f"{PARAM_UNIT} per (m/s)^{k}",
+                                             f"quadratic's coefficient of speed^{k} in m/s at the reference leg "
+                                             "(DERIVED)") for k in range(3)},
+            "quadratic_n": _c(COUNT, "group means fitted"), "quadratic_r_squared": _c(DIMLESS, "its R²"),
         }),
     "table1_steps_published_residuals": Table(
         "How far Table 1's step curves lie from the adult group means.", "figures1_2_table1_steps.ipynb", {
@@ -223,7 +253,8 @@ TABLES: dict[str, Table] = {
             "y_unit": _c(TEXT, "unit of the value")}),
     "table2_adult_running_measured": _running_extrema(
         "table2_figures6_10_adult_running.ipynb",
-        "Running extrema measured on each Hamner 2013 subject x speed mean curve (two adults: a thin base)."),
+        "Running extrema measured on each Hamner 2013 subject x speed mean curve (one row per runner and speed: a "
+        "thin base)."),
     "audit_running_extrema": _running_extrema(
         _AUDIT, "The measured running extrema the audit compares Table 2 with (as table2_adult_running_measured)."),
     "table2_adult_running_refit": Table(
@@ -237,8 +268,8 @@ TABLES: dict[str, Table] = {
             "residual_se": _c("unit_speed_hat_form", "residual standard error of the fit"),
             "r_squared_linear": _c(DIMLESS, "R² of the line"),
             "r_squared_quadratic": _c(DIMLESS, "R² of the quadratic"),
-            "p_quadratic": _c(DIMLESS, "partial-F p of the x² term (quadratic kept if < 0.05)"),
-            "leg_length_m": _c(M, "leg length of the m/s form (the ASSUMED reference)")}),
+            "p_quadratic": _c(DIMLESS, "partial-F p of the x² term (reported beside the degree chosen by leave-one-subject-out error)"),
+            "leg_length_m": _c(M, "leg length of the m/s form (the reference adult; the fits use each runner's own)")}),
     "table2_adult_running_vs_hamner2013": Table(
         "Table 2 against the measured running at 3.2, 4 and 5 m/s.", "table2_figures6_10_adult_running.ipynb", {}),
     "audit_running": Table("The audit's copy of table2_adult_running_vs_hamner2013.", _AUDIT, {}),
@@ -312,11 +343,11 @@ TABLES: dict[str, Table] = {
     "audit_running_summary": Table(
         "Per parameter and reading: is Table 2 contradicted by the measured running?", _AUDIT, {
             "n_check_speeds": _c(COUNT, "check speeds"), "n_outside": _c(COUNT, "outside beyond the tolerance"),
-            "n_outside_range": _c(COUNT, "outside both subjects"),
+            "n_outside_range": _c(COUNT, "outside every runner"),
             "n_beyond_data": _c(COUNT, "check speeds beyond the equation's own data (not judged)"),
             "beyond_data_outside": _c(COUNT, "of those, outside beyond the tolerance"),
             "contradicted": _c(FLAG, "contradicted"),
-            "outside_range_everywhere": _c(FLAG, "outside both subjects at every check speed"),
+            "outside_range_everywhere": _c(FLAG, "outside every runner at every check speed"),
             "mean_difference": _c(PARAM_UNIT, "mean of published minus measured"),
             "max_abs_difference": _c(PARAM_UNIT, "largest |published - measured|")}),
     "audit_step_product": Table(

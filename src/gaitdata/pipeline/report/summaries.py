@@ -14,7 +14,7 @@ import pandas as pd
 from ...parameters import scaling_of, unit_of
 from ..models import published
 from ..sources import anthropometry, schwartz2008
-from .tables import PUBLISHED_SLOPE, TIMING_ROWS, dimensional_coefficients
+from .tables import PUBLISHED_SLOPE, TIMING_ROWS, dimensional_coefficients, step_params
 
 __all__ = [
     "refit_band_agreement", "slope_verdicts", "timing_differences", "stance_label_check",
@@ -312,7 +312,7 @@ def model_step_curves(model, *, points: int = 120) -> pd.DataFrame:
 
     lo, hi = model.speed_domain_mps(population="adult", gait="walk")
     speeds = np.linspace(lo, hi, points)
-    p = model.params(speeds, population="adult", gait="walk")
+    p = step_params(model, speeds, population="adult", gait="walk")
     frame = {"speed_mps": speeds}
     for name in ("step_length_m", "step_frequency_steps_per_s"):
         frame[name] = np.asarray(p[name], dtype=float)

@@ -36,7 +36,8 @@ __all__ = [
     "PUBLISHED_SLOPE", "PAPER_CLAIM", "CURVE_SAMPLING_STEP_MPS", "ProductRegression", "speed_product_regression",
     "slope_by_speed_range",
     "published_step_curves", "slope_check_datasets", "slope_check_table", "refit_step_fits",
-    "dimensional_coefficients", "steps_published_vs_refit", "published_fit_to_adult_groups",
+    "dimensional_coefficients", "step_params", "STEP_ROW_SPEEDS_MPS", "steps_published_vs_refit", "steps_published_vs_group_quadratic",
+    "published_fit_to_adult_groups",
     "TABLE1_RANGES", "OBERG1994_VARIABLES", "TIMING_ROWS", "published_walk_parameter",
     "oberg1993_mean_normal_speed", "schwartz_extrema", "joint_rows_table",
 ]
@@ -288,6 +289,28 @@ def slope_check_table(level: float = 0.95) -> pd.DataFrame:
 
 # -- Table 1, step rows: published versus refit ---------------------------------------------
 
+def step_params(model, speeds_mps, **options):
+    """`gaitdata.GaitModel.params` for the step rows and figures: warns only where a STEP value is extrapolated.
+
+    A speed inside the walking domain may lie outside the data of parameters these tables do not
+    show (the arm swing, measured from 0.91 m/s); their warning would say nothing about the
+    numbers shown, so it is kept only when a step parameter is among them.
+    """
+    import warnings
+
+    from ...errors import ExtrapolationWarning
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ExtrapolationWarning)
+        params = model.params(speeds_mps, **options)
+    shown = {name: lo_hi for name, lo_hi in params.outside_data.items() if name in STEP_PARAMETERS}
+    if shown:
+        warnings.warn(ExtrapolationWarning(", ".join(f"{name} ({lo:.4g}-{hi:.4g} m/s)" for name, (lo, hi)
+                                                     in shown.items()) + ": outside the data of these values"),
+                      stacklevel=2)
+    return params
+
+
 def refit_step_fits() -> tuple[dict[str, PolynomialFit], float]:
     """The refit (all 25 groups, dimensionless quadratics) and the reference leg length."""
     leg = adult_leg_length_m()
@@ -306,14 +329,80 @@ def dimensional_coefficients(coefficients, kind: str, leg_length_m: float) -> np
     return scale * c / np.sqrt(G_MPS2 * leg_length_m) ** np.arange(c.size)
 
 
-def steps_published_vs_refit(speeds_mps=(0.6, 0.8, 1.0, 1.2, 1.39, 1.6, 1.8, 2.0, 2.2, 2.4),
-                             level: float = 0.95) -> pd.DataFrame:
-    """Table 1 step rows: published equation and refit side by side, at a set of speeds.
+#: Speeds (m/s) of the step-row tables.
+STEP_ROW_SPEEDS_MPS = (0.6, 0.8, 1.0, 1.2, 1.39, 1.6, 1.8, 2.0, 2.2, 2.4)
 
-    One row per parameter and speed: ``published`` (Table 1, X in m/s), ``refit`` with its
-    confidence band (mean curve) and prediction band (a new group mean), whether the speed
-    lies in the refit's data domain, and the coefficients of both in m/s (refit: DERIVED from
-    the dimensionless fit at the 169 cm reference leg length).
+
+def steps_published_vs_refit(speeds_mps=STEP_ROW_SPEEDS_MPS, level: float = 0.95, *, model=None) -> pd.DataFrame:
+    """Table 1 step rows against the refit of the coefficient JSON (what ``gaitdata params`` gives), at fixed speeds.
+
+    One row per parameter and speed at the JSON's reference adult: ``published`` (Table 1, X in
+    m/s), ``refit`` (`gaitdata.GaitModel.params`, walking), its 95 % confidence band (the mean
+    curve, from the entry's covariance) and prediction interval (a new person,
+    `gaitdata.GaitParameters.prediction_intervals`), whether the speed lies in the refit's walking
+    domain, and the coefficients of both in m/s (the refit's DERIVED exactly from its
+    dimensionless polynomial at the reference leg length).
+
+    Parameters
+    ----------
+    speeds_mps : sequence of float
+    level : float
+        Level of the confidence band (the prediction interval is the JSON's, 95 %).
+    model : gaitdata.GaitModel, optional
+        Default: the packaged coefficient JSON.
+    """
+    from ... import GaitModel
+
+    model = model if model is not None else GaitModel.load()
+    block = model.document["models"]["refit"]["populations"]["adult"]["walk"]
+    leg = float(block["reference_leg_length_m"])
+    lo, hi = model.speed_domain_mps(population="adult", gait="walk")
+    speeds = np.asarray(speeds_mps, dtype=float)
+    walk = yi2013.equations()
+    walk = walk[(walk["gait"] == "walk") & (walk["column"] == "equation")].set_index("parameter")
+    inside = (speeds >= lo - 1e-9) & (speeds <= hi + 1e-9)
+    p = step_params(model, np.clip(speeds, lo, hi), population="adult", gait="walk", leg_length_m=leg)
+    rows = []
+    for name in STEP_PARAMETERS:
+        spec = block["parameters"][name]
+        kind = scaling_of(name)
+        scale = float(from_dimensionless(1.0, kind, leg))
+        coefficients = np.asarray(spec["coefficients"], dtype=float)
+        x = speeds / np.sqrt(G_MPS2 * leg)
+        powers = x[:, None] ** np.arange(coefficients.size)
+        se = np.sqrt(np.einsum("ij,jk,ik->i", powers, np.asarray(spec["statistics"]["covariance"]), powers))
+        half = t_quantile(level, spec["prediction"]["dof"]) * se * scale
+        refit_value = powers @ coefficients * scale
+        pi_low, pi_high = (np.asarray(b, dtype=float) for b in p.prediction_intervals[name])
+        pub_coefficients = np.asarray(walk.loc[name, "coefficients"], dtype=float)
+        refit_mps = dimensional_coefficients(coefficients, kind, leg)
+        pub = polyval(pub_coefficients, speeds)
+        for i, v in enumerate(speeds):
+            rows.append({
+                "parameter": name, "speed_mps": v, "published": pub[i], "refit": refit_value[i],
+                "refit_ci_low": refit_value[i] - half[i], "refit_ci_high": refit_value[i] + half[i],
+                "refit_pi_low": pi_low[i] if inside[i] else float("nan"),
+                "refit_pi_high": pi_high[i] if inside[i] else float("nan"),
+                "published_minus_refit": pub[i] - refit_value[i],
+                "published_in_refit_ci": bool(refit_value[i] - half[i] <= pub[i] <= refit_value[i] + half[i]),
+                "in_refit_domain": bool(inside[i]), "refit_domain_low_mps": lo, "refit_domain_high_mps": hi,
+                **{f"published_c{k}": c for k, c in enumerate(pub_coefficients)},
+                **{f"refit_c{k}_derived": c for k, c in enumerate(refit_mps)},
+                "refit_n": int(spec["statistics"]["n"]), "refit_r_squared": float(spec["statistics"]["r_squared"]),
+                "refit_degree": coefficients.size - 1, "reference_leg_length_m": leg, "level": level,
+            })
+    return pd.DataFrame(rows)
+
+
+def steps_published_vs_group_quadratic(speeds_mps=STEP_ROW_SPEEDS_MPS, level: float = 0.95) -> pd.DataFrame:
+    """Table 1 step rows against a quadratic over the adult and children's group means (not the refit).
+
+    A comparison fit: a dimensionless quadratic over every group mean (`refit_step_fits`), the
+    data and degree of Table 1's own step rows; the library's refit is `steps_published_vs_refit`.
+    One row per parameter and speed: ``published`` (Table 1, X in m/s), ``quadratic`` with its
+    confidence band (mean curve) and prediction band (a new group mean), whether the speed lies
+    in the group means' domain, and the coefficients of both in m/s (the quadratic's DERIVED
+    from the dimensionless fit at the 169 cm reference leg length).
     """
     fits, leg = refit_step_fits()
     root = np.sqrt(G_MPS2 * leg)
@@ -329,27 +418,27 @@ def steps_published_vs_refit(speeds_mps=(0.6, 0.8, 1.0, 1.2, 1.39, 1.6, 1.8, 2.0
         ci = fit.confidence_band(x, level)
         pi = fit.prediction_band(x, level)
         pub_coefficients = np.asarray(walk.loc[name, "coefficients"], dtype=float)
-        refit_coefficients = dimensional_coefficients(fit.coefficients, kind, leg)
+        quadratic_coefficients = dimensional_coefficients(fit.coefficients, kind, leg)
         pub = polyval(pub_coefficients, speeds)
         for i, v in enumerate(speeds):
             rows.append({
                 "parameter": name,
                 "speed_mps": v,
                 "published": pub[i],
-                "refit": fit(x[i]) * scale,
-                "refit_ci_low": ci[0][i] * scale,
-                "refit_ci_high": ci[1][i] * scale,
-                "refit_pi_low": pi[0][i] * scale,
-                "refit_pi_high": pi[1][i] * scale,
-                "published_minus_refit": pub[i] - fit(x[i]) * scale,
-                "published_in_refit_ci": bool(ci[0][i] * scale <= pub[i] <= ci[1][i] * scale),
-                "in_refit_domain": bool(fit.x_min * root - 1e-9 <= v <= fit.x_max * root + 1e-9),
-                "refit_domain_low_mps": fit.x_min * root,
-                "refit_domain_high_mps": fit.x_max * root,
+                "quadratic": fit(x[i]) * scale,
+                "quadratic_ci_low": ci[0][i] * scale,
+                "quadratic_ci_high": ci[1][i] * scale,
+                "quadratic_pi_low": pi[0][i] * scale,
+                "quadratic_pi_high": pi[1][i] * scale,
+                "published_minus_quadratic": pub[i] - fit(x[i]) * scale,
+                "published_in_quadratic_ci": bool(ci[0][i] * scale <= pub[i] <= ci[1][i] * scale),
+                "in_groups_domain": bool(fit.x_min * root - 1e-9 <= v <= fit.x_max * root + 1e-9),
+                "groups_domain_low_mps": fit.x_min * root,
+                "groups_domain_high_mps": fit.x_max * root,
                 **{f"published_c{k}": pub_coefficients[k] for k in range(3)},
-                **{f"refit_c{k}_derived": refit_coefficients[k] for k in range(3)},
-                "refit_n": fit.n,
-                "refit_r_squared": fit.r_squared,
+                **{f"quadratic_c{k}_derived": quadratic_coefficients[k] for k in range(3)},
+                "quadratic_n": fit.n,
+                "quadratic_r_squared": fit.r_squared,
                 "reference_leg_length_m": leg,
                 "level": level,
             })
@@ -451,17 +540,53 @@ def joint_rows_table() -> pd.DataFrame:
       curves, extrema and ranges DERIVED), at the group's dimensionless speed scaled to the
       169 cm adult (DERIVED: assumes dynamic similarity between children and adults);
     - ``schwartz2008_anova``: knee swing range from the ANOVA sheet's means of per-child values
-      (max knee flexion in swing - max knee extension; DERIVED difference of measured means).
+      (max knee flexion in swing - max knee extension; DERIVED difference of measured means);
+    - ``schreiber2019``: the adults the walking refit rests on, each subject at each of his
+      measured speeds: the knee ranges (DERIVED differences of his extrema) and every timing row
+      (the hip is his thigh to the vertical: Table 1's hip-joint range is not compared).
 
     Columns: ``quantity``, ``unit``, ``source``, ``group``, ``speed_mps``, ``speed_basis``,
     ``measured``, ``published`` (Table 1 at that speed), ``published_minus_measured``,
     ``derived`` (what in the row is derived), ``note``.
     """
     extremes = schwartz_extrema("hip")
-    return pd.DataFrame(_oberg1994_rows() + _mean_curve_rows(extremes) + _anova_rows(extremes))
+    return pd.DataFrame(_oberg1994_rows() + _mean_curve_rows(extremes) + _anova_rows(extremes) + _schreiber_rows())
 
 
-_SCALED_SPEED = "DERIVED: group dimensionless speed x sqrt(g L), L = 0.896 m (169 cm adult)"
+def _scaled_speed() -> str:
+    """How a children's group speed is placed among adults' (the leg length computed, not typed)."""
+    return (f"DERIVED: group dimensionless speed x sqrt(g L), L = {adult_leg_length_m():.3f} m "
+            f"({published.REFERENCE_HEIGHT_M * 100:g} cm adult)")
+
+
+def _schreiber_rows() -> list[dict]:
+    """Table 1's knee ranges and every timing row against each Schreiber 2019 adult at his own speeds."""
+    from ..measured import subject_extrema
+    from ...parameters import RANGES
+
+    rows = []
+    for row in subject_extrema("schreiber2019").itertuples(index=False):
+        v = float(row.speed_mps)
+        values = {name: getattr(row, parts.peak) - getattr(row, parts.trough) for name, parts in RANGES.items()
+                  if name in TABLE1_RANGES}
+        values.update({name: float(getattr(row, name)) for name in TIMING_ROWS})
+        for quantity, measured in values.items():
+            pub = float(published_walk_parameter(quantity, v))
+            unit = "deg" if quantity.endswith("_deg") else "%cycle"
+            difference = pub - measured
+            if unit == "%cycle":
+                difference = (difference + 50.0) % 100.0 - 50.0
+            rows.append({
+                "quantity": quantity, "unit": unit, "source": "schreiber2019",
+                "group": f"{row.subject} {row.condition}", "speed_mps": v,
+                "speed_basis": "measured (the subject's own walking speed)",
+                "measured": float(measured), "measured_sd": float("nan"),
+                "published": pub, "published_minus_measured": difference,
+                "derived": "extrema of the subject's mean curve" + ("; range = difference of extrema"
+                                                                    if unit == "deg" else ""),
+                "note": "Schreiber & Moissenet 2019 adult (the refit's walkers); knee flexion as measured",
+            })
+    return rows
 
 
 def _oberg1994_rows() -> list[dict]:
@@ -499,7 +624,7 @@ def _mean_curve_rows(extremes: pd.DataFrame) -> list[dict]:
                 difference = (difference + 50.0) % 100.0 - 50.0
             rows.append({
                 "quantity": quantity, "unit": unit, "source": "schwartz2008_mean_curve",
-                "group": row.speed_group, "speed_mps": v, "speed_basis": _SCALED_SPEED,
+                "group": row.speed_group, "speed_mps": v, "speed_basis": _scaled_speed(),
                 "measured": measured, "measured_sd": float("nan"),
                 "published": pub, "published_minus_measured": difference,
                 "derived": "speed scaled; extrema of the mean curve"
@@ -521,7 +646,7 @@ def _anova_rows(extremes: pd.DataFrame) -> list[dict]:
         pub = float(published_walk_parameter("knee_swing_range_deg", row.speed_mps_adult))
         rows.append({
             "quantity": "knee_swing_range_deg", "unit": "deg", "source": "schwartz2008_anova",
-            "group": row.speed_group, "speed_mps": row.speed_mps_adult, "speed_basis": _SCALED_SPEED,
+            "group": row.speed_group, "speed_mps": row.speed_mps_adult, "speed_basis": _scaled_speed(),
             "measured": measured, "measured_sd": float("nan"),
             "published": pub, "published_minus_measured": pub - measured,
             "derived": "speed scaled; difference of two measured group means",

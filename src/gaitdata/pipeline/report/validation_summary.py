@@ -11,7 +11,7 @@ from __future__ import annotations
 import html
 from pathlib import Path
 
-__all__ = ["TABLE_NAME", "COLUMNS", "compute", "section"]
+__all__ = ["TABLE_NAME", "COLUMNS", "DIMENSIONLESS_NAMES", "compute", "dimensionless_names", "section"]
 
 TABLE_NAME = "validation_summary"
 #: Columns of the CSV and the page, in order (the summary's own names; units in the dictionary).
@@ -36,9 +36,28 @@ def compute(build: Path, *, datasets=None):
         summary = validation.summary_table(validation.validation_rows(datasets))
     except Exception as exc:  # noqa: BLE001 - shown on the page and required by the report test
         return None, f"{type(exc).__name__}: {exc}"
-    summary = summary[list(COLUMNS)]
+    summary = dimensionless_names(summary[list(COLUMNS)])
     save_table(summary, TABLE_NAME, directory=Path(build) / "tables")
     return summary, None
+
+
+#: The name of a step quantity compared in dimensionless form (Hof 1996: s / L, f sqrt(L / g)).
+DIMENSIONLESS_NAMES = {"step_length_m": "step_length_hat", "step_frequency_steps_per_s": "step_frequency_hat"}
+
+
+def dimensionless_names(summary):
+    """The summary with the step rows of data sets compared dimensionless named so (``step_length_hat``, ...).
+
+    Which data sets: those whose held-out units are compared in dimensionless steps
+    (`gaitdata.pipeline.validation.units.Unit.dimensionless_steps`; Schwartz 2008's groups).
+    """
+    from ..validation.units import units
+
+    dimensionless = {name for name in set(summary["dataset"]) if any(u.dimensionless_steps for u in units(name))}
+    rows = summary["dataset"].isin(dimensionless)
+    out = summary.copy()
+    out.loc[rows, "quantity"] = out.loc[rows, "quantity"].replace(DIMENSIONLESS_NAMES)
+    return out
 
 
 def _cell(value) -> str:
@@ -71,7 +90,8 @@ def section(summary, error: str | None) -> list[str]:
         "sqrt(1 + p / G), the ratio even the right model reaches when fitted with p coefficients to G other "
         "subjects (<code>within_floor</code>). <code>share_within</code>: the share of units within their own "
         "SD (about 0.68 for the right model). Units: those of the quantity (its name ends in it; a cycle's "
-        "RMSE in deg; step length and frequency of schwartz2008 dimensionless). Data sets: " + sets
+        "RMSE in deg; a step quantity compared dimensionless is named so: step_length_hat s / L, "
+        "step_frequency_hat f √(L / g)). Data sets: " + sets
         + ". Computed in this build by <code>gaitdata.pipeline.validation</code> (as "
         "<code>benchmarks/validation.py</code> prints it); also " + f"<a href='tables/{TABLE_NAME}.csv'>"
         f"tables/{TABLE_NAME}.csv</a>.</p>")

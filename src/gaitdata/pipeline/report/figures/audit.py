@@ -30,7 +30,7 @@ def _legend(fig: Figure, names) -> None:
     labels += ["Table 1 % cycle equation as printed (X in m/s), where the paper fitted it",
                "the same equation at printed speeds it was not fitted to",
                "Schwartz 2008: extremum of a group mean curve (DERIVED; group speed scaled to the 169 cm adult)"]
-    fig.legend(handles, labels, loc="outside lower center", ncol=3, fontsize=7.5, frameon=False)
+    fig.legend(handles, labels, loc="outside lower center", ncol=2, fontsize=8, frameon=False)
 
 
 def figure_audit_timing(walking_timing: pd.DataFrame, fitted_mps: dict[str, tuple[float, float]]) -> Figure:

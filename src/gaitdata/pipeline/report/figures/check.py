@@ -8,6 +8,8 @@ hidden texts do not count) and its box in pixels, and reports:
 - ``overlap``: two texts whose boxes overlap (more than `OVERLAP_TOLERANCE_PX` each way);
 - ``covers-data``: a text box or a legend inside an axes that covers data of that axes: a
   marker (a star, a measured point), a vertex of a line or of a shaded band;
+- ``small-text``: a text drawn smaller than `MIN_FONT_PT` points (legends, annotations and titles
+  included): at the report's 120 dpi it would be under 13 px on screen, less on paper;
 - ``axis-label``: an axis that shows numeric tick labels without a label, or with a label that
   carries no unit in parentheses or brackets: a group whose first part (before ``,`` or ``;``)
   is one of `UNITS`, e.g. ``(m/s)``, ``[deg]``, ``(% gait cycle; 0 = foot contact)``,
@@ -31,12 +33,15 @@ from matplotlib.lines import Line2D
 from matplotlib.text import Text
 from matplotlib.transforms import Bbox
 
-__all__ = ["OVERLAP_TOLERANCE_PX", "UNIT_PATTERN", "UNITS", "has_unit", "FigureProblem", "DrawnTexts",
+__all__ = ["OVERLAP_TOLERANCE_PX", "MIN_FONT_PT", "UNIT_PATTERN", "UNITS", "has_unit", "FigureProblem", "DrawnTexts",
            "record_drawn_texts",
            "check_figure", "problems_as_dicts"]
 
 #: Two text boxes overlap when they share more than this many pixels in x and in y.
 OVERLAP_TOLERANCE_PX = 1.0
+
+#: The smallest font size a figure's text may have, points.
+MIN_FONT_PT = 8.0
 
 #: A group in parentheses or square brackets of an axis label (its first part must be one of `UNITS`).
 UNIT_PATTERN = re.compile(r"\(([^()]+)\)|\[([^\[\]]+)\]")
@@ -191,6 +196,11 @@ def _covers_data(fig: Figure, boxes, renderer) -> list[FigureProblem]:
     return problems
 
 
+def _small_texts(texts) -> list[FigureProblem]:
+    return [FigureProblem("small-text", f"text {_label(t)!r} is {t.get_fontsize():g} pt, below {MIN_FONT_PT:g} pt")
+            for t in texts if t.get_fontsize() < MIN_FONT_PT - 1e-9]
+
+
 def _numeric(label: str) -> bool:
     text = label.replace("\u2212", "-").replace("%", "").strip()
     try:
@@ -248,7 +258,7 @@ def check_figure(fig: Figure, drawn: DrawnTexts | None = None, renderer=None) ->
         drawn, renderer = record_drawn_texts(fig, fig.canvas.draw)
     texts = [t for t in drawn.texts if t.get_text().strip()]
     boxes = [(t, _box(t, renderer)) for t in texts]
-    return (_outside(fig, boxes) + _overlaps(boxes) + _covers_data(fig, boxes, renderer)
+    return (_outside(fig, boxes) + _overlaps(boxes) + _covers_data(fig, boxes, renderer) + _small_texts(texts)
             + _axis_labels(fig, {id(t) for t in drawn.texts}))
 
 

@@ -53,7 +53,7 @@ def _dimensionless_panel(ax, fit, groups: pd.DataFrame, x_hat, column: int, leve
     ax.set_xlabel("speed v / √(gL) (dimensionless)")
     ax.set_ylabel(f"{word} " + ("s / L" if column == 0 else "f √(L/g)") + " (dimensionless)")
     ax.set_title(f"{word}, dimensionless (measured)", fontsize=9)
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
 
 
@@ -68,13 +68,14 @@ def _scaled_panel(ax, fit, groups: pd.DataFrame, x_hat, column: int, children: d
                 label=f"fit scaled to {label} (L = {leg:.3f} m) — DERIVED")
         ax.plot(groups["speed_hat"] * root, groups[hat] * scale, marker="^", mfc="none", ls="none",
                 color=colour, label=f"group means scaled to {label} — DERIVED")
-    for label, frame in model_curves.items():
+    # one dotted curve per child, in that child's colour (the curves are in the order of the children)
+    for (label, frame), colour in zip(model_curves.items(), SERIES_COLOURS[:3]):
         values = frame[name] * (1.0 if column == 0 else 60.0)
-        ax.plot(frame["speed_mps"], values, color="k", ls=":", lw=1.5, label=label)
+        ax.plot(frame["speed_mps"], values, color=colour, ls=":", lw=2.2, label=label)
     ax.set_xlabel("walking speed (m/s)")
     ax.set_ylabel("step length (m)" if column == 0 else "cadence (steps/min)")
     ax.set_title(f"{word} scaled by dynamic similarity (Hof 1996)", fontsize=9)
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
 
 

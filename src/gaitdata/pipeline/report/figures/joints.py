@@ -52,10 +52,13 @@ _RANGE_PANELS = (("hip_range_deg", "hip flexion − extension range"),
 _RANGE_STYLES = {
     "oberg1994": dict(
         marker="o", color=SOURCE_COLOURS["oberg1994"], ls="none",
-        label="Öberg 1994 pooled, by sex and side (measured) — at the ASSUMED Öberg 1993 mean speed"),
+        label="Öberg 1994 pooled mean ± 1 SD, by sex and side (measured) — at the ASSUMED Öberg 1993 mean speed"),
+    "schreiber2019": dict(
+        marker="D", color=SOURCE_COLOURS["schreiber2019"], mfc="none", ls="none", ms=5,
+        label="Schreiber 2019 adults, each subject x speed (the refit's walkers) — DERIVED range of his extrema"),
     "schwartz2008_mean_curve": dict(
         marker="^", color=SOURCE_COLOURS["schwartz2008"], mfc="none", ls="none",
-        label="Schwartz 2008 extrema of group mean curves — DERIVED (speed scaled to 169 cm adult)"),
+        label="Schwartz 2008 extrema of group mean curves — DERIVED (speed scaled to the reference adult)"),
     "schwartz2008_anova": dict(
         marker="v", color=SOURCE_COLOURS["schwartz2008_anova"], mfc="none", ls="none",
         label="Schwartz 2008 ANOVA: mean max swing flexion − mean max extension — DERIVED"),
@@ -98,8 +101,14 @@ def figure_table1_joint_ranges(table: pd.DataFrame) -> Figure:
         part = table[table["quantity"] == quantity]
         for source, style in _RANGE_STYLES.items():
             rows = part[part["source"] == source]
-            if not rows.empty:
-                ax.plot(rows["speed_mps"], rows["measured"], ms=7, **style)
+            if rows.empty:
+                continue
+            style = {"ms": 7, **style}
+            if rows["measured_sd"].notna().any():  # Öberg's SDs: error bars
+                ax.errorbar(rows["speed_mps"], rows["measured"], yerr=rows["measured_sd"], capsize=3,
+                            **{k: v for k, v in style.items() if k != "ls"}, ls="none")
+            else:
+                ax.plot(rows["speed_mps"], rows["measured"], **style)
         ax.set_title(title)
         ax.set_xlabel("walking speed (m/s)")
         ax.set_ylabel("angle (deg)")
@@ -137,7 +146,10 @@ def figure_table1_timing(table: pd.DataFrame, fitted_mps: dict[str, tuple[float,
         rows = table[(table["quantity"] == quantity) & (table["source"] == "schwartz2008_mean_curve")]
         ax.plot(rows["speed_mps"], rows["measured"], marker="^", color=SOURCE_COLOURS["schwartz2008"],
                 mfc="none", ls="none", ms=7,
-                label="Schwartz 2008 mean-curve extremum — DERIVED (speed scaled to 169 cm adult)")
+                label="Schwartz 2008 mean-curve extremum — DERIVED (speed scaled to the reference adult)")
+        adults = table[(table["quantity"] == quantity) & (table["source"] == "schreiber2019")]
+        ax.plot(adults["speed_mps"], adults["measured"], marker="D", color=SOURCE_COLOURS["schreiber2019"],
+                mfc="none", ls="none", ms=5, label="Schreiber 2019 adults, each subject x speed (measured speed)")
         ax.set_title(quantity.removesuffix("_pct").replace("_", " "), fontsize=9)
         ax.set_ylabel(TIMING_LABEL)
         ax.grid(alpha=0.3)
@@ -176,7 +188,7 @@ def _hip_panel(ax, curves: pd.DataFrame | None, thigh: pd.DataFrame | None, extr
                      f"{row['hip_flexion_deg']:5.1f}° at {row['hip_flexion_pct']:4.1f} %"
                      f" / {row['hip_extension_deg']:5.1f}° at {row['hip_extension_pct']:4.1f} %")
     ax.text(0.99, 0.99, "\n".join(lines), transform=ax.transAxes, ha="right", va="top",
-            fontsize=7, family="monospace", bbox=dict(facecolor="white", alpha=0.8, edgecolor="0.8"))
+            fontsize=8, family="monospace", bbox=dict(facecolor="white", alpha=0.8, edgecolor="0.8"))
     ax.set_title(title, fontsize=9)
     ax.set_xlabel(TIMING_LABEL)
     ax.set_xlim(0, 100)
@@ -228,7 +240,7 @@ def _knee_panel(ax, part: pd.DataFrame, extrema_row, colour: str) -> None:
             ax.plot(at, deg, marker="*", ms=12, color=colour if side == "L" else "white", mec="k", mew=0.6)
             below = name.endswith("extension")  # a minimum: the label goes below it, clear of the curve
             ax.annotate(f"{side}{number} {at:.0f}%", (at, deg), textcoords="offset points",
-                        xytext=(0, -9 if below else 7), ha="center", va="top" if below else "baseline", fontsize=7)
+                        xytext=(0, -9 if below else 7), ha="center", va="top" if below else "baseline", fontsize=8)
 
 
 def figure5_knee_curves(curves: pd.DataFrame, knee_extrema: pd.DataFrame) -> Figure:

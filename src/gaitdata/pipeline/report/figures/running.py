@@ -9,13 +9,14 @@ What is drawn, and as what:
   `gaitdata.pipeline.models.published.SPEED_DOMAINS_MPS` of the run model), dotted outside.
   Labels as printed (the audit finds Table 2's knee stance labels swapped and its thigh
   'Extension' sign unstated; Figure 9 draws both readings).
-- **Measured**: Hamner & Delp 2013, two adults at 2, 3, 4, 5 m/s; one filled marker per
-  subject x speed (extrema found on each mean curve by `gaitdata.pipeline.extrema`; step
-  length and frequency derived from stride time, as the legend says). Thin base: 8 points
-  from 2 people.
+- **Measured**: Hamner & Delp 2013, the runners of `gaitdata.pipeline.models.running.measured_extrema`
+  (their number, speeds and heights are counted from that table wherever a figure states them,
+  `data_statement`); one filled marker per subject x speed in the parameter's colour, one marker
+  shape per runner, named in the legend (extrema found on each mean curve by
+  `gaitdata.pipeline.extrema`; step length and frequency derived from stride time).
 - **Refit** (`gaitdata.pipeline.models.running`): dashed lines over the measured speed range
-  with a 95 % confidence band, at the adult reference leg length (the Hamner subjects' leg
-  length is not known; assumed equal to it).
+  with a 95 % confidence band, labelled with the degree chosen (0 constant, 1 linear, 2
+  quadratic), fitted with each runner's own leg length and drawn at the adult reference leg.
 - **Recovered reads** of [18] (`gaitdata.pipeline.audit.recovery`, optional): hollow grey
   diamonds, labelled DERIVED (inferred from the printed coefficients, not read from [18]).
 """
@@ -33,8 +34,8 @@ from ....scaling import G_MPS2, from_dimensionless, polyval
 from ...models import published, running
 from .style import PARAMETER_COLOURS, RUNNING_REFIT_COLOUR, new_figure, plot_solid_inside
 
-__all__ = ["FIGURE_NAMES", "SPEED_RANGE_MPS", "RunningFigureData", "figure6", "figure7", "figure8", "figure9",
-           "figure10", "all_running_figures"]
+__all__ = ["FIGURE_NAMES", "SPEED_RANGE_MPS", "RUNNER_MARKERS", "DEGREE_NAMES", "RunningFigureData", "data_statement",
+           "degree_name", "figure6", "figure7", "figure8", "figure9", "figure10", "all_running_figures"]
 
 #: Fixed output names (``build/figures/<name>.png``), by figure number.
 FIGURE_NAMES = {
@@ -48,11 +49,19 @@ FIGURE_NAMES = {
 #: Speed axis of every running figure (m/s).
 SPEED_RANGE_MPS = (0.5, 9.5)
 
-_SUBJECT_MARKERS = {"01": "o", "02": "s"}
+#: Marker shapes of the runners, in the order of their subject ids.
+RUNNER_MARKERS = ("o", "s", "^", "D", "v", "P", "X", "<", ">", "h")
 
-_FOOT = ("Solid: Yi 2013 Table 2 (where it was fitted; dotted beyond). Markers: Hamner 2013, "
-         "2 subjects x 4 speeds (thin base).\nDashed: this package's refit with 95 % confidence band, "
-         "at the reference leg length (assumed for the Hamner subjects).")
+#: What a polynomial of each degree is called in a legend.
+DEGREE_NAMES = {0: "constant", 1: "linear", 2: "quadratic", 3: "cubic"}
+
+#: Font size of the figures' notes and legends, points (the figure check's minimum).
+_SMALL_PT = 8.0
+
+
+def degree_name(degree: int) -> str:
+    """``"constant"``, ``"linear"``, ``"quadratic"`` ... for a fit's degree."""
+    return DEGREE_NAMES.get(int(degree), f"degree {int(degree)}")
 
 _KNEE_LABELS = {
     "knee_stance_flexion_deg": "stance flexion", "knee_stance_extension_deg": "stance extension",
@@ -100,6 +109,37 @@ class RunningFigureData:
         self.published = published.model_set()["populations"]["adult"]["run"]["parameters"]
         self.recovered = recovered
 
+    @property
+    def runners(self) -> list[str]:
+        """The runners' subject ids, in order."""
+        return sorted(self.measured["subject"].unique())
+
+    def marker(self, subject: str) -> str:
+        """The runner's marker shape (`RUNNER_MARKERS`)."""
+        return RUNNER_MARKERS[self.runners.index(subject) % len(RUNNER_MARKERS)]
+
+
+def data_statement(measured: pd.DataFrame) -> str:
+    """What the markers are, counted from the table they are drawn from (runners, points, speeds, heights)."""
+    runners = measured.drop_duplicates("subject")
+    speeds = ", ".join(f"{v:g}" for v in sorted(measured["speed_mps"].unique()))
+    return (f"Markers: Hamner 2013, {len(runners)} runners x their speeds ({speeds} m/s), {len(measured)} subject x "
+            f"speed means (a thin base); each runner at his measured height ({runners['height_m'].min():.2f}-"
+            f"{runners['height_m'].max():.2f} m), one marker shape per runner.")
+
+
+def _wrapped(text: str, width_in: float) -> str:
+    """``text`` wrapped to the width of a figure of ``width_in`` inches at `_SMALL_PT` (each paragraph apart)."""
+    import textwrap
+
+    return "\n".join(textwrap.fill(part, int(width_in * 15)) for part in text.split("\n"))
+
+
+def _foot(data: RunningFigureData) -> str:
+    return ("Solid: Yi 2013 Table 2 (where it was fitted; dotted beyond). " + data_statement(data.measured)
+            + f"\nDashed: this package's refit (its degree in the legend) with 95 % confidence band, fitted with "
+            f"each runner's own leg length, drawn at the reference leg length L = {data.leg:.3f} m.")
+
 
 def _recovered_reads(data: RunningFigureData, name: str) -> pd.DataFrame | None:
     """Return the recovered reads of [18] of one Table 2 parameter (None without recovery or reads)."""
@@ -138,11 +178,20 @@ def _draw_published(ax, data: RunningFigureData, name: str, *, sign: float, colo
 
 
 def _draw_measured(ax, data: RunningFigureData, name: str, *, colour: str, label: str) -> None:
-    """One marker per Hamner 2013 subject x speed."""
+    """One marker per Hamner 2013 subject x speed, the runner's shape, the parameter's colour (legend: one entry)."""
     for i, (subject, d) in enumerate(data.measured.groupby("subject")):
-        text = label + " (Hamner 2013, measured; o subject 01, s subject 02)"
-        ax.plot(d["speed_mps"], d[name], ls="none", marker=_SUBJECT_MARKERS.get(subject, "o"),
-                color=colour, ms=6, mec="black", mew=0.4, label=text if i == 0 else "_nolegend_")
+        ax.plot(d["speed_mps"], d[name], ls="none", marker=data.marker(subject), color=colour, ms=6, mec="black",
+                mew=0.4, label=label + " (Hamner 2013, measured; shape = runner)" if i == 0 else "_nolegend_")
+
+
+def _runner_legend_handles(data: RunningFigureData) -> tuple[list, list]:
+    """One grey marker per runner, named with his id and height (the shapes of every panel)."""
+    from matplotlib.lines import Line2D
+
+    heights = data.measured.drop_duplicates("subject").set_index("subject")["height_m"]
+    handles = [Line2D([], [], ls="none", marker=data.marker(s), color="#999999", mec="black", mew=0.4, ms=6)
+               for s in data.runners]
+    return handles, [f"runner {s} ({heights[s]:.2f} m)" for s in data.runners]
 
 
 def _draw_refit(ax, data: RunningFigureData, name: str, *, colour: str, label: str) -> None:
@@ -155,7 +204,7 @@ def _draw_refit(ax, data: RunningFigureData, name: str, *, colour: str, label: s
     ax.fill_between(speeds, from_dimensionless(lo_b, kind, data.leg),
                     from_dimensionless(hi_b, kind, data.leg), color=colour, alpha=0.15, lw=0)
     ax.plot(speeds, from_dimensionless(fit(xh), kind, data.leg), color=RUNNING_REFIT_COLOUR, ls="--", lw=1.3,
-            label=f"refit ({'linear' if fit.degree == 1 else 'quadratic'}, n={fit.n}): {label}")
+            label=f"refit ({degree_name(fit.degree)}, n={fit.n}): {label}")
 
 
 def _draw_parameter(ax, data: RunningFigureData, name: str, *, label: str, colour: str,
@@ -180,14 +229,27 @@ def _autoscale_y(ax, pad: float = 0.08) -> None:
     ax.set_ylim(lo - pad * span, hi + pad * span)
 
 
-def _finish(ax, ylabel: str, title: str) -> None:
+def _finish(ax, ylabel: str, title: str, data: RunningFigureData | None = None) -> None:
+    """Limits, labels and title of a panel (its legend entries go to the figure's legend, `_legend`)."""
     _autoscale_y(ax)
     ax.set_xlim(*SPEED_RANGE_MPS)
     ax.set_xlabel("running speed (m/s)")
     ax.set_ylabel(ylabel)
     ax.set_title(title, fontsize=10)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=6, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=1, frameon=False)
+
+
+def _legend(fig: Figure, axes, data: RunningFigureData, *, ncol: int = 2) -> None:
+    """One legend under the figure: every distinct entry of ``axes``, then one grey marker per runner."""
+    handles, labels = [], []
+    for ax in np.ravel(axes):
+        for handle, label in zip(*ax.get_legend_handles_labels()):
+            if label not in labels:
+                handles.append(handle)
+                labels.append(label)
+    runner_handles, runner_labels = _runner_legend_handles(data)
+    fig.legend(handles + runner_handles, labels + runner_labels, loc="outside lower center", ncol=ncol,
+               fontsize=_SMALL_PT, frameon=False)
 
 
 def _stride_time_panel(ax, data: RunningFigureData, colour: str) -> None:
@@ -200,17 +262,16 @@ def _stride_time_panel(ax, data: RunningFigureData, colour: str) -> None:
     plot_solid_inside(ax, x, published_s, lo, hi, colour=colour, alpha=0.8,
                       label="Yi 2013 Table 2: 2 / step frequency (DERIVED from the published equation)")
     for i, (subject, d) in enumerate(data.measured.groupby("subject")):
-        ax.plot(d["speed_mps"], 2.0 / d[name], ls="none", marker=_SUBJECT_MARKERS.get(subject, "o"), color=colour,
+        ax.plot(d["speed_mps"], 2.0 / d[name], ls="none", marker=data.marker(subject), color=colour,
                 ms=6, mec="black", mew=0.4,
-                label="stride time (Hamner 2013, measured; o subject 01, s subject 02)" if i == 0 else "_nolegend_")
+                label="stride time (Hamner 2013, measured; shape = runner)" if i == 0 else "_nolegend_")
     fit = data.fits[name].fit
     xh = np.linspace(*data.domain_hat, 100)
     speeds = xh * math.sqrt(G_MPS2 * data.leg)
     lo_b, hi_b = (from_dimensionless(b, "frequency", data.leg) for b in fit.confidence_band(xh))
     ax.fill_between(speeds, 2.0 / hi_b, 2.0 / lo_b, color=colour, alpha=0.15, lw=0)
     ax.plot(speeds, 2.0 / from_dimensionless(fit(xh), "frequency", data.leg), color=RUNNING_REFIT_COLOUR, ls="--",
-            lw=1.3, label=f"refit: 2 / step frequency (DERIVED; {'linear' if fit.degree == 1 else 'quadratic'}, "
-                          f"n={fit.n})")
+            lw=1.3, label=f"refit: 2 / step frequency (DERIVED; {degree_name(fit.degree)}, n={fit.n})")
 
 
 def _non_support_panel(ax, data: RunningFigureData) -> None:
@@ -218,7 +279,7 @@ def _non_support_panel(ax, data: RunningFigureData) -> None:
     for i, (subject, d) in enumerate(data.measured.groupby("subject")):
         stride_s = 2.0 / d["step_frequency_steps_per_s"]
         stance = d["stance_pct"] / 100.0
-        marker = _SUBJECT_MARKERS.get(subject, "o")
+        marker = data.marker(subject)
         for fraction, colour, text in (
             (1.0, PARAMETER_COLOURS["hip_flexion"], "one foot off the ground = stride time x (1 - stance %)"),
             (0.5, PARAMETER_COLOURS["hip_extension"],
@@ -248,17 +309,18 @@ def figure6(data: RunningFigureData) -> Figure:
     _draw_parameter(axes[0, 0], data, "step_length_m", label="step length",
                     measured_label="step length (DERIVED: speed / step frequency)",
                     colour=PARAMETER_COLOURS["step_length"])
-    _finish(axes[0, 0], "step length (m)", "Figure 6a: step length")
+    _finish(axes[0, 0], "step length (m)", "Figure 6a: step length", data)
     _draw_parameter(axes[0, 1], data, "step_frequency_steps_per_s", label="step frequency",
                     measured_label="step frequency (DERIVED: 2 / stride time)",
                     colour=PARAMETER_COLOURS["step_frequency"])
-    _finish(axes[0, 1], "step frequency (steps/s)", "Figure 6b: step frequency")
+    _finish(axes[0, 1], "step frequency (steps/s)", "Figure 6b: step frequency", data)
     _stride_time_panel(axes[1, 0], data, PARAMETER_COLOURS["step_frequency"])
-    _finish(axes[1, 0], "stride time (s)", "Figure 6c: stride time (2 steps)")
+    _finish(axes[1, 0], "stride time (s)", "Figure 6c: stride time (2 steps)", data)
     _non_support_panel(axes[1, 1], data)
-    _finish(axes[1, 1], "time off the ground (s)", "Figure 6d: non-support time (no published equation)")
-    fig.suptitle("Adult running: step length, step frequency, stride time and non-support time vs speed.\n"
-                 + _FOOT, fontsize=7.5)
+    _finish(axes[1, 1], "time off the ground (s)", "Figure 6d: non-support time (no published equation)", data)
+    fig.suptitle(_wrapped("Adult running: step length, step frequency, stride time and non-support time vs speed.\n"
+                          + _foot(data), 11), fontsize=_SMALL_PT)
+    _legend(fig, axes, data, ncol=1 if fig.get_figwidth() < 9 else 2)
     return fig
 
 
@@ -270,8 +332,9 @@ def _two_panels(data: RunningFigureData, names, ylabel: str, title: str) -> Figu
             _draw_parameter(ax, data, name, label=_KNEE_LABELS[name],
                             colour=PARAMETER_COLOURS[name.rsplit("_", 1)[0]],
                             measured_label=_MEASURED_LABELS.get(name))
-        _finish(ax, ylabel, title + ": " + " / ".join(_KNEE_LABELS[n] for n in chunk))
-    fig.suptitle(_FOOT, fontsize=7.5)
+        _finish(ax, ylabel, title + ": " + " / ".join(_KNEE_LABELS[n] for n in chunk), data)
+    fig.suptitle(_wrapped(_foot(data), 11), fontsize=_SMALL_PT)
+    _legend(fig, axes, data, ncol=1 if fig.get_figwidth() < 9 else 2)
     return fig
 
 
@@ -305,8 +368,8 @@ def figure8(data: RunningFigureData) -> Figure:
     fig = _two_panels(data, ("knee_stance_flexion_pct", "knee_stance_extension_pct",
                              "knee_swing_flexion_pct", "knee_swing_extension_pct"),
                       "timing (% gait cycle; 0 = foot strike)", "Figure 8: knee timing")
-    fig.suptitle(_FOOT + "\nMeasured markers are the event the name says (stance flexion = loading peak); "
-                 "the audit finds Table 2's stance labels swapped.", fontsize=7.5)
+    fig.suptitle(_wrapped(_foot(data) + "\nMeasured markers are the event the name says (stance flexion = loading "
+                          "peak); the audit finds Table 2's stance labels swapped.", 11), fontsize=_SMALL_PT)
     return fig
 
 
@@ -324,7 +387,7 @@ def figure9(data: RunningFigureData) -> Figure:
     fig, axes = new_figure(11, 6.2, 1, 2)
     _draw_parameter(axes[0, 0], data, "hip_flexion_deg", label="thigh flexion",
                     colour=PARAMETER_COLOURS["hip_flexion"])
-    _finish(axes[0, 0], "thigh to vertical (deg, flexion +)", "Figure 9a: thigh flexion")
+    _finish(axes[0, 0], "thigh to vertical (deg, flexion +)", "Figure 9a: thigh flexion", data)
     ax = axes[0, 1]
     colour = PARAMETER_COLOURS["hip_extension"]
     label = "thigh extension (signed)"
@@ -335,8 +398,9 @@ def figure9(data: RunningFigureData) -> Figure:
     _draw_published(ax, data, "hip_extension_deg", sign=-1.0, colour="#e377c2",
                     label="Yi 2013 Table 2 'Extension' read as a magnitude (drawn as -printed)")
     _finish(ax, "thigh to vertical (deg, flexion +)",
-            "Figure 9b: thigh extension (negative = behind vertical)")
-    fig.suptitle(_FOOT, fontsize=7.5)
+            "Figure 9b: thigh extension (negative = behind vertical)", data)
+    fig.suptitle(_wrapped(_foot(data), 11), fontsize=_SMALL_PT)
+    _legend(fig, axes, data, ncol=1 if fig.get_figwidth() < 9 else 2)
     return fig
 
 
@@ -355,8 +419,9 @@ def figure10(data: RunningFigureData) -> Figure:
     ax = axes[0, 0]
     for name, label in (("hip_flexion_pct", "thigh flexion"), ("hip_extension_pct", "thigh extension")):
         _draw_parameter(ax, data, name, label=label, colour=PARAMETER_COLOURS[name.rsplit("_", 1)[0]])
-    _finish(ax, "timing (% gait cycle; 0 = foot strike)", "Figure 10: thigh timing")
-    fig.suptitle(_FOOT.replace(" Markers", "\nMarkers"), fontsize=7)
+    _finish(ax, "timing (% gait cycle; 0 = foot strike)", "Figure 10: thigh timing", data)
+    fig.suptitle(_wrapped(_foot(data), 7.5), fontsize=_SMALL_PT)
+    _legend(fig, axes, data, ncol=1 if fig.get_figwidth() < 9 else 2)
     return fig
 
 

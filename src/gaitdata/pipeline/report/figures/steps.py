@@ -25,14 +25,15 @@ __all__ = ["SOURCE_STYLE", "figure1_steps_vs_speed", "figure2_step_functions",
            "figure_slope_check"]
 
 
-#: Marker style and legend label of each data set of the adult walking step groups.
+#: Marker style and legend label of each data set of the adult walking step groups (``{n}``: its
+#: groups, counted in the table drawn).
 SOURCE_STYLE = {
     "oberg1993": dict(marker="o", color=SOURCE_COLOURS["oberg1993"],
-                      label="Öberg 1993 (12 adult groups, normal speed)"),
+                      label="Öberg 1993 ({n} adult groups, normal speed)"),
     "hollman2011": dict(marker="s", color=SOURCE_COLOURS["hollman2011"],
-                        label="Hollman 2011 (8 groups aged 70+, usual speed; step = stride/2, derived)"),
+                        label="Hollman 2011 ({n} groups aged 70+, usual speed; step = stride/2, derived)"),
     "schwartz2008": dict(marker="^", color=SOURCE_COLOURS["schwartz2008"], mfc="none",
-                         label="Schwartz 2008 children, 5 speed groups — DERIVED: scaled to 169 cm adult"),
+                         label="Schwartz 2008 children, {n} speed groups — DERIVED: scaled to the reference adult"),
 }
 
 #: Style of each data set of the product check (published curves are lines).
@@ -69,7 +70,8 @@ def _group_points(ax, groups: pd.DataFrame, column: str, factor: float = 1.0) ->
         part = groups[groups["source"] == source]
         if part.empty:
             continue
-        ax.plot(part["speed_mps"], part[column] * factor, ls="none", ms=6, **style)
+        ax.plot(part["speed_mps"], part[column] * factor, ls="none", ms=6,
+                **dict(style, label=style["label"].format(n=len(part))))
 
 
 def figure1_steps_vs_speed(groups: pd.DataFrame, bohannon: pd.DataFrame | None = None) -> Figure:
@@ -131,10 +133,10 @@ def _step_function_panel(ax, fit, name: str, ylabel: str, leg_length_m: float, l
     ax.fill_between(speeds, lo * scale, hi * scale, color=SERIES_COLOURS[3], alpha=0.25, lw=0,
                     label=f"quadratic over the {fit.n} group means: {level:.0%} confidence band")
     ax.plot(speeds, fit(x_hat) * scale, color=SERIES_COLOURS[3], ls="--", lw=1.6,
-            label=f"quadratic in v/√(gL) over the {fit.n} group means (the step-row table's fit)")
+            label=f"quadratic in v/√(gL) over the {fit.n} group means (a comparison fit, not the refit)")
     ax.plot(_TABLE1_SPEEDS_MPS, published_walk_parameter(name, _TABLE1_SPEEDS_MPS), color=PUBLISHED_COLOUR,
             lw=2, label="Yi 2013 Table 1 equation (X in m/s)")
-    ax.set_title(f"{ylabel.split(' (')[0]}: 25-group quadratic R² = {fit.r_squared:.3f} (dimensionless)"
+    ax.set_title(f"{ylabel.split(' (')[0]}: {fit.n}-group quadratic R² = {fit.r_squared:.3f} (dimensionless)"
                  + domain, fontsize=9)
 
 
@@ -143,7 +145,7 @@ def _subject_points(ax, subjects: pd.DataFrame | None, name: str) -> None:
     if subjects is not None:
         ax.plot(subjects["speed_mps"], subjects[name], ls="none", marker="D", mfc="none", ms=5,
                 color=SOURCE_COLOURS["schreiber2019"],
-                label=f"Schreiber 2019: {len(subjects)} subject x speed means — DERIVED: scaled to the 169 cm adult")
+                label=f"Schreiber 2019: {len(subjects)} subject x speed means — DERIVED: scaled to the reference adult")
 
 
 def figure2_step_functions(groups: pd.DataFrame, fits: dict, leg_length_m: float, level: float = 0.95, *,
@@ -185,7 +187,7 @@ def figure2_step_functions(groups: pd.DataFrame, fits: dict, leg_length_m: float
         ax.set_ylabel(ylabel)
         ax.grid(alpha=0.3)
     legend_below(fig, axes[0, 0])
-    fig.suptitle(f"Figure 2 — step functions of speed at the 169 cm reference adult (leg length "
+    fig.suptitle(f"Figure 2 — step functions of speed at the reference adult (leg length "
                  f"{leg_length_m:.3f} m): published and refitted", fontsize=10)
     return fig
 

@@ -229,8 +229,23 @@ def save_table(table: pd.DataFrame, name: str, *, directory: Path | None = None,
     pathlib.Path
     """
     path = _output_path(name, ".csv", directory, "tables")
-    table.to_csv(path, index=False, float_format=float_format, lineterminator="\n")
+    _without_noise(table).to_csv(path, index=False, float_format=float_format, lineterminator="\n")
     return path
+
+
+#: |R²| below this is floating-point noise of a fit that explains nothing (a constant): written 0.
+_R_SQUARED_NOISE = 1e-12
+
+
+def _without_noise(table: pd.DataFrame) -> pd.DataFrame:
+    """``table`` with every R² column's floating-point noise about 0 (-2.2e-16 for a constant fit) written 0."""
+    columns = [c for c in table.columns if "r_squared" in str(c) and pd.api.types.is_float_dtype(table[c])]
+    if not columns:
+        return table
+    out = table.copy()
+    for column in columns:
+        out[column] = out[column].mask(out[column].abs() < _R_SQUARED_NOISE, 0.0)
+    return out
 
 
 def legend_below(fig: Figure, axes, *, ncol: int = 2, fontsize: float = 8) -> None:

@@ -21,6 +21,21 @@ from .style import new_figure
 JOINT_LABELS = {"hip": "hip, thigh to vertical (deg)", "knee": "knee flexion (deg)",
                 "shoulder": "shoulder, upper arm to vertical (deg)"}
 
+#: Font size of legends and notes, points (the figure check's minimum).
+_SMALL_PT = 8.0
+
+
+def transition_band_mps(model, **options) -> tuple[float, float] | None:
+    """The planner's walk -> run blend band (m/s) for these options (``population``, ``height_cm``, ...), or None.
+
+    Read from a plan's own record (``Trajectory.plan["transition_band_mps"]``): the figure shades
+    what the planner blends.
+    """
+    speed = model.speed_domain_mps(population=options.get("population", "adult"), gait="walk")[0]
+    plan = trajectory.plan_trajectory(model, speed, 50.0, duration_s=0.1, **options).plan
+    band = plan.get("transition_band_mps")
+    return tuple(band) if band else None
+
 
 def _speed_colours(n: int):
     from matplotlib import colormaps
@@ -32,7 +47,10 @@ def _speed_colours(n: int):
 def _notes_footer(fig: Figure, notes) -> None:
     """Print the plans' notes under a figure (one line each)."""
     if notes:
-        fig.supxlabel("\n".join(f"note: {note}" for note in notes), fontsize=7)
+        import textwrap
+
+        width = int(fig.get_figwidth() * 15)
+        fig.supxlabel("\n".join(textwrap.fill(f"note: {note}", width) for note in notes), fontsize=_SMALL_PT)
 
 
 def _plan_notes(frame: pd.DataFrame) -> list:
@@ -72,12 +90,12 @@ def cycle_table(model, speeds_mps, *, points: int = 201, **options) -> pd.DataFr
 
 
 def figure_cycles(table: pd.DataFrame, *, title: str) -> Figure:
-    """Hip and knee over one cycle at several speeds, control points marked."""
-    fig, axes = new_figure(10.0, 4.2, 1, 2)
+    """Hip, knee and shoulder over one cycle at several speeds, the hip's and knee's control points marked."""
+    fig, axes = new_figure(13.0, 4.6, 1, 3)
     speeds = list(dict.fromkeys(table["speed_mps"]))
     colours = _speed_colours(len(speeds))
     controls = table.attrs.get("control_points")
-    for ax, joint in zip(axes[0], ("hip", "knee")):
+    for ax, joint in zip(axes[0], ("hip", "knee", "shoulder")):
         for speed, colour in zip(speeds, colours):
             d = table[table["speed_mps"] == speed]
             ax.plot(d["cycle_pct"], d[f"{joint}_deg"], color=colour,
@@ -89,7 +107,8 @@ def figure_cycles(table: pd.DataFrame, *, title: str) -> Figure:
         ax.set_ylabel(JOINT_LABELS[joint])
         ax.set_xlim(0, 100)
         ax.grid(alpha=0.3)
-    axes[0][1].legend(fontsize=7, loc="upper left")
+    handles, labels = axes[0][0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="outside lower center", ncol=4, fontsize=_SMALL_PT, frameon=False)
     fig.suptitle(title + " — dots: control points from GaitModel.params", fontsize=10)
     _notes_footer(fig, _plan_notes(table))
     return fig
@@ -98,20 +117,20 @@ def figure_cycles(table: pd.DataFrame, *, title: str) -> Figure:
 def figure_startup(frame, *, title: str) -> Figure:
     """A speed profile and the planned joint angles against time (a `Trajectory` or its DataFrame).
 
-    One panel each for the speed, the hips, the knees and the shoulders (the planner's shoulder:
-    the measured arm swing by default, `gaitdata.trajectory.arm`); legends beside the panels, where
-    they cover no curve.
+    One panel each for the speed, the distance covered, the hips, the knees and the shoulders (the
+    planner's shoulder: the measured arm swing by default, `gaitdata.trajectory.arm`); legends
+    beside the panels, where they cover no curve.
     """
-    fig, axes = new_figure(11.0, 8.5, 4, 1, sharex=True)
+    fig, axes = new_figure(11.0, 10.0, 5, 1, sharex=True)
     t = np.asarray(frame["time_s"])
     speed = np.asarray(frame["speed_mps"])
     distance = np.concatenate([[0.0], np.cumsum(0.5 * (speed[1:] + speed[:-1]) * np.diff(t))])
-    ax = axes[0][0]
-    ax.plot(t, speed * 3.6, color="k", label="speed (km/h)")
-    ax.plot(t, distance, color="tab:blue", ls="--", label="distance (m)")
-    ax.set_ylabel("speed (km/h),\ndistance (m)")
-    panels = [ax]
-    for ax, joint in ((axes[1][0], "hip"), (axes[2][0], "knee"), (axes[3][0], "shoulder")):
+    axes[0][0].plot(t, speed * 3.6, color="k", label="speed")
+    axes[0][0].set_ylabel("speed (km/h)")
+    axes[1][0].plot(t, distance, color="tab:blue", label="distance covered")
+    axes[1][0].set_ylabel("distance (m)")
+    panels = [axes[0][0], axes[1][0]]
+    for ax, joint in ((axes[2][0], "hip"), (axes[3][0], "knee"), (axes[4][0], "shoulder")):
         ax.plot(t, frame[f"{joint}_right_deg"], color="tab:red", label=f"{joint} right")
         ax.plot(t, frame[f"{joint}_left_deg"], color="tab:blue", label=f"{joint} left")
         ax.set_ylabel(JOINT_LABELS[joint].replace(" (deg)", "\n(deg)"))
@@ -119,15 +138,18 @@ def figure_startup(frame, *, title: str) -> Figure:
     for ax in panels:
         ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
         ax.grid(alpha=0.3)
-    axes[3][0].set_xlabel("time (s)")
+    axes[4][0].set_xlabel("time (s)")
     fig.suptitle(title, fontsize=10)
     _notes_footer(fig, _plan_notes(frame))
     return fig
 
 
-def figure_motor_requirements(table: pd.DataFrame, *, title: str) -> Figure:
-    """Peak angular velocity and acceleration per joint against speed (one line per population)."""
-    fig, axes = new_figure(10.0, 4.2, 1, 2)
+def figure_motor_requirements(table: pd.DataFrame, *, title: str, bands: dict | None = None) -> Figure:
+    """Peak angular velocity and acceleration per joint against speed (one line per population).
+
+    ``bands``: population -> the walk -> run blend band (m/s, `transition_band_mps`), shaded.
+    """
+    fig, axes = new_figure(10.0, 4.6, 1, 2)
     styles = {"hip": dict(color="tab:red", lw=2.5), "knee": dict(color="tab:blue", lw=1.5),
               "shoulder": dict(color="tab:green", lw=1.0)}
     populations = list(dict.fromkeys(table.get("population", pd.Series(["adult"] * len(table)))))
@@ -137,10 +159,14 @@ def figure_motor_requirements(table: pd.DataFrame, *, title: str) -> Figure:
         for (population, joint), d in table.groupby(["population", "joint"], sort=False):
             series = f"{population} {joint}"
             ax.plot(d["speed_mps"], d[column], ls=dashes[population], label=series, **styles[joint])
+        for (population, band), shade in zip((bands or {}).items(), ("#bbbbbb", "#e0e0e0")):
+            if band:
+                ax.axvspan(*band, color=shade, alpha=0.6, lw=0, label=f"{population}: walk -> run blend")
         ax.set_xlabel("speed (m/s)")
         ax.set_ylabel(axis_label)
         ax.grid(alpha=0.3)
-    axes[0][0].legend(fontsize=7)
+    handles, labels = axes[0][0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="outside lower center", ncol=4, fontsize=_SMALL_PT, frameon=False)
     fig.suptitle(title, fontsize=10)
     _notes_footer(fig, _plan_notes(table))
     return fig
