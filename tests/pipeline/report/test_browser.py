@@ -1,7 +1,10 @@
 """The report in headless Chromium, offline: every page of the shared build (conftest.py) loads clean.
 
+At 1280 px, on a 390 px phone and printed on A4: no sideways scroll, nothing clipped; axe-core finds no
+serious or critical accessibility violation; no page holds a path of the machine that built it.
 Chromium and ChromeDriver are Debian's packages; `browser.ensure_chromium` installs them when they
-are missing (as root, as on CI), and the test fails, never skips, when they cannot be had.
+are missing (as root, as on CI), and the test fails, never skips, when they cannot be had; axe-core
+comes with the ``test`` extra (axe-selenium-python-nhsuk).
 """
 
 from __future__ import annotations
@@ -35,8 +38,20 @@ def test_every_page_is_checked(build, reports):
 
 
 def test_no_page_has_a_problem(reports):
-    """Links and images resolve, no console error, nothing off the build, no sideways scrolling at 1280 px."""
+    """Links and images resolve, no console error, nothing off the build, no machine path, no serious or critical
+    accessibility violation, and at 1280 px, 390 px and on A4 paper no sideways scroll and nothing clipped.
+    """
     assert {r.page: r.problems for r in reports if r.problems} == {}
+
+
+def test_every_page_was_checked_in_every_view_and_by_axe(reports):
+    """Each page has its width at 1280 px, 390 px and on A4 (none wider than the view) and axe-core's verdict."""
+    for r in reports:
+        assert r.widths == {"desktop": browser.WIDTH_PX, "phone": browser.PHONE_WIDTH_PX,
+                            "print": browser.PRINT_WIDTH_PX}, r.page
+        assert r.clipped == {"desktop": 0, "phone": 0, "print": 0}, r.page
+        assert set(r.violations_by_impact()) == set(browser.IMPACTS)
+        assert not any(v["impact"] in browser.BLOCKING_IMPACTS for v in r.violations), r.page
 
 
 def test_every_figure_loaded_on_the_index(build, reports):
@@ -44,32 +59,57 @@ def test_every_figure_loaded_on_the_index(build, reports):
 
 
 def test_screenshots_are_written(reports):
+    """A full-page PNG per screen view at its width, and the page printed on A4 as a PDF."""
     for r in reports:
-        data = r.screenshot.read_bytes()
-        assert data[:8] == PNG_SIGNATURE
-        assert int.from_bytes(data[16:20], "big") == browser.WIDTH_PX, r.page
+        for view, width in (("desktop", browser.WIDTH_PX), ("phone", browser.PHONE_WIDTH_PX)):
+            data = r.screenshots[view].read_bytes()
+            assert data[:8] == PNG_SIGNATURE
+            assert int.from_bytes(data[16:20], "big") == width, (r.page, view)
+        assert r.screenshots["print"].read_bytes()[:5] == b"%PDF-", r.page
 
 
 def test_the_check_finds_broken_pages(tmp_path, chromium):
-    """A missing file, a missing anchor, a broken image, a script from the network, a console error and a
-    page wider than the window are each reported.
+    """A missing file, a missing anchor, a broken image, a script from the network, a console error, a page
+    wider than the window, an image without alt text, unreadable grey text and a machine path are each reported;
+    a page that is fine at 1280 px but wider than a phone, or cut on paper, is reported for that view only.
     """
     build = tmp_path / "build"
     (build / "html").mkdir(parents=True)
     (build / "index.html").write_text(
-        "<!DOCTYPE html><html><head><title>broken</title>"
-        "<script src='https://cdn.example.invalid/x.js'></script></head><body>"
+        "<!DOCTYPE html><html lang='en'><head><title>broken</title>"
+        "<script src='https://cdn.example.invalid/x.js'></script></head><body><main>"
         "<a href='missing.html'>a</a> <a href='#nowhere'>b</a> <a href='html/page.html'>c</a>"
-        "<img src='figures/none.png' alt='none'><div style='width:3000px'>wide</div>"
-        "<script>console.error('broken on purpose')</script></body></html>", encoding="utf-8")
-    (build / "html" / "page.html").write_text("<!DOCTYPE html><html><head><title>fine</title></head>"
-                                              "<body><a href='../index.html'>back</a></body></html>")
+        "<img src='figures/none.png'><div style='width:3000px'>wide</div>"
+        "<p style='color:#bbb'>grey on white</p><p>built in /home/builder/gaitdata</p>"
+        "<script>console.error('broken on purpose')</script></main></body></html>", encoding="utf-8")
+    (build / "html" / "page.html").write_text(
+        "<!DOCTYPE html><html lang='en'><head><title>fine on a desktop</title>"
+        "<meta name='viewport' content='width=device-width, initial-scale=1'></head>"
+        "<body><main><a href='../index.html'>back</a><div style='width:760px'>a fixed chart</div>"
+        "<div style='overflow:hidden;width:100%'><p style='width:900px;white-space:nowrap'>a table cut on paper, "
+        "text text text text text text text text text text text text text text text text text</p></div>"
+        "</main></body></html>")
     index, page = browser.check_report(build, screenshots=None)
     text = " | ".join(index.problems)
     for expected in ("missing file", "missing anchor #nowhere", "image did not load", "console error",
-                     "request off the build: https://cdn.example.invalid/x.js", "scrolls sideways"):
+                     "request off the build: https://cdn.example.invalid/x.js", "scrolls sideways at 1280 px",
+                     "accessibility (critical): image-alt", "accessibility (serious): color-contrast",
+                     "a path of the machine that built it: /home/builder"):
         assert expected in text
-    assert page.problems == []
+    assert page.widths["desktop"] == browser.WIDTH_PX and page.widths["phone"] > browser.PHONE_WIDTH_PX
+    assert any("scrolls sideways at 390 px" in p for p in page.problems)
+    assert page.clipped["print"] > 0 and any("beyond the edge on A4 paper" in p for p in page.problems)
+    assert not any("1280 px" in p for p in page.problems)
+
+
+def test_machine_paths_finds_the_build_machine_and_not_base64():
+    """The repository, the build directory and a home directory are found; an embedded image's text is not."""
+    text = ("<img src='data:image/png;base64,AAAA/home/xBBBB/tmp/yCC'> see /work/wt/x/src/a.py:12 and "
+            "C:\\Users\\me\\gaitdata; fine: build/tables/x.csv, https://example.org/home/y")
+    found = browser.machine_paths(text, roots=["/work/wt/x"])
+    assert found[0].startswith("/work/wt/x/src/a.py") and any(p.startswith("C:") for p in found)
+    assert not any("xBBBB" in p or "example.org" in p for p in found)
+    assert browser.machine_paths("build/tables/x.csv and ../index.html") == []
 
 
 # -- the interactive page ------------------------------------------------------------------------------
@@ -140,7 +180,7 @@ def test_the_explorer_shows_what_gaitdata_params_says(build, explorer_page, caps
     assert set(shown) == {k for k, v in values.items() if v is not None}
     for name, text in shown.items():
         assert ("†" in text) == (name in status["outside_data_mps"]), name
-        number, truth = float(text.rstrip(" †")), float(values[name])
+        number, truth = float(text.split()[0]), float(values[name])
         assert number == pytest.approx(truth, rel=5e-3, abs=5e-3 * max(abs(truth), 1.0)), name
         assert abs(number - truth) <= bounds[name] + 5e-4 * abs(truth) + 1e-12, name
 
@@ -206,3 +246,77 @@ def test_changing_the_speed_changes_the_drawn_cycle(explorer_page):
     fast = _cycles(explorer_page)
     assert np.ptp(fast["hip"]) > np.ptp(slow["hip"]) + 1.0     # a faster walk swings the thigh further
     assert explorer_page.find_element("id", "cycle_knee").get_attribute("points") != ""
+
+
+def _message(driver) -> str:
+    return driver.find_element("id", "message").text
+
+
+def test_the_explorer_reads_a_decimal_comma_and_refuses_what_is_not_a_number(explorer_page):
+    """"5,5" is 5.5 km/h; "0x10", "55 km/h", "1e1" and "5,5,5" are refused by name, never read as another number."""
+    _pick(explorer_page, population="adult", model_set="refit", speed_unit="kmh", height_cm="180", speed="5,5")
+    comma = _shown(explorer_page)
+    _set(explorer_page, "speed", "5.5")
+    assert comma == _shown(explorer_page) and comma
+    for text in ("0x10", "55 km/h", "1e1", "5,5,5", ""):
+        _set(explorer_page, "speed", text)
+        assert _shown(explorer_page) == {} and "not a number" in _message(explorer_page), text
+    _set(explorer_page, "speed", "5")
+    _set(explorer_page, "height_cm", "180,0")
+    assert _shown(explorer_page) and _message(explorer_page) == ""
+
+
+def test_the_explorer_shows_the_intervals_gaitdata_params_gives(explorer_page, capsys, gaitdata_params):
+    """The 95 % interval beside each fitted value is ``gaitdata params --json``'s, to 3 significant digits."""
+    _pick(explorer_page, population="child", model_set="refit", speed_unit="kmh", height_cm="115.4", speed="4")
+    shown = dict(explorer_page.execute_script("return Array.from(document.querySelectorAll('#values tr'))"
+                                              ".map(r => [r.dataset.name, r.children[2].textContent])"))
+    status = gaitdata_params(capsys, 4.0, "child", 115.4, "refit")
+    intervals = status["prediction_interval_95"]
+    assert intervals and {name for name, text in shown.items() if text} == set(intervals)
+    for name, (lo, hi) in intervals.items():
+        page_lo, page_hi = (float(x) for x in shown[name].split(" to "))
+        assert (page_lo, page_hi) == pytest.approx((lo, hi), rel=5e-3, abs=5e-3), name
+
+
+def test_the_explorer_keeps_its_state_in_the_address(build, explorer_page):
+    """A link with the fields in its fragment opens that view; changing a field writes it into the address."""
+    page = (build.build_dir / "explorer.html").resolve().as_uri()
+    explorer_page.get(page + "#population=child&model_set=refit&height_cm=131&speed=3&speed_unit=kmh")
+    assert explorer_page.find_element("id", "population").get_attribute("value") == "child"
+    assert explorer_page.find_element("id", "height_cm").get_attribute("value") == "131"
+    linked = _shown(explorer_page)
+    assert linked
+    _set(explorer_page, "speed", "4")
+    assert "speed=4" in explorer_page.execute_script("return location.hash")
+    explorer_page.get(page + "#population=child&model_set=refit&height_cm=131&speed=3&speed_unit=kmh")
+    assert _shown(explorer_page) == linked
+
+
+def test_the_explorer_states_its_height_range_beside_the_field(explorer_page):
+    """The table's adult heights and the command line's wider range are said next to the height field."""
+    from gaitdata.model import HEIGHT_RANGE_CM
+    from gaitdata.pipeline.report.explorer_table import HEIGHTS_CM
+
+    _pick(explorer_page, population="adult", model_set="refit", speed_unit="kmh", height_cm="180", speed="5")
+    text = explorer_page.find_element("id", "height_range").text
+    assert f"{HEIGHTS_CM['adult'][0]}-{HEIGHTS_CM['adult'][-1]} cm" in text
+    assert f"{HEIGHT_RANGE_CM[0]:g}-{HEIGHT_RANGE_CM[1]:g} cm" in text
+    _set(explorer_page, "height_cm", "215")
+    assert "gaitdata params takes" in _message(explorer_page) and _shown(explorer_page) == {}
+
+
+def test_the_explorer_flags_extrapolated_inputs_of_derived_values_and_physical_ranges(explorer_page):
+    """A derived value of an extrapolated input is flagged ‡; a timing outside 0-100 % and an angle beyond the
+    physical range are flagged !, as well as extrapolated ones †.
+    """
+    flags = explorer_page.execute_script(
+        "const r = {values: {knee_swing_range_deg: 40, knee_swing_flexion_deg: 60, hip_flexion_pct: -19.75, "
+        "knee_stance_extension_deg: -137.9}, outside: {knee_swing_flexion_deg: [2, 4]}, "
+        "units: {knee_swing_range_deg: 'deg', knee_swing_flexion_deg: 'deg', hip_flexion_pct: '%cycle', "
+        "knee_stance_extension_deg: 'deg'}};"
+        "return Object.fromEntries(Object.keys(r.values).map(n => [n, flags(r, n).join('; ')]));")
+    assert flags["knee_swing_flexion_deg"].startswith("† outside its own data")
+    assert flags["knee_swing_range_deg"].startswith("‡ derived from extrapolated knee_swing_flexion_deg")
+    assert flags["hip_flexion_pct"].startswith("! outside one gait cycle")
+    assert flags["knee_stance_extension_deg"].startswith("! outside the physical range")

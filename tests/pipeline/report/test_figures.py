@@ -93,7 +93,7 @@ def test_running_published_curves_are_solid_only_where_table2_was_fitted():
 
 def test_figure9_draws_both_readings_of_table2_extension():
     fig = running_figures.figure9(running_figures.RunningFigureData())
-    labels = [t.get_text() for t in fig.axes[1].get_legend().get_texts()]
+    labels = [t.get_text() for t in fig.legends[0].get_texts()]
     assert any("signed angle" in label for label in labels)
     assert any("magnitude" in label for label in labels)
 
@@ -115,3 +115,78 @@ def test_figure2_draws_what_the_library_gives_with_its_prediction_band():
     assert (np.asarray(lo) < line.get_ydata()).all() and (line.get_ydata() < np.asarray(hi)).all()
     lo_mps, hi_mps = model.speed_domain_mps(population="adult", gait="walk")
     assert speeds.min() == pytest.approx(lo_mps) and speeds.max() == pytest.approx(hi_mps)
+
+
+@pytest.fixture(scope="module")
+def running_data():
+    return running_figures.RunningFigureData()
+
+
+def _legend_texts(fig) -> list[str]:
+    return [t.get_text() for legend in fig.legends for t in legend.get_texts()]
+
+
+@pytest.mark.parametrize("number", [6, 7, 8, 9, 10])
+def test_running_figures_name_every_runner_and_each_fits_degree(running_data, number):
+    """One marker shape per runner, each named with his height; a refit's label names its degree (0 constant)."""
+    fig = getattr(running_figures, f"figure{number}")(running_data)
+    texts = _legend_texts(fig)
+    runners = running_data.measured.drop_duplicates("subject")
+    for row in runners.itertuples(index=False):
+        assert f"runner {row.subject} ({row.height_m:.2f} m)" in texts, (number, row.subject)
+    assert len({running_data.marker(s) for s in running_data.runners}) == len(runners)
+    refits = [t for t in texts if t.startswith("refit (") and "n=" in t]
+    assert refits and all(t.split("(")[1].split(",")[0] in running_figures.DEGREE_NAMES.values() for t in refits)
+
+
+def test_figure7_names_each_knee_fit_by_its_degree(running_data):
+    """The four knee fits' labels say constant, linear or quadratic as the fit's degree is (not always quadratic)."""
+    texts = _legend_texts(running_figures.figure7(running_data))
+    for name in ("knee_stance_flexion_deg", "knee_stance_extension_deg", "knee_swing_flexion_deg",
+                 "knee_swing_extension_deg"):
+        fit = running_data.fits[name].fit
+        label = running_figures._KNEE_LABELS[name]
+        expected = f"refit ({running_figures.degree_name(fit.degree)}, n={fit.n}): {label}"
+        assert expected in texts, (name, [t for t in texts if t.endswith(label)])
+
+
+def test_the_running_statement_counts_the_data_drawn(running_data):
+    """The figures' note says as many runners, points and speeds as the table they draw, whatever it holds."""
+    text = running_figures.data_statement(running_data.measured)
+    measured = running_data.measured
+    assert f"{measured['subject'].nunique()} runners" in text and f"{len(measured)} subject x speed means" in text
+    fewer = measured[measured["subject"].isin(sorted(measured["subject"].unique())[:3])]
+    fewer = fewer[fewer["speed_mps"] < 5]
+    other = running_figures.data_statement(fewer)
+    assert "3 runners" in other and f"{len(fewer)} subject x speed means" in other and "5 m/s" not in other
+
+
+def test_the_figure_check_finds_text_below_8_pt():
+    from gaitdata.pipeline.report.figures import check
+
+    fig, axes = style.new_figure(4, 3)
+    ax = axes[0, 0]
+    ax.plot([0, 1], [0, 1], label="a line")
+    ax.set_xlabel("speed (m/s)")
+    ax.set_ylabel("step length (m)")
+    ax.legend(fontsize=7, loc="lower right")
+    assert [p.kind for p in check.check_figure(fig)] == ["small-text"]
+    ax.legend(fontsize=check.MIN_FONT_PT, loc="lower right")
+    assert check.check_figure(fig) == []
+
+
+def test_figure11_draws_each_childs_json_curve_in_its_own_style():
+    """The coefficient JSON's curves of the two children are told apart (not two identical black dotted entries)."""
+    from gaitdata import GaitModel
+    from gaitdata.pipeline.report import children
+    from gaitdata.pipeline.report.figures import children as children_figures
+    from gaitdata.pipeline.sources import schwartz2008
+
+    legs = children.child_leg_lengths_m()
+    curves = children.child_walking_curves(GaitModel.load(), legs)
+    fig = children_figures.figure11_children_walking(schwartz2008.dimensionless_parameters(),
+                                                     refit.fit_steps(refit.children_step_groups()), legs,
+                                                     model_curves=curves)
+    lines = [ln for ln in fig.axes[2].get_lines() if ln.get_label() in curves]
+    assert len(lines) == len(curves) == 2
+    assert len({(ln.get_color(), ln.get_linestyle()) for ln in lines}) == 2

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import html
 import re
 from pathlib import Path
 
@@ -48,13 +49,19 @@ def test_every_table_column_has_a_unit_and_a_description():
 
 
 def test_the_missing_sources_are_in_the_build_and_on_the_page(build, index_html, page_tables):
+    """The build's copy opens with plain pandas.read_csv (no # lines), snake_case names, every source's row."""
+    import pandas as pd
+
     source = paths.raw_dir() / "yi2013" / "missing_sources.csv"
     copy = build.build_dir / "tables" / f"{index.MISSING_SOURCES_TABLE}.csv"
-    assert copy.read_bytes() == source.read_bytes()
+    table = pd.read_csv(copy)
+    assert list(table.columns) == ["reference", "study", "used_for", "status"]
+    assert all(re.fullmatch(r"[a-z_]+", c) for c in table.columns)
+    raw = pd.read_csv(source, comment="#")
+    assert table["study"].tolist() == raw["study"].tolist() and table["used_for"].tolist() == raw.iloc[:, 2].tolist()
     rows = [r for r in page_tables(index_html).tables if r[0] == "missing"][0][1]
-    references = [line.split(",", 1)[0] for line in source.read_text(encoding="utf-8").splitlines()
-                  if line and not line.startswith(("#", "reference"))]
-    assert [row[0] for row in rows[1:]] == references
+    assert [row[0] for row in rows[1:]] == raw["reference"].tolist()
+    assert html.escape(index.missing_sources_note()) in index_html  # the raw file's comment, on the page
 
 
 def test_errata_are_every_finding_errors_first_in_full(build, index_html, page_tables):
@@ -77,7 +84,7 @@ def test_scenario_numbers_are_what_gaitdata_params_says(index_html, capsys, page
     header, by_name = rows[0], {row[0]: row for row in rows[1:]}
     checked = 0
     for column, title in enumerate(header[2:], 2):
-        if title.endswith("PI"):
+        if title.endswith("PI") or not title[0].isdigit():  # an interval, or the source column
             continue
         speed_kmh, model_set = float(title.split()[0]), title.split()[-1]
         has_interval = column + 1 < len(header) and header[column + 1].endswith("PI")
@@ -215,6 +222,32 @@ def test_the_presets_page_has_every_preset_with_its_numbers(build, page_tables):
     assert "the protocol calls this target 'running'" in text  # Euro NCAP's child at 5 km/h walks, and says so
 
 
+def test_the_presets_page_gives_every_parameter_with_its_interval(build, page_tables):
+    """Every value gaitdata params gives at a preset's steady speed, its 95 % interval where it has one, no 'None',
+    the arms as the plan moves them, and no reference a reader cannot follow (an issue number).
+    """
+    from gaitdata import GaitModel
+    from gaitdata.scenarios import presets
+
+    text = (build.build_dir / "presets.html").read_text(encoding="utf-8").replace("&#x27;", "'")
+    assert "None" not in re.sub(r"<[^>]+>", " ", text) and not re.search(r"\bissue \d+", text)
+    model = GaitModel.load(build.export_path)
+    tables = page_tables(text).tables
+    for preset in presets():
+        mine = [rows for heading, rows in tables if heading == preset.name]
+        facts = dict(row for row in mine[0][1:])
+        assert facts["arms"].startswith("still" if preset.shoulder_factor == 0 else "swing as measured"), preset.name
+        if not preset.moving:
+            continue
+        options = preset.plan_options()
+        truth = model.params(preset.speed_mps, population=preset.target_class, height_cm=preset.height_m * 100,
+                             gait=options["gait"])
+        rows = {row[0]: row for row in mine[1][1:]}
+        assert set(rows) == set(truth), preset.name
+        for name, (lo, hi) in truth.prediction_intervals.items():
+            assert rows[name][2] == f"{float(lo):.4g} to {float(hi):.4g}", (preset.name, name)
+
+
 def test_every_preset_has_its_figure_and_it_passes_the_figure_check(build):
     """presets/preset_<name>.png for every preset, shown on the page, with no figure-check problem listed."""
     from gaitdata.pipeline.report.presets import FIGURE_DIR
@@ -225,3 +258,146 @@ def test_every_preset_has_its_figure_and_it_passes_the_figure_check(build):
         name = f"{FIGURE_DIR}/preset_{preset.name}.png"
         assert (build.build_dir / name).stat().st_size > 10_000 and f"src='{name}'" in text, name
     assert "Figure check:" not in text
+
+
+# -- what every page holds: no machine path, no raw warning, real alt text; the take-away data --------------
+
+def _pages(build):
+    from gaitdata.pipeline.report import browser
+
+    return browser.report_pages(build.build_dir)
+
+
+def test_no_page_holds_a_path_of_the_machine_that_built_it(build):
+    """No page names the repository, the build, the home or temporary directory or the Python installation."""
+    import sys
+    import tempfile
+
+    from gaitdata.pipeline.report import browser
+
+    roots = [paths.repo_root(), build.build_dir, build.build_dir.parent, Path.home(), Path(tempfile.gettempdir()),
+             Path(sys.prefix)]
+    found = {str(p.relative_to(build.build_dir)): browser.machine_paths(p.read_text(encoding="utf-8"), roots=roots)
+             for p in _pages(build)}
+    assert {page: paths_ for page, paths_ in found.items() if paths_} == {}
+
+
+def test_no_notebook_page_shows_a_raw_warning_block(build):
+    """A cell's stderr (a Python warning with its source path and line) is a one-line note, never a red block."""
+    for page in sorted((build.build_dir / "html").glob("*.html")):
+        text = page.read_text(encoding="utf-8")
+        assert "application/vnd.jupyter.stderr" not in text, page.name
+        assert not re.search(r"\.py:\d+: \w+Warning", text), page.name
+
+
+def test_every_notebook_figure_has_its_caption_as_alt_text(build):
+    """Every image of a notebook page has real alternative text (the figure's caption), not nbconvert's placeholder."""
+    count = 0
+    for page in sorted((build.build_dir / "html").glob("*.html")):
+        text = page.read_text(encoding="utf-8")
+        images = re.findall(r"<img\b[^>]*>", text)
+        count += len(images)
+        for image in images:
+            alt = re.search(r'alt="([^"]*)"', image)
+            assert alt and len(alt.group(1)) > 20 and "No description" not in alt.group(1), (page.name, image[:80])
+    assert count == len(list((build.build_dir / "figures").glob("*.png")))
+
+
+def test_every_figure_is_labelled_and_links_its_tables(build, index_html):
+    """Paper Fig. N or Check: ..., and a link to each table that holds its numbers (each table exists)."""
+    for name, caption in captions.FIGURES.items():
+        assert caption.label.startswith(("Paper Fig. ", "Check: ")), name
+        if caption.label.startswith("Paper Fig. "):
+            assert caption.label.removeprefix("Paper ") == caption.paper.replace("Figure", "Fig."), name
+        block = index_html[index_html.index(f"id='fig-{name}'"):]
+        block = block[:block.index("</figure>")]
+        assert html.escape(caption.label) in block, name
+        for table in caption.tables:
+            assert (build.build_dir / "tables" / f"{table}.csv").is_file(), (name, table)
+            assert f"href='tables/{table}.csv'" in block, (name, table)
+
+
+def test_the_header_says_version_commit_citation_and_licences(build, index_html):
+    """Every page of the report's own says the gaitdata version and commit; the footer cites both works in full."""
+    from gaitdata import __version__
+    from gaitdata.pipeline.report import layout
+
+    commit = layout.commit()
+    for name in ("index.html", "presets.html", "explorer.html"):
+        text = (build.build_dir / name).read_text(encoding="utf-8")
+        assert f"gaitdata {__version__}, commit {html.escape(commit)}" in text, name
+        assert html.escape(layout.YI2013_CITATION) in text and "<main>" in text, name
+        assert f"Code: {layout.CODE_LICENCE}" in text, name
+        for folder in layout.data_licences():
+            assert f"data/raw/{folder}" in text, (name, folder)
+
+
+def test_the_data_to_take_away_is_in_the_build(build, index_html):
+    """The coefficient JSON (which validates) and its schema, the lookup tables as JSON and C, linked from the pages."""
+    import json
+
+    from gaitdata import cli, document
+
+    data = build.build_dir / "data"
+    coefficients = data / paths.COEFFICIENTS_FILENAME
+    assert document.read(coefficients)["format"] == "gaitdata-coefficients"
+    assert coefficients.read_bytes() == build.export_path.read_bytes()
+    assert json.loads((data / paths.SCHEMA_FILENAME).read_text(encoding="utf-8"))["$schema"]
+    assert cli.main(["validate", str(coefficients)]) == 0
+    for population, height in (("adult", "180"), ("child", "115.4")):
+        stem = f"gaitdata-table-{population}-{height}cm"
+        table = json.loads((data / f"{stem}.json").read_text(encoding="utf-8"))
+        assert table["table"]["population"] == population and table["table"]["height_cm"] == float(height)
+        assert table["coefficients"]["path"] == paths.COEFFICIENTS_FILENAME  # the file beside it, no machine path
+        assert "gd_" in (data / f"{stem}.c").read_text(encoding="utf-8") and (data / f"{stem}.h").is_file()
+        assert f"href='data/{stem}.json'" in index_html and f"href='data/{stem}.c'" in index_html
+
+
+# -- captions against the data they describe -------------------------------------------------------------
+
+def _figure_block(index_html: str, name: str) -> str:
+    block = index_html[index_html.index(f"id='fig-{name}'"):]
+    return html.unescape(block[:block.index("</figure>")])
+
+
+def test_captions_state_the_counts_of_the_data_they_describe(build, index_html):
+    """Each count a caption states is the count of its data, computed here from the loaders themselves."""
+    from gaitdata.pipeline.measured import subject_extrema
+    from gaitdata.pipeline.models import running
+    from gaitdata.pipeline.models import walking as refit
+
+    runners, groups, walkers = running.measured_extrema(), refit.adult_walking_step_groups(), \
+        subject_extrema("schreiber2019")
+    for name in ("figure6_running_step_length_frequency", "figure7_running_knee_angles",
+                 "figure8_running_knee_cycle_pct", "figure9_running_thigh_angles", "figure10_running_thigh_cycle_pct"):
+        block = _figure_block(index_html, name)
+        assert f"{runners['subject'].nunique()} runners at " in block, name
+        assert f"{len(runners)} subject x speed means" in block, name
+    counts = groups.groupby("source").size()
+    block = _figure_block(index_html, "figure1_steps_vs_speed")
+    assert f"Öberg 1993 ({counts['oberg1993']} groups" in block and f"Hollman 2011 ({counts['hollman2011']} groups" in block
+    block = _figure_block(index_html, "figure2_step_functions")
+    assert f"Schreiber 2019, {walkers['subject'].nunique()} adults" in block and f"the {len(groups)} group means" in block
+
+
+def test_no_page_keeps_the_old_running_data(build):
+    """'two adults', '8 points from 2 people', 'o subject 01, s subject 02': gone from every page and table."""
+    stale = re.compile(r"two adults|8 points|2 people|subject 01, s subject 02|2 subjects x 4 speeds|both subjects")
+    found = [p.name for p in [*_pages(build), *(build.build_dir / "tables").glob("*.csv")]
+             if stale.search(p.read_text(encoding="utf-8"))]
+    assert found == []
+
+
+def test_a_captions_counts_follow_its_data(monkeypatch):
+    """With three runners and two speeds the running caption says so: the text is built from the data."""
+    from gaitdata.pipeline.models import running
+
+    measured = running.measured_extrema()
+    fewer = measured[measured["subject"].isin(sorted(measured["subject"].unique())[:3]) & (measured["speed_mps"] < 4)]
+    monkeypatch.setattr(running, "measured_extrema", lambda *args, **kwargs: fewer)
+    captions.facts.cache_clear()
+    try:
+        text = captions.render(captions.FIGURES["figure7_running_knee_angles"]).data
+        assert "3 runners at 2 and 3 m/s" in text and f"{len(fewer)} subject x speed means" in text
+    finally:
+        captions.facts.cache_clear()

@@ -44,7 +44,8 @@ PAPER_NOTEBOOKS = [n for n in reproduce.NOTEBOOKS if n != "trajectories.ipynb"]
 OUTPUTS = {
     "figures1_2_table1_steps.ipynb": (
         ["figure1_steps_vs_speed", "figure2_step_functions"],
-        ["table1_steps_published_vs_refit", "table1_steps_published_residuals", "table1_steps_overlap_agreement"],
+        ["table1_steps_published_vs_refit", "table1_steps_published_vs_group_quadratic",
+         "table1_steps_published_residuals", "table1_steps_overlap_agreement"],
     ),
     "slope_check.ipynb": (["slope_check"], ["slope_check"]),
     "table1_joint_rows.ipynb": (["table1_joint_ranges", "table1_timing"], ["table1_joint_rows"]),
@@ -185,7 +186,8 @@ def _running_vs_hamner():
 #: test_reported_numbers.py, test_summaries.py, test_children.py), and that call.
 LIBRARY_TABLES = {
     "slope_check": tables.slope_check_table,
-    "table1_steps_published_vs_refit": tables.steps_published_vs_refit,
+    "table1_steps_published_vs_refit": lambda: tables.steps_published_vs_refit(model=GaitModel.load()),
+    "table1_steps_published_vs_group_quadratic": tables.steps_published_vs_group_quadratic,
     "table1_joint_rows": tables.joint_rows_table,
     "figures3_5_extrema": _extrema,
     "figure11_children_walking_fits": _children_walking_fits,

@@ -65,20 +65,38 @@ def test_slope_check_table_published_curves(slope_table):
 
 
 def test_steps_published_vs_refit():
-    """Published = Table 1 as printed (X in m/s); the refit at 1.2 m/s and its domain; inside its CI."""
-    t = tables.steps_published_vs_refit()
+    """Published = Table 1 as printed (X in m/s); the refit is the JSON's (what gaitdata params gives), n and domain."""
+    from gaitdata import GaitModel
+
+    model = GaitModel.load()
+    t = tables.steps_published_vs_refit(model=model)
     length = t[t["parameter"] == "step_length_m"].set_index("speed_mps")
     frequency = t[t["parameter"] == "step_frequency_steps_per_s"].set_index("speed_mps")
     v = length.index.to_numpy()
     np.testing.assert_allclose(length["published"], 0.0067 * v**2 + 0.2306 * v + 0.3243, rtol=PRINTED_REL)
     np.testing.assert_allclose(frequency["published"], -0.439 * v**2 + 2.0605 * v + 0.1256, rtol=PRINTED_REL)
-    assert length.loc[1.2, "refit"] == pytest.approx(0.617, abs=STEP_LENGTH_ABS_M)
-    assert frequency.loc[1.2, "refit"] == pytest.approx(1.94, abs=STEP_FREQUENCY_ABS)
-    assert length.loc[1.2, "refit_domain_low_mps"] == pytest.approx(0.510, abs=DOMAIN_ABS_MPS)
-    assert length.loc[1.2, "refit_domain_high_mps"] == pytest.approx(2.056, abs=DOMAIN_ABS_MPS)
-    assert (t["refit_n"] == 25).all()
-    inside = length[length["in_refit_domain"]]
-    assert len(inside) > 0 and inside["published_in_refit_ci"].all()
+    block = model.document["models"]["refit"]["populations"]["adult"]["walk"]
+    leg = block["reference_leg_length_m"]
+    inside = length[length["in_refit_domain"]].index.to_numpy()
+    truth = model.params(inside, population="adult", gait="walk", leg_length_m=leg)
+    np.testing.assert_allclose(length.loc[inside, "refit"], truth["step_length_m"], rtol=1e-9)
+    np.testing.assert_allclose(frequency.loc[inside, "refit"], truth["step_frequency_steps_per_s"], rtol=1e-9)
+    assert (t["refit_n"] == block["parameters"]["step_length_m"]["statistics"]["n"]).all()
+    lo, hi = model.speed_domain_mps(population="adult", gait="walk")
+    assert length["refit_domain_low_mps"].iloc[0] == pytest.approx(lo)
+    assert length["refit_domain_high_mps"].iloc[0] == pytest.approx(hi)
+
+
+def test_steps_published_vs_group_quadratic():
+    """The comparison quadratic over the 25 group means: the old step-row fit, named for what it is."""
+    t = tables.steps_published_vs_group_quadratic()
+    length = t[t["parameter"] == "step_length_m"].set_index("speed_mps")
+    assert length.loc[1.2, "quadratic"] == pytest.approx(0.617, abs=STEP_LENGTH_ABS_M)
+    assert length.loc[1.2, "groups_domain_low_mps"] == pytest.approx(0.510, abs=DOMAIN_ABS_MPS)
+    assert length.loc[1.2, "groups_domain_high_mps"] == pytest.approx(2.056, abs=DOMAIN_ABS_MPS)
+    assert (t["quadratic_n"] == 25).all()
+    inside = length[length["in_groups_domain"]]
+    assert len(inside) > 0 and inside["published_in_quadratic_ci"].all()
 
 
 def test_overlap_agreement():

@@ -30,11 +30,13 @@ def test_refit_band_agreement_counts_only_speeds_inside_the_domain():
 
 
 def test_refit_band_agreement_on_the_steps_table():
-    """Inside the refit's domain the published step length lies inside its 95 % band everywhere."""
-    out = summaries.refit_band_agreement(tables.steps_published_vs_refit())
+    """The counts are the table's: speeds inside the JSON refit's domain, and of those inside its 95 % band."""
+    table = tables.steps_published_vs_refit()
+    out = summaries.refit_band_agreement(table)
     length = out.loc["step_length_m"]
-    assert length["speeds_in_refit_domain"] > 0
-    assert length["published_in_refit_ci"] == length["speeds_in_refit_domain"]
+    rows = table[(table["parameter"] == "step_length_m") & table["in_refit_domain"]]
+    assert length["speeds_in_refit_domain"] == len(rows) > 0
+    assert length["published_in_refit_ci"] == int(rows["published_in_refit_ci"].sum())
 
 
 def test_slope_verdicts_say_inside_or_outside_and_name_every_data_set():

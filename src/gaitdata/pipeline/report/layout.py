@@ -149,18 +149,31 @@ class Download:
     text: str
 
 
-def _lookup_tables(model, target: Path) -> list[Download]:
+def _relative(paths_written, coefficients: Path) -> None:
+    """Name the coefficient file in the written tables' metadata as the file beside them, not by its absolute path."""
+    for path in paths_written:
+        text = Path(path).read_text(encoding="utf-8")
+        Path(path).write_text(text.replace(str(coefficients), coefficients.name), encoding="utf-8")
+
+
+def _lookup_tables(target: Path) -> list[Download]:
+    """The controller's tables of the test targets, from the coefficient copy in ``target`` (named relative)."""
+    from ... import GaitModel
     from ...controller import build_compact_table, build_table
     from ...exports import write_table
 
+    coefficients = (target / paths.COEFFICIENTS_FILENAME).resolve()
+    model = GaitModel.load(coefficients)
     out = []
     for population, height_cm in (("adult", 180.0), ("child", 115.4)):
         name = f"gaitdata-table-{population}-{height_cm:g}cm"
         options = {"population": population, "height_cm": height_cm}
-        write_table(build_table(model, **options), target / f"{name}.json", "json", options=options)
+        _relative(write_table(build_table(model, **options), target / f"{name}.json", "json", options=options),
+                  coefficients)
         out.append(Download(f"{DATA_DIR}/{name}.json", f"lookup table, {population} {height_cm / 100:g} m (JSON: "
                             "what GaitController reads; gaitdata table --out FILE.json)"))
-        write_table(build_compact_table(model, **options), target / f"{name}.c", "c", options=options)
+        _relative(write_table(build_compact_table(model, **options), target / f"{name}.c", "c", options=options),
+                  coefficients)
         out += [Download(f"{DATA_DIR}/{name}.c", f"C controller and its compact table, {population} "
                          f"{height_cm / 100:g} m (gaitdata table --out FILE.c)"),
                 Download(f"{DATA_DIR}/{name}.h", "its header")]
@@ -191,7 +204,7 @@ def downloads(build: Path, model, coefficients: Path | None, *, tables: bool = T
     files = [Download(f"{DATA_DIR}/{paths.COEFFICIENTS_FILENAME}",
                       f"the coefficient JSON of this build (values {model.values_version}; gaitdata validate FILE)"),
              Download(f"{DATA_DIR}/{schema.name}", "its JSON Schema")]
-    return files + (_lookup_tables(model, target) if tables else [])
+    return files + (_lookup_tables(target) if tables else [])
 
 
 def link(href: str, text: str) -> str:

@@ -108,7 +108,7 @@ def figure_cycles(table: pd.DataFrame, *, title: str) -> Figure:
         ax.set_xlim(0, 100)
         ax.grid(alpha=0.3)
     handles, labels = axes[0][0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="outside lower center", ncol=4, fontsize=_SMALL_PT, frameon=False)
+    fig.legend(handles, labels, loc="outside right upper", ncol=1, fontsize=_SMALL_PT, frameon=False)
     fig.suptitle(title + " — dots: control points from GaitModel.params", fontsize=10)
     _notes_footer(fig, _plan_notes(table))
     return fig
@@ -166,7 +166,7 @@ def figure_motor_requirements(table: pd.DataFrame, *, title: str, bands: dict | 
         ax.set_ylabel(axis_label)
         ax.grid(alpha=0.3)
     handles, labels = axes[0][0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="outside lower center", ncol=4, fontsize=_SMALL_PT, frameon=False)
+    fig.legend(handles, labels, loc="outside right upper", ncol=1, fontsize=_SMALL_PT, frameon=False)
     fig.suptitle(title, fontsize=10)
     _notes_footer(fig, _plan_notes(table))
     return fig
