@@ -19,8 +19,18 @@ def test_saved_figures_are_deterministic(tmp_path):
     first = style.save(steps.figure1_steps_vs_speed(groups), "f", directory=tmp_path / "a")
     second = style.save(steps.figure1_steps_vs_speed(groups), "f", directory=tmp_path / "b")
     assert first.path.read_bytes() == second.path.read_bytes()
-    assert first._repr_png_()[:8] == PNG_SIGNATURE
+    data, metadata = first._repr_png_()
+    assert data[:8] == PNG_SIGNATURE and metadata["alt"]  # the notebook page's alt text rides in the metadata
     assert repr(first) == "<figure saved as figures/f.png>"  # no absolute path in executed notebooks
+
+
+def test_a_saved_figure_carries_its_caption_as_alt_text(tmp_path):
+    from gaitdata.pipeline.report import captions
+
+    groups = refit.adult_walking_step_groups()
+    saved = style.save(steps.figure1_steps_vs_speed(groups), "figure1_steps_vs_speed", directory=tmp_path)
+    assert saved._repr_png_()[1]["alt"] == captions.alt_text("figure1_steps_vs_speed")
+    assert captions.FIGURES["figure1_steps_vs_speed"].title in saved.alt
 
 
 def test_saved_figure_has_the_fixed_dpi_and_size(tmp_path):

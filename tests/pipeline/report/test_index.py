@@ -375,9 +375,11 @@ def test_captions_state_the_counts_of_the_data_they_describe(build, index_html):
         assert f"{len(runners)} subject x speed means" in block, name
     counts = groups.groupby("source").size()
     block = _figure_block(index_html, "figure1_steps_vs_speed")
-    assert f"Öberg 1993 ({counts['oberg1993']} groups" in block and f"Hollman 2011 ({counts['hollman2011']} groups" in block
+    assert f"Öberg 1993 ({counts['oberg1993']} groups" in block
+    assert f"Hollman 2011 ({counts['hollman2011']} groups" in block
     block = _figure_block(index_html, "figure2_step_functions")
-    assert f"Schreiber 2019, {walkers['subject'].nunique()} adults" in block and f"the {len(groups)} group means" in block
+    assert f"Schreiber 2019, {walkers['subject'].nunique()} adults" in block
+    assert f"the {len(groups)} group means" in block
 
 
 def test_no_page_keeps_the_old_running_data(build):

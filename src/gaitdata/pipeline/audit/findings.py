@@ -17,7 +17,8 @@ its concern module:
     sense in 0.3-9 m/s (around the mannequin range 0.5-4.3 m/s and the published domains), and
     the speed domain each fit is valid on;
 (e) ``running_extrema`` / ``running`` / ``running_summary`` (`.running`): every Table 2 angle
-    and % cycle against the measured running curves of Hamner 2013 (the runners of `gaitdata.pipeline.models.running`, 2-5 m/s; a thin
+    and % cycle against the measured running curves of Hamner 2013 (the runners of
+    `gaitdata.pipeline.models.running`, 2-5 m/s; a thin
     base);
 (f) ``recovery`` (`.recovery_findings`): what the recovered reads show.
 

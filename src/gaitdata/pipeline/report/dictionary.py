@@ -15,7 +15,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["Column", "Table", "COLUMNS", "TABLES", "UNIT_TOKENS", "UNITLESS", "ROW_UNIT_COLUMNS", "UNWRAPPED", "describe",
+__all__ = ["Column", "Table", "COLUMNS", "TABLES", "UNIT_TOKENS", "UNITLESS", "ROW_UNIT_COLUMNS", "UNWRAPPED",
+           "describe",
            "missing", "unit_problems"]
 
 ROW_UNIT = "the row's unit (column unit)"
@@ -165,7 +166,8 @@ TABLES: dict[str, Table] = {
         "speeds at its reference adult, with the refit's confidence band, prediction interval and coefficients.",
         "figures1_2_table1_steps.ipynb", {
             "refit": _c(PARAM_UNIT, "the JSON refit (GaitModel.params, walking)"),
-            "refit_ci_low": _c(PARAM_UNIT, "refit 95 % confidence band of the mean curve (the entry's covariance), low"),
+            "refit_ci_low": _c(PARAM_UNIT, "refit 95 % confidence band of the mean curve (the entry's "
+                                           "covariance), low"),
             "refit_ci_high": _c(PARAM_UNIT, "refit 95 % confidence band, high"),
             "refit_pi_low": _c(PARAM_UNIT, "refit 95 % prediction interval for a new person, low (empty outside the "
                                            "refit's domain)"),
@@ -268,7 +270,8 @@ TABLES: dict[str, Table] = {
             "residual_se": _c("unit_speed_hat_form", "residual standard error of the fit"),
             "r_squared_linear": _c(DIMLESS, "R² of the line"),
             "r_squared_quadratic": _c(DIMLESS, "R² of the quadratic"),
-            "p_quadratic": _c(DIMLESS, "partial-F p of the x² term (reported beside the degree chosen by leave-one-subject-out error)"),
+            "p_quadratic": _c(DIMLESS, "partial-F p of the x² term (reported beside the degree chosen by "
+                                        "leave-one-subject-out error)"),
             "leg_length_m": _c(M, "leg length of the m/s form (the reference adult; the fits use each runner's own)")}),
     "table2_adult_running_vs_hamner2013": Table(
         "Table 2 against the measured running at 3.2, 4 and 5 m/s.", "table2_figures6_10_adult_running.ipynb", {}),

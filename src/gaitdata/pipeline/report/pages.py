@@ -51,7 +51,8 @@ nav.gaitdata-page ol { margin: 4px 0 8px; }
 .highlight .c, .highlight .c1, .highlight .ch, .highlight .cm, .highlight .cs, .highlight .cp, .highlight .cpf
   { color: #2e5e5e !important; }
 .highlight .ow, .highlight .nd { color: #7a16b8 !important; } .highlight .se, .highlight .si, .highlight .sa
-  { color: #8a3a10 !important; } .highlight .mi, .highlight .mf, .highlight .o, .highlight .m { color: #4a4a4a !important; }
+  { color: #8a3a10 !important; }
+.highlight .mi, .highlight .mf, .highlight .o, .highlight .m { color: #4a4a4a !important; }
 .highlight .nt, .highlight .nc, .highlight .nn, .highlight .nf { color: #0000c8 !important; }
 .highlight .kn, .highlight .k, .highlight .kc, .highlight .nb, .highlight .bp { color: #006000 !important; }
 .highlight .s, .highlight .s1, .highlight .s2, .highlight .sd { color: #a11a1a !important; }
@@ -71,7 +72,8 @@ nav.gaitdata-page ol { margin: 4px 0 8px; }
 {% block data_png scoped %}
 {%- set alttext = (output | get_metadata('alt', 'image/png')) or (cell | get_metadata('alt')) -%}
 <div class="jp-RenderedImage jp-OutputArea-output {{ extra_class }}">
-<img src="data:image/png;base64,{{ output.data['image/png'] | escape_html }}"{% if alttext %} alt="{{ alttext | escape_html }}"{% endif %}>
+<img src="data:image/png;base64,{{ output.data['image/png'] | escape_html }}"
+{%- if alttext %} alt="{{ alttext | escape_html }}"{% endif %}>
 </div>
 {%- endblock data_png %}
 {%- block body_header -%}
@@ -225,7 +227,7 @@ _BUILD_FILE = re.compile(r"<code>build/(tables/[\w.-]+\.csv|figures/[\w.-]+\.png
 
 
 def link_outputs(body: str, build: Path) -> str:
-    """Each ``<code>build/tables/x.csv</code>`` (or ``figures/x.png``) a page names, linked to that file of the build."""
+    """Each ``<code>build/tables/x.csv</code>`` (or ``figures/x.png``) a page names, linked to that file."""
     def linked(match):
         target = match.group(1)
         if not (Path(build) / target).is_file():

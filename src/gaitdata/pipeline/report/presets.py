@@ -142,7 +142,8 @@ def _figure(build: Path, preset, report) -> str:
 
 
 def _commands(preset) -> str:
-    return "<ul>" + "".join(f"<li><code>gaitdata {_E(' '.join(c))}</code></li>" for c in preset_commands(preset)) + "</ul>"
+    items = "".join(f"<li><code>gaitdata {_E(' '.join(c))}</code></li>" for c in preset_commands(preset))
+    return f"<ul>{items}</ul>"
 
 
 def _preset_section(model, preset, build: Path) -> list[str]:

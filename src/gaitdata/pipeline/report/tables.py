@@ -36,7 +36,8 @@ __all__ = [
     "PUBLISHED_SLOPE", "PAPER_CLAIM", "CURVE_SAMPLING_STEP_MPS", "ProductRegression", "speed_product_regression",
     "slope_by_speed_range",
     "published_step_curves", "slope_check_datasets", "slope_check_table", "refit_step_fits",
-    "dimensional_coefficients", "step_params", "STEP_ROW_SPEEDS_MPS", "steps_published_vs_refit", "steps_published_vs_group_quadratic",
+    "dimensional_coefficients", "step_params", "STEP_ROW_SPEEDS_MPS", "steps_published_vs_refit",
+    "steps_published_vs_group_quadratic",
     "published_fit_to_adult_groups",
     "TABLE1_RANGES", "OBERG1994_VARIABLES", "TIMING_ROWS", "published_walk_parameter",
     "oberg1993_mean_normal_speed", "schwartz_extrema", "joint_rows_table",
@@ -561,8 +562,8 @@ def _scaled_speed() -> str:
 
 def _schreiber_rows() -> list[dict]:
     """Table 1's knee ranges and every timing row against each Schreiber 2019 adult at his own speeds."""
-    from ..measured import subject_extrema
     from ...parameters import RANGES
+    from ..measured import subject_extrema
 
     rows = []
     for row in subject_extrema("schreiber2019").itertuples(index=False):
