@@ -286,7 +286,7 @@ def test_no_notebook_page_shows_a_raw_warning_block(build):
     """A cell's stderr (a Python warning with its source path and line) is a one-line note, never a red block."""
     for page in sorted((build.build_dir / "html").glob("*.html")):
         text = page.read_text(encoding="utf-8")
-        assert "application/vnd.jupyter.stderr" not in text, page.name
+        assert 'data-mime-type="application/vnd.jupyter.stderr"' not in text, page.name  # an output block, not CSS
         assert not re.search(r"\.py:\d+: \w+Warning", text), page.name
 
 

@@ -28,7 +28,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 __all__ = ["PAGE_TEMPLATE", "WARNING_LINE", "notebook_title", "table_of_contents", "warning_lines", "scrub_paths",
-           "prepare_outputs", "link_outputs", "convert_notebook", "convert_notebooks"]
+           "prepare_outputs", "link_outputs", "name_empty_headers", "convert_notebook", "convert_notebooks"]
 
 _TOC_PLACEHOLDER = "<!-- gaitdata: table of contents -->"
 
@@ -56,6 +56,8 @@ nav.gaitdata-page ol { margin: 4px 0 8px; }
 .highlight .nt, .highlight .nc, .highlight .nn, .highlight .nf { color: #0000c8 !important; }
 .highlight .kn, .highlight .k, .highlight .kc, .highlight .nb, .highlight .bp { color: #006000 !important; }
 .highlight .s, .highlight .s1, .highlight .s2, .highlight .sd { color: #a11a1a !important; }
+.gaitdata-hidden { position: absolute; width: 1px; height: 1px; overflow: hidden; clip: rect(0 0 0 0);
+  white-space: nowrap; }
 .gaitdata-note { background: #fff8e1; border-left: 4px solid #8a6d00; padding: 4px 8px; font-family: monospace;
   font-size: 13px; color: #222; white-space: pre-wrap; overflow-wrap: anywhere; }
 /* code and text outputs wrap: nothing beyond a phone's edge or the paper's */
@@ -223,6 +225,14 @@ def prepare_outputs(nb, *, build: Path | None = None):
     return nb
 
 
+_EMPTY_HEADER = re.compile(r"<th(\b[^>]*)>(?:\s|&nbsp;)*</th>")
+
+
+def name_empty_headers(body: str) -> str:
+    """Give an empty table header cell (a DataFrame's index corner) a name a screen reader says, shown to no one."""
+    return _EMPTY_HEADER.sub(r"<th\1><span class='gaitdata-hidden'>row</span></th>", body)
+
+
 _BUILD_FILE = re.compile(r"<code>build/(tables/[\w.-]+\.csv|figures/[\w.-]+\.png)</code>")
 
 
@@ -273,7 +283,7 @@ def convert_notebook(path: Path, *, exporter=None, build: Path | None = None) ->
     if title:
         nb.metadata["title"] = title
     body, _ = (exporter or _exporter()).from_notebook_node(nb, resources={"metadata": {"name": Path(path).stem}})
-    return link_outputs(body.replace(_TOC_PLACEHOLDER, table_of_contents(body), 1), build)
+    return name_empty_headers(link_outputs(body.replace(_TOC_PLACEHOLDER, table_of_contents(body), 1), build))
 
 
 def convert_notebooks(build: Path, names: Sequence[str]) -> list[Path]:
