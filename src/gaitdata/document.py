@@ -30,13 +30,12 @@ import hashlib
 import json
 import math
 import re
-from importlib import resources
 from pathlib import Path
 
 import numpy as np
 
-from . import __version__
 from ._structure import check_models, check_templates, check_top_level
+from ._version import __version__
 from .errors import CoefficientFileError
 
 __all__ = [
@@ -52,11 +51,14 @@ FORMAT_ID = "gaitdata-coefficients"
 SCHEMA_VERSION = "1.1.0"
 #: Version of the numbers. Bump when an input, a fit or a model choice changes the values, and
 #: record the new `values_hash` in `VALUES_HISTORY` (a test fails until both are done).
-VALUES_VERSION = "0.2.0"
+VALUES_VERSION = "0.3.0"
 #: values_version -> `values_hash` of the document released with it.
 VALUES_HISTORY = {
     "0.1.0": "85783a23ccbb3c42994fc48573c91462c2cb481314038da44ad90db24bafc3c7",
     "0.2.0": "80dba0122824db566f80ba6bb445e40beb2c3f25559362b8f83fab98282ea980",
+    # issue 17: periodic extrema windows, one leg-length landmark (trochanteric height), the pooling
+    # test, person intervals for the children's timing and the adults' steps
+    "0.3.0": "6f017d7c893ad55388b2e42f17799a3b717a69a5c9103a020bf5b2298218ebe1",
 }
 COEFFICIENTS_FILENAME = "gaitdata-coefficients.json"
 SCHEMA_FILENAME = "gaitdata-coefficients.schema.json"
@@ -104,8 +106,31 @@ def _hash_bytes(document: dict, schema_version: str = SCHEMA_VERSION) -> bytes:
     """Bytes the hashes are taken over: compact canonical JSON (the indented form for schema 1.0.0)."""
     if schema_version == "1.0.0":
         return canonical_bytes(document)
-    return json.dumps(document, sort_keys=True, separators=(",", ":"), ensure_ascii=False,
-                      allow_nan=False).encode("utf-8")
+    return _compact(document)
+
+
+def _compact(value) -> bytes:
+    return json.dumps(value, sort_keys=True, separators=(",", ":"), ensure_ascii=False, allow_nan=False).encode("utf-8")
+
+
+#: The top-level fields `values_hash` covers.
+_VALUE_KEYS = ("models", "trajectory_templates")
+
+
+def _hashes(document: dict) -> tuple[str, str]:
+    """(`content_hash`, `values_hash`) of a document, its values serialised once for both.
+
+    The compact canonical form of an object is ``{"key":value,...}`` in sorted key order, so both
+    hash inputs are put together from the compact form of each top-level field: the same bytes
+    as `_hash_bytes` of each body.
+    """
+    version = str(document.get("schema_version", SCHEMA_VERSION))
+    if version == "1.0.0":
+        return content_hash(document), values_hash(document)
+    parts = {key: _compact(key) + b":" + _compact(value) for key, value in document.items() if key != "content_sha256"}
+    content = b"{" + b",".join(parts[key] for key in sorted(parts)) + b"}"
+    values = b"{" + b",".join(parts.get(key, _compact(key) + b":null") for key in _VALUE_KEYS) + b"}"
+    return hashlib.sha256(content).hexdigest(), hashlib.sha256(values).hexdigest()
 
 
 def values_hash(document: dict) -> str:
@@ -114,7 +139,7 @@ def values_hash(document: dict) -> str:
     Unlike `content_hash` it ignores the package version and the inputs, so it changes exactly
     when the values a user gets change.
     """
-    body = {key: document.get(key) for key in ("models", "trajectory_templates")}
+    body = {key: document.get(key) for key in _VALUE_KEYS}
     return hashlib.sha256(_hash_bytes(body, str(document.get("schema_version", SCHEMA_VERSION)))).hexdigest()
 
 
@@ -126,17 +151,35 @@ def content_hash(document: dict) -> str:
 
 def default_path() -> Path:
     """The coefficient JSON shipped in the wheel (``gaitdata/_fitted``), else the checkout's ``data/fitted``."""
-    try:
-        packaged = Path(str(resources.files("gaitdata") / "_fitted" / COEFFICIENTS_FILENAME))
-        if packaged.is_file():
-            return packaged
-    except (ModuleNotFoundError, FileNotFoundError):  # pragma: no cover - namespace oddities
-        pass
+    # The package's own directory (what importlib.resources gives for an installed package, without
+    # importing it: zipfile, tempfile and shutil come with it).
+    packaged = Path(__file__).resolve().parent / "_fitted" / COEFFICIENTS_FILENAME
+    if packaged.is_file():
+        return packaged
     return Path(__file__).resolve().parents[2] / "data" / "fitted" / COEFFICIENTS_FILENAME
 
 
 def _refuse_constant(name: str):
     raise CoefficientFileError(f"the number {name} is not allowed; coefficients must be finite")
+
+
+#: Longest integer read (digits): a float holds at most 309 digits before the point.
+_MAX_INTEGER_DIGITS = 400
+
+
+def _checked_integer(text: str) -> int:
+    """A JSON integer that a float can hold; a longer or larger one is refused (not an OverflowError later)."""
+    digits = len(text.lstrip("-"))
+    if digits > _MAX_INTEGER_DIGITS:
+        raise CoefficientFileError(f"an integer of {digits} digits is not a coefficient; numbers must be finite "
+                                   "floats (at most about 1.8e308)")
+    value = int(text)
+    try:
+        float(value)
+    except OverflowError:
+        raise CoefficientFileError(f"the integer {text[:12]}... ({digits} digits) is too large for a float; numbers "
+                                   "must be finite floats (at most about 1.8e308)") from None
+    return value
 
 
 def read(path: Path | str | None = None, *, allow_unreleased_values: bool = False) -> dict:
@@ -186,7 +229,7 @@ def read(path: Path | str | None = None, *, allow_unreleased_values: bool = Fals
             f"coefficient file {path} nests {depth} levels deep; a coefficient file nests at most {MAX_DEPTH}"
         )
     try:
-        document = json.loads(raw.decode("utf-8"), parse_constant=_refuse_constant)
+        document = json.loads(raw.decode("utf-8"), parse_constant=_refuse_constant, parse_int=_checked_integer)
     except UnicodeDecodeError as exc:
         raise CoefficientFileError(
             f"coefficient file {path} is not UTF-8 text: {exc.reason} at byte {exc.start}") from None
@@ -207,10 +250,15 @@ def read(path: Path | str | None = None, *, allow_unreleased_values: bool = Fals
 _STRINGS = re.compile(rb'"[^"\\]*(?:\\.[^"\\]*)*"')
 
 
+#: Every byte but the brackets, deleted before the depth is counted.
+_NOT_BRACKETS = bytes(b for b in range(256) if b not in b"[]{}")
+
+
 def _nesting_depth(raw: bytes) -> int:
     """Deepest nesting of ``[`` and ``{`` outside strings (without parsing, so that parsing cannot recurse)."""
-    bare = np.frombuffer(_STRINGS.sub(b'""', raw), dtype=np.uint8)
-    step = (bare == ord("[")).astype(np.int8) + (bare == ord("{")) - (bare == ord("]")) - (bare == ord("}"))
+    brackets = np.frombuffer(_STRINGS.sub(b'""', raw).translate(None, _NOT_BRACKETS), dtype=np.uint8)
+    step = (brackets == ord("[")).astype(np.int8) + (brackets == ord("{")) - (brackets == ord("]")) \
+        - (brackets == ord("}"))
     return int(np.cumsum(step, dtype=np.int32).max(initial=0))
 
 
@@ -221,12 +269,17 @@ def unreleased_values_note(document: dict) -> str | None:
     `values_hash` of every release this gaitdata knows. Recomputing ``content_sha256`` after an edit
     is easy, so the hash alone does not show that values are as released; this check does.
     """
+    return _values_note(document, None)
+
+
+def _values_note(document: dict, actual: str | None) -> str | None:
+    """`unreleased_values_note`, with the document's `values_hash` when it is known already."""
     version = document.get("values_version")
-    recorded = VALUES_HISTORY.get(version)
+    recorded = VALUES_HISTORY.get(str(version))
     if recorded is None:
         return (f"values_version {version!r} is not a release this gaitdata {__version__} knows "
                 f"(known: {', '.join(VALUES_HISTORY)})")
-    actual = values_hash(document)
+    actual = values_hash(document) if actual is None else actual
     if actual != recorded:
         return (f"its values differ from release {version} (values hash {actual[:12]}, release "
                 f"{recorded[:12]}): edited or refitted without a new values_version")
@@ -269,8 +322,8 @@ def validate(document, *, path: Path | str = "<document>", allow_unreleased_valu
         check_templates(path, document[TEMPLATES_KEY], segment_points=SEGMENT_POINTS, format_id=TEMPLATES_FORMAT,
                         major_version=TEMPLATES_VERSION.split(".")[0])
     try:
-        expected = content_hash(document)
-    except (RecursionError, TypeError, ValueError):
+        expected, values = _hashes(document)
+    except (RecursionError, TypeError, ValueError, OverflowError):
         raise CoefficientFileError(
             f"{path}: the document cannot be hashed (nested too deeply or not JSON data)") from None
     if document["content_sha256"] != expected:
@@ -279,7 +332,7 @@ def validate(document, *, path: Path | str = "<document>", allow_unreleased_valu
             f"{expected}): the file was edited after export. Re-run `gaitdata export` rather than editing "
             "coefficients by hand."
         )
-    note = unreleased_values_note(document)
+    note = _values_note(document, values)
     if note is not None and not allow_unreleased_values:
         raise CoefficientFileError(
             f"{path}: {note}. Use a released file, or load it with allow_unreleased_values=True "

@@ -18,6 +18,11 @@ leg length, lengths scale with L, frequencies with sqrt(g / L), angles and % cyc
 Missing parameters. The refit set fits what the data support; a parameter it lacks is taken
 from the published ``yi2013`` set and reported as such in ``GaitParameters.provenance``
 (``"yi2013 (published; not refitted)"``), never silently.
+
+Walk -> run. With ``gait="auto"`` the trajectory planner blends walking into running over a
+narrow band of speeds just below the top of walking (`transition_band_mps`). A speed inside the
+band gets the values of that blend (``gait`` ``"walk+run"``, ``run_weight`` the blend weight),
+taken from the planner itself, so that what `params` prints at a speed is the motion planned there.
 """
 
 from __future__ import annotations
@@ -32,21 +37,32 @@ import numpy as np
 from . import document as _document
 from ._checks import check_choice, check_in_range, check_speeds
 from .errors import ExtrapolationWarning, InputValueError, SpeedDomainError
-from .parameters import DERIVED_UNITS, GAIT_CHOICES, GAITS, KMH_PER_MPS, POPULATIONS, derived_values
+from .parameters import DERIVED_UNITS, GAIT_CHOICES, GAITS, KMH_PER_MPS, POPULATIONS, derived_values, physical_problems
 from .results import GaitParameters, IntervalSource
-from .scaling import Polynomials
+from .scaling import G_MPS2, Polynomials
 
-__all__ = ["GaitModel", "GaitParameters", "HEIGHT_RANGE_CM", "LEG_LENGTH_RANGE_M", "MAX_EXTRAPOLATION_FACTOR"]
+__all__ = ["GaitModel", "GaitParameters", "HEIGHT_RANGE_CM", "LEG_LENGTH_RANGE_M", "MAX_EXTRAPOLATION_FACTOR",
+           "TRANSITION_BAND_HAT", "BLEND_GAIT"]
 
 #: Plausible body sizes: sanity bounds chosen by gaitdata (not from a source), wide enough for
 #: any child or adult mannequin; outside them a value is far more likely a unit mistake
 #: (metres for centimetres) than a body.
 HEIGHT_RANGE_CM = (50.0, 250.0)
 LEG_LENGTH_RANGE_M = (0.25, 1.35)
-#: With ``extrapolate=True``, speeds up to this factor times the top of a model's domain are
-#: evaluated (with a warning); faster ones are refused: a polynomial fitted to walking or running
-#: data says nothing about speeds far beyond them (gaitdata's stated limit, not from a source).
+#: With ``extrapolate=True``, speeds from the bottom of a model's domain divided by this factor up to
+#: the top times it are evaluated (with a warning); slower and faster ones are refused: a polynomial
+#: fitted to walking or running data says nothing about speeds far beyond them (gaitdata's stated
+#: limit, not from a source). The bound is a ratio of dimensionless speeds v / sqrt(g L), the same
+#: for every body: domains scale with sqrt(L), so in m/s it is [low / 1.5, 1.5 high] of the body's
+#: own domain. And every extrapolated value must keep the physical relations of
+#: `gaitdata.parameters.physical_problems` (ranges, step length x frequency = speed within 3 %, the
+#: order of the extrema and of their timing), or the speed is refused.
 MAX_EXTRAPOLATION_FACTOR = 1.5
+#: Width of the walk -> run blend, in dimensionless speed v / sqrt(g L), ending at the top of walking
+#: (gaitdata's choice: about 0.15 m/s for the adult).
+TRANSITION_BAND_HAT = 0.05
+#: ``GaitParameters.gait`` of a speed inside the walk -> run band (``run_weight`` says how much runs).
+BLEND_GAIT = "walk+run"
 
 
 @dataclass(frozen=True)
@@ -202,10 +218,28 @@ class GaitModel:
         factor = math.sqrt(leg_length_m / compiled.reference_leg_length_m)
         return lo * factor, hi * factor
 
+    def transition_band_mps(self, *, population: str = "adult", model_set: str = "refit",
+                            leg_length_m: float | None = None, model: str | None = None) -> tuple[float, float] | None:
+        """The walk -> run blend band of ``gait="auto"`` (m/s) for a leg length, or None with one gait.
+
+        ``[v_wr - TRANSITION_BAND_HAT sqrt(g L), v_wr]`` with ``v_wr`` the top of the walking domain
+        (not below its bottom): the planner blends the two gaits' control points, shapes and stride
+        frequency over it with weight ``6 x^5 - 15 x^4 + 10 x^3``, and `params` gives that blend there.
+        """
+        model_set = model or model_set
+        if len(self.gaits(population=population, model_set=model_set)) != 2:
+            return None
+        leg = leg_length_m if leg_length_m is not None else self.leg_length_m(
+            population=population, model_set=model_set, gait="walk")
+        walk_lo, walk_hi = self.speed_domain_mps(population=population, gait="walk", model_set=model_set,
+                                                 leg_length_m=leg)
+        width = TRANSITION_BAND_HAT * math.sqrt(G_MPS2 * leg)
+        return (max(walk_hi - width, walk_lo), walk_hi)
+
     # -- evaluation ----------------------------------------------------------------------
     def params(self, speed_mps, *, population: str = "adult", gait: str = "auto", model_set: str = "refit",
                height_cm: float | None = None, leg_length_m: float | None = None, extrapolate: bool = False,
-               model: str | None = None) -> GaitParameters:
+               model: str | None = None, warn_for=None, blend: bool = True) -> GaitParameters:
         """Gait parameters at one speed or an array of speeds.
 
         Parameters
@@ -215,7 +249,8 @@ class GaitModel:
         population : {"adult", "child"}
         gait : {"auto", "walk", "run"}
             ``"auto"`` walks at speeds inside the walking domain and runs above it (see
-            `choose_gait`).
+            `choose_gait`); inside the walk -> run band (`transition_band_mps`) it gives the
+            planner's blend of the two (``gait`` ``"walk+run"``, ``run_weight``).
         model_set : {"refit", "yi2013"}
             ``"refit"`` (default): this package's fits; ``"yi2013"``: the paper as published.
             ``model`` is the old name of this option.
@@ -225,6 +260,12 @@ class GaitModel:
         extrapolate : bool
             Outside the data's speed domain, raise `SpeedDomainError` (default) or, if True,
             evaluate anyway with an `ExtrapolationWarning`.
+        warn_for : collection of str, optional
+            The parameters a caller uses: a speed outside the data of another parameter is flagged
+            (``outside_data``, ``provenance``) but not warned about. Default: every parameter.
+        blend : bool
+            With ``gait="auto"``, the planner's walk -> run blend inside its band (default); False:
+            the gait `choose_gait` picks, unblended (what the planner itself reads).
 
         Returns
         -------
@@ -234,9 +275,44 @@ class GaitModel:
         self.check_options(population=population, gait=gait, model_set=model_set)
         speeds = check_speeds(speed_mps)
         lengths = self._leg_lengths(population, gait, model_set, height_cm, leg_length_m)
+        warn_for = None if warn_for is None else frozenset(warn_for)
+        band = self._band(population, gait, model_set, lengths) if blend else None
         if speeds.ndim == 0:
-            return self._params_scalar(float(speeds), population, gait, model_set, lengths, extrapolate)
-        return self._params_array(speeds, population, gait, model_set, lengths, extrapolate)
+            speed = float(speeds)
+            if band is not None and band[0] < speed < band[1]:
+                return self._blended(np.array([speed]), population, model_set, lengths, band, scalar=True)
+            return self._params_scalar(speed, population, gait, model_set, lengths, extrapolate, warn_for)
+        result = self._params_array(speeds, population, gait, model_set, lengths, extrapolate, warn_for)
+        if band is not None:
+            inside = (result.speed_mps > band[0]) & (result.speed_mps < band[1])
+            if inside.any():
+                return self._with_blend(result, inside, population, model_set, lengths, band)
+        return result
+
+    def _band(self, population, gait, model_set, lengths) -> tuple | None:
+        """The walk -> run band (m/s) where ``gait="auto"`` blends, or None (an explicit gait; one gait)."""
+        if gait != "auto" or len(lengths) != 2 or not math.isclose(lengths["walk"], lengths["run"]):
+            return None
+        return self.transition_band_mps(population=population, model_set=model_set, leg_length_m=lengths["walk"])
+
+    def _blended(self, speeds: np.ndarray, population, model_set, lengths, band, *, scalar: bool) -> GaitParameters:
+        """The planner's walk -> run blend at speeds inside the band (`gaitdata.trajectory.blend_parameters`)."""
+        from .trajectory.blend import blend_parameters  # the planner builds on this module
+
+        walk = self._params_array(speeds, population, "walk", model_set, lengths, False, None)
+        # Below the running domain the planner holds running at its bottom: so does this.
+        run_lo, _ = self.speed_domain_mps(population=population, gait="run", model_set=model_set,
+                                          leg_length_m=lengths["run"])
+        run = self._params_array(np.maximum(speeds, run_lo), population, "run", model_set, lengths, False, None)
+        return blend_parameters(self, walk, run, population=population, model_set=model_set,
+                                leg_length_m=lengths["walk"], scalar=scalar)
+
+    def _with_blend(self, result: GaitParameters, inside, population, model_set, lengths, band) -> GaitParameters:
+        """``result`` with the speeds inside the band replaced by the blend (`_blended`)."""
+        from .trajectory.blend import merge_blend
+
+        blend = self._blended(result.speed_mps[inside], population, model_set, lengths, band, scalar=False)
+        return merge_blend(result, blend, inside)
 
     def _leg_lengths(self, population, gait, model_set, height_cm, leg_length_m) -> dict:
         """Leg length per available gait (cached for the reference body)."""
@@ -280,18 +356,64 @@ class GaitModel:
                 message + "; the fits are not supported by data there. Pass extrapolate=True (--extrapolate) "
                 "to evaluate anyway" + ("" if model_set == "yi2013" else ", or try model_set='yi2013'")
             )
-        fastest = float(np.max(speeds))
+        fastest, slowest = float(np.max(speeds)), float(np.min(speeds))
         if fastest > hi * MAX_EXTRAPOLATION_FACTOR:
             raise SpeedDomainError(
                 f"speed {fastest:.6g} m/s is beyond what gaitdata extrapolates: at most {MAX_EXTRAPOLATION_FACTOR:g} x "
                 f"the top of the {model_set} {population} {gait} model's domain "
                 f"({hi * MAX_EXTRAPOLATION_FACTOR:.6g} m/s)"
             )
+        if slowest < lo / MAX_EXTRAPOLATION_FACTOR:
+            raise SpeedDomainError(
+                f"speed {slowest:.6g} m/s is below what gaitdata extrapolates: at least the bottom of the {model_set} "
+                f"{population} {gait} model's domain / {MAX_EXTRAPOLATION_FACTOR:g} "
+                f"({lo / MAX_EXTRAPOLATION_FACTOR:.6g} m/s; the same factor in dimensionless speed as at the top)"
+            )
         warnings.warn(message + "; extrapolating", ExtrapolationWarning, stacklevel=4)
         return outside
 
+    def _check_physical(self, values: dict, speeds, gait: str, population: str, model_set: str, leg: float) -> None:
+        """Refuse extrapolated values (at speeds outside the gait's domain) that break a physical relation.
+
+        The relations are `gaitdata.parameters.physical_problems`; the orderings are checked for the
+        physically checked model sets only (the published equations break them inside their own
+        domain: the audit's errata), the ranges and the step product for every set.
+        """
+        problem = physical_problems(values, speeds, ordered=model_set in _document.PHYSICALLY_CHECKED_SETS)
+        if problem is None:
+            return
+        index, what = problem
+        speed = float(np.atleast_1d(speeds)[index])
+        lo, hi = self.speed_domain_mps(population=population, gait=gait, model_set=model_set, leg_length_m=leg)
+        low, high = self._physical_extrapolation_mps(gait, population, model_set, leg)
+        keeps = f"this model keeps them from {low:.4g} to {high:.4g} m/s" if (low, high) != (lo, hi) else \
+            "this model keeps them nowhere outside its domain"
+        raise SpeedDomainError(
+            f"speed {speed:.6g} m/s is outside the {model_set} {population} {gait} model's domain "
+            f"{lo:.6g}-{hi:.6g} m/s "
+            f"and extrapolated there the model {what}: gaitdata refuses an extrapolation that breaks a physical "
+            f"relation ({keeps})"
+        )
+
+    def _physical_extrapolation_mps(self, gait: str, population: str, model_set: str, leg: float) -> tuple:
+        """The speeds (m/s) around the domain where extrapolated values keep the physical relations (for messages).
+
+        Scanned outward from each end of the domain in 256 steps up to `MAX_EXTRAPOLATION_FACTOR`.
+        """
+        lo, hi = self.speed_domain_mps(population=population, gait=gait, model_set=model_set, leg_length_m=leg)
+        compiled = self._compile(model_set, population, gait)
+        ordered = model_set in _document.PHYSICALLY_CHECKED_SETS
+        ends = []
+        for edge, far in ((lo, lo / MAX_EXTRAPOLATION_FACTOR), (hi, hi * MAX_EXTRAPOLATION_FACTOR)):
+            speeds = np.linspace(edge, far, 257)
+            problem = physical_problems(dict(zip(compiled.names, compiled.polynomials.evaluate(speeds, leg))),
+                                        speeds, ordered=ordered)
+            ends.append(far if problem is None else float(speeds[max(problem[0] - 1, 0)]))
+        return ends[0], ends[1]
+
     @staticmethod
-    def _outside_own_data(compiled: _Compiled, speeds, factor: float, provenance: dict, gait: str) -> tuple:
+    def _outside_own_data(compiled: _Compiled, speeds, factor: float, provenance: dict, gait: str,
+                          warn_for=None) -> tuple:
         """(name -> domain in m/s, mask of speeds outside some parameter's own data), with a warning and notes."""
         scalar = type(speeds) is float  # the common single-speed call: plain comparisons, no arrays
         outside, mask = {}, (False if scalar else np.zeros(np.shape(speeds), dtype=bool))
@@ -303,8 +425,9 @@ class GaitModel:
                 outside[name] = (lo, hi)
                 mask |= beyond
                 provenance[name] += f"; outside its data ({lo:.4g}-{hi:.4g} m/s)"
-        if outside:
-            listed = ", ".join(f"{n} ({lo:.4g}-{hi:.4g} m/s)" for n, (lo, hi) in outside.items())
+        said = {n: d for n, d in outside.items() if warn_for is None or n in warn_for}
+        if said:
+            listed = ", ".join(f"{n} ({lo:.4g}-{hi:.4g} m/s)" for n, (lo, hi) in said.items())
             warnings.warn(f"{listed}: the speed(s) asked for lie inside the {gait} model's domain but outside "
                           "the data of these parameters; their values are extrapolated and flagged",
                           ExtrapolationWarning, stacklevel=4)
@@ -331,7 +454,7 @@ class GaitModel:
             self._compiled[key] = compiled
         return compiled
 
-    def _params_scalar(self, speed, population, gait, model_set, lengths, extrapolate) -> GaitParameters:
+    def _params_scalar(self, speed, population, gait, model_set, lengths, extrapolate, warn_for) -> GaitParameters:
         if gait == "auto":
             gait = "walk" if "walk" in lengths else "run"
             if len(lengths) == 2:
@@ -346,17 +469,19 @@ class GaitModel:
         if extrapolated:
             self._check_domain(speed, gait, population, model_set, leg, extrapolate)
         values = dict(zip(compiled.names, compiled.polynomials.evaluate(speed, leg)))
+        if extrapolated:
+            self._check_physical(values, speed, gait, population, model_set, leg)
         units, provenance = dict(compiled.units), dict(compiled.provenance)
         outside = {}
         if compiled.narrower:
-            outside, beyond = self._outside_own_data(compiled, speed, factor, provenance, gait)
+            outside, beyond = self._outside_own_data(compiled, speed, factor, provenance, gait, warn_for)
             extrapolated = extrapolated or bool(beyond)
         self._add_derived(values, units, provenance, model_set)
         intervals = (IntervalSource(compiled.names, compiled.polynomials, speed, leg),)
         return GaitParameters(values, speed, gait, population, model_set, leg, units, provenance, extrapolated,
                               intervals, outside)
 
-    def _params_array(self, speeds, population, gait, model_set, lengths, extrapolate) -> GaitParameters:
+    def _params_array(self, speeds, population, gait, model_set, lengths, extrapolate, warn_for) -> GaitParameters:
         flat = np.atleast_1d(speeds)
         chosen = self.choose_gait(flat, population=population, model_set=model_set, leg_lengths=lengths) \
             if gait == "auto" else np.full(flat.shape, gait)
@@ -371,11 +496,16 @@ class GaitModel:
                 continue
             whole = bool(mask.all())
             part = flat if whole else flat[mask]
-            extrapolated[mask] |= self._check_domain(part, g, population, model_set, lengths[g], extrapolate)
+            beyond = self._check_domain(part, g, population, model_set, lengths[g], extrapolate)
+            extrapolated[mask] |= beyond
             compiled = self._compile(model_set, population, g)
             intervals.append(IntervalSource(compiled.names, compiled.polynomials, part, lengths[g],
                                              None if whole else mask))
-            for name, value in zip(compiled.names, compiled.polynomials.evaluate(part, lengths[g])):
+            evaluated = compiled.polynomials.evaluate(part, lengths[g])
+            if beyond.any():
+                self._check_physical({n: v[beyond] for n, v in zip(compiled.names, evaluated)}, part[beyond], g,
+                                     population, model_set, lengths[g])
+            for name, value in zip(compiled.names, evaluated):
                 if whole:
                     values[name] = value
                 else:
@@ -384,7 +514,7 @@ class GaitModel:
             provenance.update(compiled.provenance)
             if compiled.narrower:
                 factor = math.sqrt(lengths[g] / compiled.reference_leg_length_m)
-                found, beyond = self._outside_own_data(compiled, part, factor, provenance, g)
+                found, beyond = self._outside_own_data(compiled, part, factor, provenance, g, warn_for)
                 outside.update(found)
                 extrapolated[mask] |= beyond
         self._add_derived(values, units, provenance, model_set)

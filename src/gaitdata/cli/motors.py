@@ -5,7 +5,6 @@ from __future__ import annotations
 import json
 import math
 import sys
-import warnings
 from pathlib import Path
 
 from .._atomic import atomic_open
@@ -15,10 +14,12 @@ from ..scenarios import get_preset
 from ..trajectory import read_speed_profile
 from ..trajectory.motors import joint_limits
 from ..trajectory.output import check_csv_path
-from ..trajectory.sizing import PHASES, SIZING_RATE_HZ, motor_sizing
+from ..trajectory.sizing import MIN_SIZING_RATE_HZ, PHASES, SIZING_RATE_HZ, motor_sizing
 from ..trajectory.stop import safe_stop_at
 from ._args import add_body_size, add_shoulder_rule, load_model, number
 from ._motion import Motion, add_motion_options
+from ._output import refuse_overwriting_inputs
+from ._warnings import flush, say
 
 __all__ = ["add_command"]
 
@@ -47,7 +48,7 @@ def add_command(subparsers) -> None:
     p.add_argument("--duration", metavar="S", help="length in s (default: the profile's or preset's; for a "
                                                    "constant speed 4 strides)")
     p.add_argument("--rate", metavar="HZ", default=str(SIZING_RATE_HZ),
-                   help=f"sizing rate in Hz (default {SIZING_RATE_HZ:g})")
+                   help=f"sizing rate in Hz, at least {MIN_SIZING_RATE_HZ:g} (default {SIZING_RATE_HZ:g})")
     add_body_size(p)
     p.add_argument("--shoulder-factor", metavar="F", default=None, help="arm swing x F (default 1.0; a preset's own; "
                                                                          "see --shoulder)")
@@ -81,32 +82,42 @@ def run(args) -> int:
     out = None if args.out is None else check_csv_path(args.out, label="--out")
     if out is not None and out.suffix.lower() not in (".csv", ".json"):
         raise InputValueError(f"--out {out}: give a .csv or .json file")
+    refuse_overwriting_inputs(args, [("--out", out)])
     model = load_model(args)
     if args.series is not None:
         return _series(args, model, rate, out)
     profile, duration, options, title = _what(args, model, motion)
     dynamics = _dynamics(args, options.get("height_cm"))
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        if motion.safe_stop_at_s is not None:
-            stop = safe_stop_at(model, profile, motion.safe_stop_at_s, 100.0, lead=motion.lead, **options)
-            motion.notes.append(stop.note)
-            profile, duration = stop.profile, None
-        sizing = motor_sizing(model, profile, duration_s=duration, rate_hz=rate, inertia_kgm2=args.inertia_kgm2,
-                              max_velocity_dps=args.max_velocity_dps, max_accel_dps2=args.max_accel_dps2,
-                              lead=motion.lead, **dynamics, **options)
-    for line in [str(w.message) for w in caught] + sizing.violations:
-        print(f"gaitdata: warning: {line}", file=sys.stderr)
+    if motion.safe_stop_at_s is not None:
+        stop = safe_stop_at(model, profile, motion.safe_stop_at_s, 100.0, lead=motion.lead, duration_s=duration,
+                            **options)
+        motion.notes.append(stop.note)
+        profile, duration = stop.profile, None
+    sizing = motor_sizing(model, profile, duration_s=duration, rate_hz=rate, inertia_kgm2=args.inertia_kgm2,
+                          max_velocity_dps=args.max_velocity_dps, max_accel_dps2=args.max_accel_dps2,
+                          lead=motion.lead, **dynamics, **options)
+    for line in sizing.violations:
+        say(line)
+    flush()
     for note in sizing.plan["notes"] + motion.notes:
         print(f"gaitdata: note: {note}", file=sys.stderr)
+    note = model.values_note
     if args.json:
-        print(json.dumps(dict(sizing.to_json(), what=title), indent=2, allow_nan=False))
+        print(json.dumps(_json(sizing, title, note), indent=2, allow_nan=False))
     else:
         _print_table(sizing, title, args.phase)
     if out is not None:
-        _write(sizing, out, title)
+        _write(sizing, out, title, note)
         print(f"wrote {out}", file=sys.stderr)
     return 0
+
+
+def _json(sizing, title: str, note: str | None) -> dict:
+    """The sizing as JSON, with what was sized and, for values that are not a release's, the note saying so."""
+    document = dict(sizing.to_json(), what=title)
+    if note:
+        document["coefficients_values_note"] = note
+    return document
 
 
 def _what(args, model, motion: Motion):
@@ -121,7 +132,8 @@ def _what(args, model, motion: Motion):
     if args.scenario is not None:
         preset = get_preset(args.scenario)
         profile, phases = preset.profile()
-        options.update({k: v for k, v in preset.plan_options().items() if k != "gait" or args.gait == "auto"})
+        options.update({k: v for k, v in preset.plan_options(model=model).items()
+                        if k != "gait" or args.gait == "auto"})
         if args.height_cm is not None:
             options["height_cm"] = args.height_cm
         if args.shoulder_factor is not None:
@@ -153,14 +165,14 @@ def _print_table(sizing, title: str, phase: str | None) -> None:
         print(f"{row['joint']:15} {row['phase']:9} {row['duration_s']:6.2f} {cells}")
 
 
-def _write(sizing, out: Path, title: str) -> None:
+def _write(sizing, out: Path, title: str, note: str | None) -> None:
     if out.suffix.lower() == ".json":
-        data = (json.dumps(dict(sizing.to_json(), what=title), indent=2, allow_nan=False) + "\n").encode("utf-8")
+        data = (json.dumps(_json(sizing, title, note), indent=2, allow_nan=False) + "\n").encode("utf-8")
         with atomic_open(out, "wb") as handle:
             handle.write(data)
         return
     columns = sizing.table.columns
-    lines = [",".join(columns)]
+    lines = ([f"# gaitdata: warning: {note}"] if note else []) + [",".join(columns)]
     for row in sizing.table.rows():
         lines.append(",".join(_cell(row[c]) for c in columns))
     with atomic_open(out, "w", newline="", encoding="utf-8") as handle:
@@ -231,12 +243,9 @@ def _series(args, model, rate: float, out) -> int:
 
     runs = _series_runs(args, model)
     gear = _gear(args)
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        series = duty_over_runs(model, runs, rest_s=number(args.rest_s, "rest", "s", allow_zero=True), rate_hz=rate,
-                                inertia_kgm2=args.inertia_kgm2, **gear)
-    for line in dict.fromkeys(str(w.message) for w in caught):
-        print(f"gaitdata: warning: {line}", file=sys.stderr)
+    series = duty_over_runs(model, runs, rest_s=number(args.rest_s, "rest", "s", allow_zero=True), rate_hz=rate,
+                            inertia_kgm2=args.inertia_kgm2, **gear)
+    flush()
     document = dict(series.to_json(), what=f"series {args.series}")
     if args.json:
         print(json.dumps(document, indent=2, allow_nan=False))

@@ -13,10 +13,12 @@ from pathlib import Path
 from ..controller import COMPACT_TOLERANCE_DEG, PHASE_POINTS, TOLERANCE_DEG, build_compact_table, build_table
 from ..errors import InputValueError
 from ..exports import TABLE_FORMATS, write_table
+from ..exports.table import stride_path
 from ..trajectory import METHODS, check_shoulder_factor
 from ..trajectory.output import check_csv_path
 from ._args import add_body_size, add_shoulder_rule, load_model, number
-from ._output import recorded_options
+from ._output import recorded_options, refuse_overwriting_inputs
+from ._warnings import flush
 
 __all__ = ["add_command"]
 
@@ -71,6 +73,8 @@ def run(args) -> int:
         raise InputValueError("--phase-points shapes the accurate table; the compact table has no phase nodes "
                               "(give --table accurate, or leave out --phase-points)")
     out = check_csv_path(args.out, label="--out")
+    refuse_overwriting_inputs(args, [("--out", out)] + ([("--out's stride table", stride_path(out))] if fmt == "csv"
+                                                        else []))
     factor = check_shoulder_factor(args.shoulder_factor)
     top = None if args.max_speed is None else number(args.max_speed, "--max-speed", "m/s")
     default_tolerance = COMPACT_TOLERANCE_DEG if kind == "compact" else TOLERANCE_DEG
@@ -91,6 +95,7 @@ def run(args) -> int:
         model = load_model(args)
         table = build_table(model, phase_points=points, **options)
         shape = f"{table.speeds_mps.size} speeds (0-{table.top_speed_mps:.3f} m/s) x {table.phase_points} phases"
+    flush()  # the table is built: its warnings come before what was written
     written = write_table(table, out, fmt, options=recorded_options(args))
     info = table.info
     for note in info.get("notes", []):

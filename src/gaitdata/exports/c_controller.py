@@ -254,7 +254,10 @@ static int gd_follow(gd_real *y, gd_real *u, gd_real target, gd_real target_velo
 static gd_real gd_easing_s(gd_real a0) { return gd_max(GD_R(0.1), a0 / GD_R(10.0)); }
 
 static gd_real gd_shortest_stop_s(gd_real v0, gd_real a0) {
-    return gd_max(GD_R(1.5) * v0 / GD_MAX_ACCEL_MPS2, GD_MIN_STOP_S) + (a0 > GD_R(0.0) ? gd_easing_s(a0) : GD_R(0.0));
+    /* the cubic starts from the top of the easing when the speed still rises (shortest_stop_s) */
+    gd_real easing = a0 > GD_R(0.0) ? gd_easing_s(a0) : GD_R(0.0);
+    gd_real top = v0 + GD_R(0.5) * a0 * easing;
+    return gd_max(GD_R(1.5) * top / GD_MAX_ACCEL_MPS2 * (GD_R(1.0) + GD_R(1e-9)), GD_MIN_STOP_S) + easing;
 }
 
 static gd_real gd_stop_speed(const gd_controller *c) {

@@ -37,9 +37,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import __version__
 from .._atomic import atomic_open, atomic_pair
 from .._checks import check_choice
+from .._version import __version__
 from ..controller import TABLE_JOINTS, GaitController, LookupTable
 from ..controller.compact import CompactTable
 from ..errors import InputValueError

@@ -27,31 +27,37 @@ where ``u_i`` is the *normalised shape* of the same segment of a measured curve:
 time between its own two extrema mapped linearly onto ``[0, 1]`` (a monotone piecewise-linear time
 warp taking the template's extrema times onto the targets') and its angle mapped affinely onto
 ``[0, 1]`` (an affine level map per segment). Each ``u_i`` is made monotone (0 -> 1) when the
-templates are built and is evaluated as the cubic spline through its samples with zero slope at
-both ends (C2), its slopes limited where needed so that it stays monotone (Fritsch-Carlson).
-Hence, by construction:
+templates are built and is evaluated as the C2 cubic spline through its samples with zero slope
+at both ends (`shapes.c2_shapes`: a plateau keeps a least slope, two binomial passes smooth its
+third differences). Where two segments meet, their accelerations ``rise u'' / width^2`` would
+differ once warped onto the targets: each segment gets ``A0 p(s) + A1 q(s)`` (two fixed C2
+pieces, zero with zero slope at its ends, `shapes.curvature_corrections`) so that both sides of
+every control point reach one acceleration (the least change of the two shapes). Hence, by
+construction:
 
 - the curve passes exactly through every control point (``u(0) = 0``, ``u(1) = 1``);
-- it is periodic, and C1 (continuous angular velocity): the slope is zero on both sides of each
-  control point; the angular acceleration is bounded and continuous inside each segment (except
-  where the monotone limiter acts) but steps at the control points, where the two segments'
-  curvatures, scaled differently by the warp, need not agree (the planner is C1, not C2; the
-  steps are about a tenth of the peak acceleration at 5 km/h);
-- it never leaves the range of the two control points of a segment (no overshoot).
+- it is periodic and C2 (continuous angular velocity and acceleration; the slope is zero on both
+  sides of each control point): at a constant speed the jerk is bounded and the same at 1 kHz and
+  10 kHz; while the speed changes, the acceleration may still step a little where a rule changes
+  with speed (the planner's tables are C1 in speed at the bottom of walking and the ends of the
+  band and of the domains: up to about 4 % of the peak acceleration in a 0 -> 8 km/h start);
+- it never leaves the range of the two control points of a segment (no overshoot: a correction
+  that would make a shape turn back is scaled down, `shapes._monotone_scale`).
 
 Templates are the measured mean curves of Schwartz 2008 (walking, five speed groups, thigh to the
 vertical = hip flexion - pelvic tilt, and knee flexion) and Hamner & Delp 2013 (running, 2-5 m/s,
 mean of the two subjects), placed by dimensionless speed ``v / sqrt(g L)`` (Hof 1996); the shape at
 a speed is the blend of the two templates whose dimensionless speeds bracket it, with weight
-``3 x^2 - 2 x^3`` of the way between them (the end template beyond the ends), so the shape, too,
-changes continuously and with continuous slope in speed. The pipeline
+``6 x^5 - 15 x^4 + 10 x^3`` of the way between them (`shapes.blend_weight`; the end template
+beyond the ends), so the shape, too, changes continuously and with continuous slope and curvature
+in speed. The pipeline
 (``gaitdata.pipeline.models.templates.template_shapes``) writes them into the coefficient JSON
 under `TEMPLATES_KEY`; `load_templates` reads them from a model's document.
 
 Fallback (method ``"smootherstep"``): the same construction with ``u(s) = 6 s^5 - 15 s^4 + 10 s^3``
 for every segment (periodic quintic "smootherstep" through the extrema): exact, periodic, no
 overshoot and C2 (zero velocity and acceleration at each control point), but it dwells at every
-extremum and is a poorer likeness (see ``benchmarks/fidelity.py``). ``"linear"`` (straight lines)
+extremum and is a poorer likeness (see ``benchmarks/fidelity.py``); no corrections apply. ``"linear"`` (straight lines)
 exists for the benchmark's baseline only.
 
 Left, right, shoulders
@@ -92,32 +98,35 @@ walking model's speed domain, whichever gait is asked for), the control points a
 ``v_lo``, continued with their slope in speed by the bridge
 ``P(v) = P(v_lo) + P'(v_lo) (v - v_lo) v / v_lo`` (so that crossing
 ``v_lo`` makes no velocity step), and pulled toward the standing pose by the amplitude factor
-``a = 3 x^2 - 2 x^3``, ``x = v / v_lo`` (``a(0) = 0``, ``a(v_lo) = 1``, zero slope at both):
+``a = 6 x^5 - 15 x^4 + 10 x^3``, ``x = v / v_lo`` (``a(0) = 0``, ``a(v_lo) = 1``, zero slope and
+curvature at both):
 ``Y = STANDING_POSE_DEG + a (Y_bridged - STANDING_POSE_DEG)``; the stride frequency is
 ``f(v_lo) v / v_lo`` (stride length held at its ``v_lo`` value). At speed 0 the mannequin stands:
 thigh vertical, knee straight, arms hanging (all 0 deg: the arm's offset fades with ``a`` too).
 
-Explicit gait (``gait="run"``, say) whose own domain starts above ``v_lo``: the standing rule still
-applies only below ``v_lo``; a speed the profile reaches between ``v_lo`` and the gait's own lowest
-domain speed raises the `SpeedDomainError` of ``GaitModel.params`` at that speed with the same
-options (the very message; a faded run below the running domain is not planned), unless
-``extrapolate=True``, which extrapolates the gait down to ``v_lo`` (with params' warning) and blends
-to standing below that. Without extrapolation, below ``v_lo`` such a gait's control points are
-those of its lowest domain speed, held (no slope bridge: nothing joins them at ``v_lo``), and its
-stride frequency is ``f(lowest domain speed) v / v_lo``.
+Explicit gait (``gait="run"``, say) whose own domain starts above ``v_lo``: it refuses, as
+``GaitModel.params`` does, every moving speed below its own domain (the `SpeedDomainError` of
+``params`` at the lowest speed the profile reaches, the very message; a runner's cycle faded
+toward standing at 0.5 m/s is no motion a person makes); ``extrapolate=True`` extrapolates it
+down to where ``params`` does (its domain's bottom / 1.5, and only while its values stay physical).
+Standing (speed 0) is allowed; a start from or stop to standing passes through every speed below
+the domain and is refused, naming that (``gait="auto"`` walks there, then runs).
 
 Walk -> run (``gait="auto"``): `GaitModel.choose_gait` walks up to the top ``v_wr`` of the walking
 domain (where the two models' data meet) and runs above. The planner blends over the band
 ``[v_wr - TRANSITION_BAND_HAT * sqrt(g L), v_wr]`` (``TRANSITION_BAND_HAT`` = 0.05 in dimensionless
 speed, about 0.15 m/s for the adult): control points (by name) and shapes are mixed with weight
-``3 x^2 - 2 x^3`` from walking to running; running control points below the running domain are held
+``6 x^5 - 15 x^4 + 10 x^3`` from walking to running; running control points below the running domain are held
 at its lowest speed (with the same slope bridge), walking above its domain continued with its
 slope. Inside the band the cycle is the blend, not `params`' walking cycle. While the speed
 changes, the weight follows time instead, averaged over one stride (`transition`): crossing the
 narrow band quickly would otherwise change style within milliseconds.
 
 Speeds above a gait's domain raise the same `SpeedDomainError` as `GaitModel.params` (unless
-``extrapolate=True``, which stops at `MAX_EXTRAPOLATION` times the fastest domain's top);
+``extrapolate=True``, which stops at `MAX_EXTRAPOLATION` times the fastest domain's top and where
+an extrapolated value breaks a physical relation, as ``params`` does; with ``gait="auto"`` only the
+fastest gait is extrapolated upward: walking is continued above its domain by its slope, as
+without extrapolation, since running takes over there);
 negative, NaN or infinite speeds raise `InputValueError`. Nothing is returned that a leg cannot
 make: every block of setpoints is finite and inside `JOINT_RANGE_DEG` (`check_setpoints`), or the
 call raises. Numbers in error messages are plain (``nan``, ``1.5``), never numpy reprs.
@@ -143,6 +152,20 @@ throughout uses none), not merely the gaits the plan could use, and
 ``["notes"]`` what `GaitModel.gait_notes` says of them (child running scaled from adult
 running; published errata of the ``yi2013`` equations). ``gaitdata trajectory`` prints each note to stderr
 as ``gaitdata: note: ...``, also when the CSV goes to stdout.
+
+Examples
+--------
+>>> from gaitdata import GaitModel, plan_cycle, plan_trajectory, ramp_profile
+>>> model = GaitModel.load()
+>>> run = plan_trajectory(model, 1.39, 100, duration_s=2.0)      # 2 s at 5 km/h, 100 Hz
+>>> len(run), run.columns[:3]
+(200, ('time_s', 'phase', 'speed_mps'))
+>>> start = plan_trajectory(model, ramp_profile(1.39, distance_m=1.0), 100)  # from standing to 5 km/h in 1 m
+>>> float(start.speed_mps[0]), round(float(start.speed_mps[-1]), 2)
+(0.0, 1.39)
+>>> cycle = plan_cycle(model, 1.39, points=20001)                  # one stride of the right leg
+>>> abs(float(cycle["knee_deg"].max()) - float(model.params(1.39)["knee_swing_flexion_deg"])) < 0.01
+True
 """
 
 from __future__ import annotations

@@ -8,16 +8,25 @@ import numpy as np
 
 __all__ = ["merge_intervals", "speed_grid", "unwrap_pct", "lerp"]
 
+#: Smallest distance between two grid nodes, m/s.
+_MIN_NODE_SPACING_MPS = 1e-9
+
 
 def merge_intervals(intervals) -> list[tuple[float, float]]:
-    """Overlapping or touching speed intervals (m/s, either order) merged, sorted."""
-    merged: list[list[float]] = []
-    for lo, hi in sorted((min(a, b), max(a, b)) for a, b in intervals):
-        if merged and lo <= merged[-1][1]:
-            merged[-1][1] = max(merged[-1][1], hi)
-        else:
-            merged.append([lo, hi])
-    return [(lo, hi) for lo, hi in merged]
+    """Overlapping or touching speed intervals (m/s, either order) merged, sorted.
+
+    ``intervals``: pairs, or an (n, 2) array (a profile of a million rows gives a million pairs:
+    they are merged with arrays, not one Python tuple each).
+    """
+    pairs = np.asarray(intervals if len(intervals) else np.empty((0, 2)), dtype=float).reshape(-1, 2)
+    if not pairs.size:
+        return []
+    lo, hi = pairs.min(axis=1), pairs.max(axis=1)
+    order = np.argsort(lo, kind="stable")
+    lo, hi = lo[order], hi[order]
+    reach = np.maximum.accumulate(hi)
+    starts = np.flatnonzero(np.concatenate([[True], lo[1:] > reach[:-1]]))
+    return list(zip(lo[starts].tolist(), np.maximum.reduceat(hi, starts).tolist()))
 
 
 def speed_grid(intervals, points, v_lo: float, marks=()) -> np.ndarray:
@@ -30,7 +39,9 @@ def speed_grid(intervals, points, v_lo: float, marks=()) -> np.ndarray:
     gait models (e.g. yi2013 walking <= 2.4 m/s, running >= 3.2 m/s) is only an error when the
     profile passes through it.
     """
-    intervals = merge_intervals(list(intervals) + [(p, p) for p in points])
+    points = np.asarray(points, dtype=float).ravel()
+    intervals = merge_intervals(np.concatenate([np.asarray(intervals, dtype=float).reshape(-1, 2),
+                                                np.column_stack([points, points])]))
     top = max([hi for _, hi in intervals] + [v_lo])
     nodes = [np.array([0.0]), np.asarray(points, dtype=float)]
     for lo, hi in intervals:
@@ -40,6 +51,9 @@ def speed_grid(intervals, points, v_lo: float, marks=()) -> np.ndarray:
         inside = [m for m in marks if lo <= m <= hi]
         nodes.append(np.asarray([lo, hi] + inside, dtype=float))
     grid = np.unique(np.concatenate(nodes))
+    # Nodes closer than a nanometre per second (a profile row of 1e-309 m/s) would make interpolation
+    # weights overflow; between such nodes the values are the same anyway.
+    grid = grid[np.concatenate([[True], np.diff(grid) > _MIN_NODE_SPACING_MPS])]
     if grid.size < 2:
         grid = np.array([0.0, v_lo])
     return grid

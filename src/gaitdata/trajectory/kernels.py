@@ -24,13 +24,21 @@ from .arm import ArmSwing, check_shoulder
 from .control_points import STANDING_POSE_DEG
 from .output import COLUMNS
 from .planner import SpeedPlan, lerp
-from .shapes import cubic_in_place, smootherstep, smoothstep
+from .shapes import (
+    blend_weight,
+    chain_pieces,
+    corrected_pieces,
+    correction_basis,
+    cubic_in_place,
+    curvature_corrections,
+    smootherstep,
+)
 from .tables import (
     PIECES,
     Chunk,
     Interpolant,
+    JointLookup,
     JointTables,
-    MixedInterpolant,
     ShapeTables,
     SpeedIndex,
     TwoSegments,
@@ -73,9 +81,11 @@ class PlanEvaluator:
         self._arm = (ArmSwing(plan, shoulder_factor, self.hip_cycle_mean_deg, self._node_index)
                      if self.shoulder_rule == "data" else None)
         self._workspace = Workspace()
-        self._joints = None
-        self._gait_joints = None
-        self._shapes = None
+        self._joints: dict | None = None
+        self._gait_joints: dict | None = None
+        self._lookup: dict | None = None
+        self._shapes: dict | None = None
+        self._corrections: dict = {}
         # The stride frequency only enters the phase through its integral, which is C1 with a
         # linear stride frequency already; the run weight and the template coordinates, which the
         # angles depend on, are evaluated exactly per sample (`_run_weight_at`, `_coordinates`).
@@ -105,17 +115,17 @@ class PlanEvaluator:
         return SpeedIndex(index, weight, run_weight, False, speeds)
 
     def _run_weight_at(self, speeds: np.ndarray) -> np.ndarray:
-        """Weight of running at each speed: ``3 x^2 - 2 x^3`` across the walk -> run band (as the grid's)."""
+        """Weight of running at each speed: `blend_weight` across the walk -> run band (as the grid's)."""
         band = self.plan.transition_mps
         if band is None:
             return np.full(speeds.shape, 1.0 if tuple(self.plan.gaits) == ("run",) else 0.0)
-        return smoothstep((speeds - band[0]) / (band[1] - band[0]))
+        return blend_weight((speeds - band[0]) / (band[1] - band[0]))
 
     def stride_frequency_hz(self, located: SpeedIndex):
         """Stride frequency (Hz) at the samples: a float for a constant-speed chunk, else an array."""
         if located.constant:
             return lerp(self.plan.stride_frequency_hz, located.index, located.weight)
-        n = located.index.size
+        n = np.size(located.index)
         if not self._gait_stride:
             return self._stride.at(located.index, located.weight, np.empty(n), self._scratch(n))
         # Two gaits: each one's stride frequency mixed by the samples' run weight, as the angles are.
@@ -168,9 +178,10 @@ class PlanEvaluator:
                 sub = chunk.part(part, gait, run_weight) if len(chunk.runs) > 1 else chunk
                 for joint in JOINT_ROWS:
                     self._fill_varying(joint, sub, phase[part], self._targets(joint, block, arm, part),
-                                       self._tables_for(joint, gait, run_weight))
+                                       self._tables_for(joint, gait, run_weight),
+                                       self._corrections_for(joint, gait, run_weight))
         left, right = _SHOULDER_ROWS
-        if arm is not None:
+        if arm is not None and self._arm is not None:
             self._arm.finish(arm, block[left], block[right])
             return
         hip_left, hip_right = JOINT_ROWS["hip"]
@@ -234,7 +245,7 @@ class PlanEvaluator:
             np.copyto(piece, position, casting="unsafe")  # truncation: position >= 0
             np.minimum(piece, breaks.size - 2, out=piece)
             position -= piece
-            a, b, c, d = (np.take(row, piece, out=work.floats(name, n), mode="wrap")
+            a, b, c, d = (row.take(piece, out=work.floats(name, n), mode="clip")  # pieces lie in the rows
                           for row, name in zip(coefficients, "abcd"))
             cubic_in_place(a, b, c, d, position, out=target)
 
@@ -256,13 +267,15 @@ class PlanEvaluator:
         level, rise = deg[:, None], (np.roll(deg, -1) - deg)[:, None]
         coefficients = np.stack([level + rise * pieces[0], rise * pieces[1], rise * pieces[2],
                                  rise * pieces[3]])
+        # C2: each side of a control point reaches the same acceleration (`shapes.curvature_corrections`)
+        coefficients = corrected_pieces(coefficients, *curvature_corrections(pieces, np.diff(bounds), rise[:, 0]))
         return breaks, coefficients.reshape(4, -1), pct[0] * 0.01
 
     def _blended_pieces(self, joint: str, located: SpeedIndex) -> np.ndarray:
         """Cubic pieces (4, K * m) of the shapes at one speed, blended over the gaits, target order."""
         plan = self.plan
         k_count = len(plan.order[joint])
-        total = 0.0
+        total: np.ndarray | float = 0.0
         for g, w_g in (("walk", 1.0 - located.run_weight), ("run", located.run_weight)):
             if g not in plan.gaits or w_g <= 0.0:
                 continue
@@ -271,7 +284,7 @@ class PlanEvaluator:
             pieces = tables.chain.blended(joint, coord).reshape(4, k_count, PIECES)
             pieces = np.roll(pieces, -tables.rotation[joint], axis=1)  # target segment i <- template (i + r)
             total = total + w_g * pieces
-        return np.ascontiguousarray(total.reshape(4, -1))
+        return np.ascontiguousarray(np.reshape(total, (4, -1)))
 
     def _chunk(self, located: SpeedIndex, n: int) -> Chunk:
         """What every joint of a varying-speed chunk shares: grid position, chain positions, gait runs."""
@@ -283,7 +296,7 @@ class PlanEvaluator:
             grid[index + 1] - grid[index])
         speeds = np.broadcast_to(speeds, (n,))
         v_lo = self.plan.lowest_speed_mps
-        amplitude = smoothstep(speeds / v_lo) if speeds.min() < v_lo else None
+        amplitude = blend_weight(speeds / v_lo) if speeds.min() < v_lo else None
         if self.plan.method != "template":
             coords = {}
         elif len(runs) == 1 and runs[0][1] is not None:
@@ -302,30 +315,27 @@ class PlanEvaluator:
                 out[g][0][part], out[g][1][part] = template, weight
         return out
 
-    def _tables_for(self, joint: str, gait, run_weight) -> JointTables:
+    def _tables_for(self, joint: str, gait, run_weight) -> JointLookup:
         """The joint's tables for a run of samples: one gait's, or both mixed by the samples' run weight."""
+        lookups = self._lookups()
         if not self.plan.gait_pct:
-            return self._joint_tables()[joint]
-        own = self._gait_tables()
+            return lookups[None][joint]
         if gait is not None:
-            return own[gait][joint]
-        walk, run = own["walk"][joint], own["run"][joint]
-        weight = np.ascontiguousarray(run_weight)
-        spare = self._workspace.floats("mix", weight.size)
-        mix = lambda a, b: MixedInterpolant(a, b, weight, spare)  # noqa: E731
-        return JointTables(walk.count, mix(walk.first, run.first),
-                           tuple(mix(a, b) for a, b in zip(walk.offsets, run.offsets)), mix(walk.start, run.start),
-                           mix(walk.piece_width, run.piece_width), mix(walk.level, run.level),
-                           mix(walk.rise, run.rise))
+            return lookups[gait][joint]
+        return lookups["mixed"][joint].with_run_weight(np.ascontiguousarray(run_weight))
 
-    def _fill_varying(self, joint: str, chunk: Chunk, phase, targets: list, tables: JointTables) -> None:
-        """Speeds varying per sample: geometry and shapes interpolated per sample, per (row, shift)."""
+    def _fill_varying(self, joint: str, chunk: Chunk, phase, targets: list, tables: JointLookup,
+                      corrections=None) -> None:
+        """Speeds varying per sample: geometry and shapes interpolated per sample, per (row, shift).
+
+        ``corrections``: the C2 curvature corrections (A0, A1) of the joint's segments, interpolated
+        in speed like the geometry (`_correction_tables`), or None.
+        """
         work, n = self._workspace, phase.size
         index, weight = chunk.index, chunk.weight
         scratch = work.floats("scratch", n)
-        first = tables.first.at(index, weight, work.floats("first", n), scratch)
-        offsets = [row.at(index, weight, work.floats(f"offset{k}", n), scratch)
-                   for k, row in enumerate(tables.offsets)]
+        bounds = tables.bounds_at(index, weight, work)   # the first control point, then the offsets
+        first, offsets = bounds[0], list(bounds[1:])
         node = np.multiply(index, tables.count, out=work.ints("node", n))
         two = TwoSegments.of(tables, node, weight, offsets[0], work) if tables.count == 2 else None
         steps = None if two is not None else self._segment_steps(offsets)
@@ -346,11 +356,85 @@ class PlanEvaluator:
                 level -= stand
                 level *= chunk.amplitude
                 level += stand
+            if corrections is not None:  # before `_shape`, which reuses ``segment`` and ``rel``
+                flat = np.add(node, segment, out=work.ints("correction_flat", n))
+                position = work.floats("correction_position", n)
+                np.copyto(position, rel)
             u = self._shape(joint, segment, rel, chunk, bases)
             u *= rise
             np.add(u, level, out=target)
+            if corrections is not None:
+                self._add_corrections(corrections, flat, weight, position, chunk.amplitude, target)
 
-    def _locate(self, tables: JointTables, node, weight, bounds: list, rel: np.ndarray):
+    def _add_corrections(self, corrections, flat, weight, position, amplitude, target) -> None:
+        """Add ``A0 p(s) + A1 q(s)`` (`shapes.correction_basis`) to ``target``; ``position`` = s x m pieces."""
+        work, n = self._workspace, target.size
+        scratch = work.floats("scratch", n)
+        piece = work.ints("correction_piece", n)
+        np.copyto(piece, position, casting="unsafe")
+        np.clip(piece, 0, PIECES - 1, out=piece)
+        tau = np.subtract(position, piece, out=work.floats("correction_tau", n))
+        for interpolant, basis in zip(corrections, correction_basis()):
+            amplitude_deg = interpolant.at(flat, weight, work.floats("correction_amplitude", n), scratch)
+            if amplitude is not None:
+                amplitude_deg *= amplitude
+            a, b, c, d = (np.take(row, piece, out=work.floats(f"correction_{name}", n))
+                          for row, name in zip(basis, "abcd"))
+            value = cubic_in_place(a, b, c, d, tau)
+            value *= amplitude_deg
+            target += value
+
+    def _correction_tables(self, gait: str | None) -> dict:
+        """Joint -> (A0, A1) `Interpolant` (G * K) of the C2 corrections at the grid nodes, of one gait or the plan.
+
+        At each node the corrections of the cycle there (`shapes.curvature_corrections` of the node's
+        control points and shapes); between nodes interpolated in speed as the control points are,
+        so that the acceleration is continuous at the control points exactly at the nodes and to the
+        interpolation's accuracy between them. ``gait`` None: the plan's own cycle (two gaits: their
+        blend by the grid's run weight, exactly the constant-speed kernel's cycle at the nodes).
+        """
+        if gait in self._corrections:
+            return self._corrections[gait]
+        plan = self.plan
+        weights = {gait: 1.0} if gait is not None else (
+            {g: (plan.run_weight if g == "run" else 1.0 - plan.run_weight) for g in plan.gaits}
+            if len(plan.gaits) == 2 else {next(iter(plan.gaits)): 1.0})
+        out = {}
+        for joint in JOINT_ROWS:
+            pct = plan.pct[joint] if gait is None else plan.gait_pct[gait][joint]
+            deg = plan.raw_deg[joint] if gait is None else plan.gait_deg[gait][joint]
+            bounds = np.concatenate([np.zeros((1, pct.shape[1])), (pct[1:] - pct[0]) % 100.0,
+                                     np.full((1, pct.shape[1]), 100.0)]) * 0.01
+            widths, rises = np.diff(bounds, axis=0).T, (np.roll(deg, -1, axis=0) - deg).T    # (G, K)
+            a0, a1 = np.empty(widths.shape), np.empty(widths.shape)
+            for start in range(0, widths.shape[0], 512):
+                part = slice(start, start + 512)
+                pieces = 0.0
+                for g, weight in weights.items():
+                    tables = plan.gaits[g]
+                    w = weight if np.ndim(weight) == 0 else weight[part][None, :, None, None]
+                    pieces = pieces + w * chain_pieces(tables.chain, joint, tables.coordinate[part],
+                                                       tables.rotation[joint])
+                a0[part], a1[part] = curvature_corrections(pieces, widths[part], rises[part])
+            out[joint] = tuple(Interpolant.of(a.T, plan.grid_mps, plan.break_nodes) for a in (a0, a1))
+        self._corrections[gait] = out
+        return out
+
+    def _corrections_for(self, joint: str, gait, run_weight):
+        """The joint's corrections for a run of samples (as `_tables_for`), or None (not the template method).
+
+        Where both gaits have weight the corrections are those of the blend by the grid's run weight:
+        exact at constant speed; while the run weight follows time (`gaitdata.trajectory.transition`)
+        the acceleration keeps a small step at the control points there.
+        """
+        if self.plan.method != "template":
+            return None
+        if not self.plan.gait_pct:
+            return self._correction_tables(None)[joint]
+        # one gait alone: its own corrections; both (the band): those of the plan's blend at the nodes
+        return self._correction_tables(gait)[joint]
+
+    def _locate(self, tables: JointLookup, node, weight, bounds: tuple, rel: np.ndarray):
         """Each sample's segment, its start angle and rise (deg); ``rel`` becomes the position.
 
         The position is in the segment's shape pieces: ``s * m``, ``s = (rel - start) / length``.
@@ -377,8 +461,7 @@ class PlanEvaluator:
         end -= start
         end *= 1.0 / PIECES
         rel /= end
-        level = tables.level.at(flat, weight, work.floats("level", n), scratch)
-        rise = tables.rise.at(flat, weight, work.floats("rise", n), scratch)
+        level, rise = tables.segment_at(flat, weight, work, "segment")
         return segment, level, rise
 
     def _segment_steps(self, offsets: list) -> list:
@@ -436,26 +519,24 @@ class PlanEvaluator:
         shapes = self._shape_tables()[gait][joint]
         work, n = self._workspace, piece.size
         if shapes.templates == 1:
-            a, b, c, d = (np.take(row, piece, out=work.floats(name, n), mode="wrap")
-                          for row, name in zip(shapes.pieces, "abcd"))
-            return cubic_in_place(a, b, c, d, tau, out=out)
+            rows = work.block("shape_rows", (4, n))
+            shapes.fused.take(piece, axis=1, out=rows, mode="clip")  # every piece lies in the table
+            return cubic_in_place(rows[0], rows[1], rows[2], rows[3], tau, out=out)
         index = np.add(piece, bases[gait][part], out=work.ints("shape_index", n))
-        weight = chunk.coords[gait][1][part]
-        scratch = work.floats("scratch", n)
-        coefficients = []
-        for row, step, name in zip(shapes.pieces, shapes.steps, "abcd"):
-            value = np.take(step, index, out=work.floats(name, n), mode="wrap")
-            value *= weight
-            value += np.take(row, index, out=scratch, mode="wrap")
-            coefficients.append(value)
-        return cubic_in_place(*coefficients, tau, out=out)
+        rows = work.block("shape_rows", (8, n))   # one look-up: the coefficients and their steps
+        shapes.fused.take(index, axis=1, out=rows, mode="clip")
+        coefficients = rows[4:]                   # step x weight + coefficient, in place
+        coefficients *= chunk.coords[gait][1][part]
+        coefficients += rows[:4]
+        a, b, c, d = coefficients
+        return cubic_in_place(a, b, c, d, tau, out=out)
 
     def _coordinates(self, speeds: np.ndarray, gaits=None) -> dict:
         """Gait -> (template k, weight to template k + 1) of each sample on the gait's chain.
 
         Exactly `ShapeChain.coordinate` at the speed the gait's values are taken at (held below its
         floor and, without extrapolation, above its domain), as the grid's coordinates are:
-        ``k + 3 x^2 - 2 x^3`` with ``x`` the fraction of the way from template k to k + 1.
+        ``k + blend_weight(x)`` with ``x`` the fraction of the way from template k to k + 1.
         """
         out = {}
         for g, tables in self.plan.gaits.items():
@@ -469,11 +550,7 @@ class PlanEvaluator:
                 continue
             position = np.interp(held, template_mps, np.arange(count, dtype=float))
             template = np.minimum(position.astype(np.int64), count - 2)
-            x = position - template
-            weight = 3.0 - 2.0 * x
-            weight *= x
-            weight *= x
-            out[g] = (template, weight)
+            out[g] = (template, blend_weight(position - template))
         return out
 
     def _joint_tables(self) -> dict:
@@ -492,6 +569,17 @@ class PlanEvaluator:
                                      for joint in JOINT_ROWS}
                                  for g in plan.gait_pct}
         return self._gait_joints
+
+    def _lookups(self) -> dict:
+        """Gait (None: the plan's own; ``"mixed"``: both gaits fused) -> joint -> `JointLookup`."""
+        if self._lookup is None:
+            if not self.plan.gait_pct:
+                self._lookup = {None: {j: JointLookup.of(t) for j, t in self._joint_tables().items()}}
+            else:
+                own = self._gait_tables()
+                self._lookup = {g: {j: JointLookup.of(t) for j, t in joints.items()} for g, joints in own.items()}
+                self._lookup["mixed"] = {j: JointLookup.mixed(own["walk"][j], own["run"][j]) for j in JOINT_ROWS}
+        return self._lookup
 
     def _shape_tables(self) -> dict:
         if self._shapes is None:

@@ -7,6 +7,7 @@ profile reaches (`_gait_table`), continues each gait below the speed where its v
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import warnings
 from dataclasses import dataclass, field
@@ -14,14 +15,15 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .._checks import plain
-from ..errors import InputValueError
-from ..parameters import JOINT_EXTREMA
+from ..errors import InputValueError, SpeedDomainError
+from ..model import TRANSITION_BAND_HAT
+from ..parameters import ARM_PARAMETERS, JOINT_EXTREMA
 from ..scaling import G_MPS2
 from .arm import arm_values, blend_arm
 from .control_points import STANDING_POSE_DEG, control_points, cyclic_order
 from .cycle import METHODS, check_separation, template_rotation
 from .grid import lerp, speed_grid, unwrap_pct
-from .shapes import ShapeChain, TemplateLibrary, load_templates, smoothstep
+from .shapes import ShapeChain, TemplateLibrary, blend_weight, load_templates
 
 __all__ = ["TRANSITION_BAND_HAT", "MAX_NODE_SPEEDS", "MAX_EXTRAPOLATION", "GaitTables", "Bridge", "SpeedPlan",
            "plan_speed_grid", "lerp"]
@@ -29,8 +31,6 @@ __all__ = ["TRANSITION_BAND_HAT", "MAX_NODE_SPEEDS", "MAX_EXTRAPOLATION", "GaitT
 #: Walking continued above its domain levels off over this fraction of the domain's top speed
 #: (see `_top_bridge`): about 0.2 m/s for the adult.
 TOP_CONTINUATION_FRACTION = 0.1
-#: Width of the walk -> run blend, in dimensionless speed v / sqrt(g L) (ending at the top of walking).
-TRANSITION_BAND_HAT = 0.05
 #: Most distinct speeds `plan_speed_grid` keeps as grid nodes (more are covered as one interval).
 MAX_NODE_SPEEDS = 4096
 #: With ``extrapolate=True``, the fastest speed planned: this times the top of the fastest gait's
@@ -39,9 +39,11 @@ MAX_EXTRAPOLATION = 1.5
 _STANDING_RULE = (
     "below the lowest speed v_lo of the auto gait set: control points of v_lo "
     "(continued by the slope bridge P(v_lo) + P'(v_lo) (v - v_lo) v / v_lo) pulled "
-    "toward the standing pose by a = 3x^2 - 2x^3, x = v / v_lo; stride frequency "
-    "f(v_lo) v / v_lo; an explicit gait starting above v_lo: refused between v_lo and "
-    "its domain (unless extrapolating), held at its lowest domain speed below v_lo"
+    "toward the standing pose by a = 6x^5 - 15x^4 + 10x^3, x = v / v_lo; stride frequency "
+    "f(v_lo) v / v_lo; an explicit run that reaches its domain walks below it (`WALK_INTO_RUN_RULE`); "
+    "an explicit gait whose domain starts above v_lo and which is never reached: every speed between 0 "
+    "and its domain refused (down to its domain's bottom / 1.5 when extrapolating, as params refuses it), "
+    "standing (speed 0) allowed"
 )
 
 
@@ -207,15 +209,16 @@ class _Request:
     leg_length_m: float | None
     extrapolate: bool
     method: str
-    used: tuple          # gaits the plan uses (both for "auto")
+    used: tuple          # gaits the plan uses (both for "auto", and for a "run" that starts from walking)
     legs: dict           # gait -> leg length, m (gaits used)
     domains: dict        # gait -> speed domain, m/s (gaits used)
     lowest_speed_mps: float
+    walk_into_run: bool = False   # gait "run": below the running domain the legs walk (`_walk_into_run`)
 
 
 def plan_speed_grid(model, speeds_needed, *, population="adult", gait="auto", height_cm=None,
                     leg_length_m=None, model_set="refit", method="template", templates=None,
-                    extrapolate=False, intervals=()) -> SpeedPlan:
+                    extrapolate=False, intervals=(), uses_arm=True) -> SpeedPlan:
     """Evaluate everything the planner needs on a grid of speeds covering ``speeds_needed``.
 
     Calls `GaitModel.params` once per gait on the whole grid, after a check call that raises
@@ -236,6 +239,9 @@ def plan_speed_grid(model, speeds_needed, *, population="adult", gait="auto", he
         Default `load_templates(model)`.
     intervals : sequence of (float, float)
         Speed ranges (m/s) a profile sweeps through (every piece of a piecewise-linear profile).
+    uses_arm : bool
+        Whether what is planned uses the measured arm swing (the ``"data"`` shoulder rule): only then
+        do its parameters' warnings concern the output.
 
     Returns
     -------
@@ -253,14 +259,18 @@ def plan_speed_grid(model, speeds_needed, *, population="adult", gait="auto", he
     speeds_needed = np.asarray(speeds_needed, dtype=float).ravel()
     intervals = list(intervals)
     v_max = max([float(speeds_needed.max()) if speeds_needed.size else 0.0] + [max(i) for i in intervals])
+    lowest_moving = _lowest_moving_speed(speeds_needed, intervals)
+    request = _walk_into_run(model, request, v_max, lowest_moving)
     _check_extrapolation(request, v_max)
-    transition = _transition_band(request)
+    _check_explicit_gait_floor(model, request, lowest_moving)
+    transition = _transition_band(model, request)
     marks = _marks(request, transition)
     grid = _plan_grid(speeds_needed, intervals, marks)
-    _check_call(model, request, grid, v_max)
+    _check_call(model, request, grid, v_max, _used_parameters(model, request, uses_arm))
     if templates is None:
         templates = load_templates(model)
-    tables = {g: _gait_table(model, request, g, grid, templates) for g in request.used}
+    ranges = {g: _evaluated_range(request, g, transition, lowest_moving) for g in request.used}
+    tables = {g: _gait_table(model, request, g, grid, templates, ranges[g]) for g in request.used}
     run_weight, amplitude, order, pct, deg, own = _blend_gaits(tables, request, grid, transition)
     stride, own_stride = _stride_frequency(model, request, tables, grid, run_weight)
     own_pct, own_deg, raw_deg = own
@@ -294,6 +304,43 @@ def _request(model, population, gait, model_set, height_cm, leg_length_m, extrap
                     {g: legs[g] for g in used}, {g: domains[g] for g in used}, v_lo)
 
 
+#: What an explicit ``gait="run"`` does below the running domain (`_walk_into_run`); the plan's notes say it.
+WALK_INTO_RUN_RULE = (
+    "gait run: below the running model's lowest speed ({run_lo:.4g} m/s for this size; no running was measured "
+    "slower) the legs walk, and blend into running over {lo:.4g}-{run_lo:.4g} m/s (the width of the walk -> run "
+    "band), so that a start from standing (or a stop) walks its first (last) steps; at and above {run_lo:.4g} m/s "
+    "the legs run"
+)
+
+
+def _walk_into_run(model, request: _Request, v_max: float, lowest_moving: float | None) -> _Request:
+    """An explicit run that reaches the running domain walks below it (gaitdata's choice; `WALK_INTO_RUN_RULE`).
+
+    A start from standing passes every speed below the running domain, where no running was
+    measured: rather than extrapolating the running fits there (which `_check_explicit_gait_floor`
+    refuses below the domain's bottom / 1.5, as `GaitModel.params` does, ``extrapolate=True`` or
+    not), the plan walks and blends into running over a band of the auto band's width ending at
+    the bottom of the running domain. A profile that never reaches the running domain is refused
+    as before (there is no run to plan), and so is anything when walking is not available. With
+    ``extrapolate=True`` a profile whose moving speeds all lie within the domain's bottom / 1.5 runs
+    throughout (extrapolated below the domain, as `GaitModel.params` does).
+    """
+    if request.gait != "run":
+        return request
+    available = model.gaits(population=request.population, model=request.model_set)
+    run_lo = request.domains["run"][0]
+    if request.extrapolate and lowest_moving is not None and lowest_moving >= run_lo / MAX_EXTRAPOLATION:
+        return request
+    if "walk" not in available or v_max < run_lo:
+        return request
+    walk_leg = model.leg_length_m(population=request.population, model=request.model_set, gait="walk",
+                                  height_cm=request.height_cm, leg_length_m=request.leg_length_m)
+    walk_domain = model.speed_domain_mps(population=request.population, gait="walk", model=request.model_set,
+                                         leg_length_m=walk_leg)
+    return dataclasses.replace(request, used=("walk", "run"), legs={"walk": walk_leg, **request.legs},
+                               domains={"walk": walk_domain, **request.domains}, walk_into_run=True)
+
+
 def _check_extrapolation(request: _Request, v_max: float) -> None:
     """Refuse, even when extrapolating, speeds beyond `MAX_EXTRAPOLATION` times the fastest gait's domain."""
     if not request.extrapolate:
@@ -308,13 +355,83 @@ def _check_extrapolation(request: _Request, v_max: float) -> None:
         )
 
 
-def _transition_band(request: _Request) -> tuple[float, float] | None:
-    """The walk -> run blend band (m/s), ending at the top of the walking domain; None for one gait."""
+def _lowest_moving_speed(speeds_needed: np.ndarray, intervals: list) -> float | None:
+    """The lowest speed > 0 the samples reach, m/s (0.0: every speed just above 0; None: they never move)."""
+    candidates = [float(v) for v in speeds_needed if v > 0]
+    for a, b in intervals:
+        lo, hi = min(a, b), max(a, b)
+        if hi > 0:
+            candidates.append(lo)  # lo == 0: from (or to) standing, every speed in between
+    return min(candidates) if candidates else None
+
+
+def _check_explicit_gait_floor(model, request: _Request, lowest_moving: float | None) -> None:
+    """Refuse, for an explicit gait whose domain starts above ``v_lo`` (running), any speed between 0 and its domain.
+
+    What `GaitModel.params` refuses at that speed (below the domain; with ``extrapolate``, below the
+    domain's bottom / 1.5 or where an extrapolated value breaks a physical relation) the planner refuses
+    too: a runner's cycle faded toward standing at 0.5 m/s is no motion a person makes. Standing (speed 0)
+    is allowed; a profile that starts from or stops to standing passes through every speed below the
+    domain, so it is refused with that reason.
+    """
+    gait = request.gait
+    if request.walk_into_run:  # a run that reaches its domain walks below it: nothing below is run
+        return
+    if gait == "auto" or lowest_moving is None or request.domains[gait][0] <= request.lowest_speed_mps:
+        return
+    lo, hi = request.domains[gait]
+    if lowest_moving == 0.0:
+        bottom = lo / MAX_EXTRAPOLATION if request.extrapolate else lo
+        raise SpeedDomainError(
+            f"a start from or stop to standing passes through every speed below {bottom:.6g} m/s, outside the "
+            f"{request.model_set} {request.population} {gait} model's domain {lo:.6g}-{hi:.6g} m/s"
+            f"{' and beyond what gaitdata extrapolates' if request.extrapolate else ''}: an explicit gait='{gait}' "
+            "does not start or stop; use gait='auto' (it walks below the running domain, then runs), or a profile "
+            "that stays in the domain"
+        )
+    if lowest_moving < lo * (1 - 1e-12):
+        model.params(lowest_moving, population=request.population, gait=gait, model=request.model_set,
+                     height_cm=request.height_cm, leg_length_m=request.leg_length_m, extrapolate=request.extrapolate)
+
+
+def _evaluated_range(request: _Request, gait: str, transition, lowest_moving: float | None) -> tuple[float, float]:
+    """``(floor, ceiling)``, m/s: the speeds a gait is evaluated at; below and above it its values are held.
+
+    Without extrapolation, its domain. With it: an explicit gait from the lowest speed reached (if below
+    its domain; never below its bottom / 1.5, `_check_explicit_gait_floor`) to any speed (the planner
+    refuses beyond 1.5 x the top); for ``gait="auto"`` walking keeps its domain (standing below it,
+    running above), and running reaches down into the walk -> run band only where its domain starts
+    above the band (a gap between the two models, e.g. yi2013), up to any speed.
+    """
+    lo, hi = request.domains[gait]
+    if not request.extrapolate or (request.walk_into_run and gait == "walk"):
+        return lo, hi
+    if request.walk_into_run:  # running from its own domain up; walking below it
+        return lo, math.inf
+    if request.gait != "auto":
+        floor = lo if lowest_moving is None or lowest_moving <= 0 else min(lo, lowest_moving)
+        return floor, math.inf
+    if gait == "walk" and len(request.used) == 2:
+        return lo, hi
+    start = transition[0] if transition is not None else lo
+    return max(lo / MAX_EXTRAPOLATION, min(lo, start)), math.inf
+
+
+def _transition_band(model, request: _Request) -> tuple[float, float] | None:
+    """The walk -> run blend band (m/s); None for one gait.
+
+    ``gait="auto"``: `GaitModel.transition_band_mps` (ending at the top of walking); an explicit run
+    that walks below the running domain (`_walk_into_run`): the same width, ending at the bottom
+    of the running domain.
+    """
     if len(request.used) != 2:
         return None
-    walk_lo, v_wr = request.domains["walk"]
-    width = TRANSITION_BAND_HAT * math.sqrt(G_MPS2 * request.legs["walk"])
-    return (max(v_wr - width, walk_lo), v_wr)
+    if request.walk_into_run:
+        run_lo = request.domains["run"][0]
+        width = TRANSITION_BAND_HAT * math.sqrt(G_MPS2 * request.legs["walk"])
+        return (max(run_lo - width, request.domains["walk"][0]), run_lo)
+    return model.transition_band_mps(population=request.population, model_set=request.model_set,
+                                     leg_length_m=request.legs["walk"])
 
 
 def _marks(request: _Request, transition) -> list:
@@ -334,8 +451,8 @@ def _plan_grid(speeds_needed: np.ndarray, intervals: list, marks: list) -> np.nd
     return speed_grid(intervals, distinct, marks[0], marks)
 
 
-def _check_call(model, request: _Request, grid: np.ndarray, v_max: float) -> None:
-    """Raise exactly params' errors (and one ExtrapolationWarning) for what is asked for.
+def _check_call(model, request: _Request, grid: np.ndarray, v_max: float, used: frozenset) -> None:
+    """Raise exactly params' errors (and its ExtrapolationWarnings, about the parameters ``used``) for what is asked.
 
     Including, with an explicit gait, the speeds between ``v_lo`` and that gait's own domain.
     """
@@ -343,9 +460,35 @@ def _check_call(model, request: _Request, grid: np.ndarray, v_max: float) -> Non
     if v_max < v_lo:
         return
     asked = np.concatenate([[v_max], grid[grid >= v_lo]])
-    model.params(asked, population=request.population, gait=request.gait, model=request.model_set,
-                 height_cm=request.height_cm, leg_length_m=request.leg_length_m,
-                 extrapolate=request.extrapolate)
+    options = dict(population=request.population, model=request.model_set, height_cm=request.height_cm,
+                   leg_length_m=request.leg_length_m, extrapolate=request.extrapolate, blend=False, warn_for=used)
+    if request.walk_into_run:  # walking below the running domain, running in it
+        run_lo = request.domains["run"][0]
+        model.params(asked[asked >= run_lo], gait="run", **options)
+        below = asked[asked < run_lo]
+        if below.size:
+            model.params(below, gait="walk", **options)
+        return
+    model.params(asked, gait=request.gait, **options)
+
+
+def _used_parameters(model, request: _Request, uses_arm: bool) -> frozenset:
+    """The parameters the setpoints are made of (whose warnings concern them).
+
+    The step frequency, every extremum's % cycle and angle (or the ranges a model set gives instead of
+    angles), and the arm swing's when the measured arm is used.
+    """
+    names = {"step_frequency_steps_per_s"}
+    for gait in request.used:
+        given = set(_quiet_params(model, request, gait, request.domains[gait][0]))
+        for joint, extrema in JOINT_EXTREMA.items():
+            names |= {f"{n}_pct" for n in extrema}
+            angles = {f"{n}_deg" for n in extrema}
+            ranges = {"hip_range_deg"} if joint == "hip" else {"knee_stance_range_deg", "knee_swing_range_deg"}
+            names |= angles if angles <= given else ranges
+        if uses_arm:
+            names |= set(ARM_PARAMETERS) & given
+    return frozenset(names)
 
 
 def _quiet_params(model, request: _Request, gait: str, speeds):
@@ -359,18 +502,18 @@ def _quiet_params(model, request: _Request, gait: str, speeds):
                             height_cm=None, leg_length_m=request.legs[gait], extrapolate=True)
 
 
-def _gait_table(model, request: _Request, gait: str, grid: np.ndarray,
-                templates: TemplateLibrary) -> GaitTables:
-    """One gait's control points, step frequency and template coordinate on the grid."""
+def _gait_table(model, request: _Request, gait: str, grid: np.ndarray, templates: TemplateLibrary,
+                evaluated: tuple[float, float]) -> GaitTables:
+    """One gait's control points, step frequency and template coordinate on the grid.
+
+    ``evaluated`` is ``(floor, ceiling)`` of `_evaluated_range`: below ``floor`` the gait holds
+    its values there (the standing rule for walking; the running side of the walk -> run band;
+    an explicit running gait, whose moving speeds below it were refused), above ``ceiling`` too
+    (walking of a walk -> run plan continued by `_top_bridge`).
+    """
     lo, hi = request.domains[gait]
-    # Below `floor` a gait holds its values there: its lowest domain speed (the standing rule
-    # for walking; the running side of the walk -> run band; an explicit gait whose domain
-    # starts above v_lo, whose speeds in [v_lo, lo) the check call refused), except that with
-    # extrapolate=True a gait is extrapolated down to v_lo, as params does outside its domain.
-    floor = min(lo, request.lowest_speed_mps) if request.extrapolate else lo
-    at = np.maximum(grid, floor)
-    if not request.extrapolate:
-        at = np.minimum(at, hi)
+    floor, ceiling = evaluated
+    at = np.minimum(np.maximum(grid, floor), ceiling)
     params = _quiet_params(model, request, gait, at)
     speed_hat = at / math.sqrt(G_MPS2 * request.legs[gait])
     chain = templates.chain(gait) if request.method == "template" else None
@@ -378,7 +521,7 @@ def _gait_table(model, request: _Request, gait: str, grid: np.ndarray,
     share_chain = templates.chains.get(gait) or templates.chain("walk")
     share = share_chain.hip_flexion_share(speed_hat)
     bridges = [b for b in (_bridge(model, request, gait, grid, at, floor, share_chain),
-                           _top_bridge(model, request, gait, grid, hi, share_chain)) if b is not None]
+                           _top_bridge(model, request, gait, grid, ceiling, share_chain)) if b is not None]
     pct, deg, order, rotation = {}, {}, {}, {}
     middle = int(np.argmin(np.abs(at - 0.5 * (lo + min(hi, at.max())))))
     for joint in JOINT_EXTREMA:
@@ -399,7 +542,7 @@ def _gait_table(model, request: _Request, gait: str, grid: np.ndarray,
             arm = {name: bridge.apply(values, edge[name]) for name, values in arm.items()}
     coordinate = chain.coordinate(speed_hat) if chain is not None else np.zeros_like(grid)
     return GaitTables(gait, request.legs[gait], request.domains[gait], floor, chain, order, rotation, pct,
-                      deg, step_frequency, coordinate, math.inf if request.extrapolate else hi, arm)
+                      deg, step_frequency, coordinate, ceiling, arm)
 
 
 def _bridge(model, request: _Request, gait: str, grid: np.ndarray, at: np.ndarray, floor: float,
@@ -435,7 +578,7 @@ def _top_bridge(model, request: _Request, gait: str, grid: np.ndarray, hi: float
     top of the domain, so that control points cannot cross however far the speed goes.
     """
     held = grid > hi
-    if gait != "walk" or len(request.used) != 2 or request.extrapolate or not held.any():
+    if gait != "walk" or len(request.used) != 2 or not math.isfinite(hi) or not held.any():
         return None
     step = 1e-4 * hi
     edge_speeds = np.array([hi, hi - step])
@@ -460,7 +603,7 @@ def _blend_gaits(tables: dict, request: _Request, grid: np.ndarray, transition):
     """
     used, grid_lo = request.used, request.lowest_speed_mps
     if transition is not None:
-        run_weight = smoothstep((grid - transition[0]) / (transition[1] - transition[0]))
+        run_weight = blend_weight((grid - transition[0]) / (transition[1] - transition[0]))
     else:
         run_weight = np.full(grid.shape, 1.0 if used == ("run",) else 0.0)
     first = tables[used[0]]
@@ -472,7 +615,7 @@ def _blend_gaits(tables: dict, request: _Request, grid: np.ndarray, transition):
                     f"the {request.model_set} walk and run {joint} control points come in different orders "
                     "round the cycle; gait='auto' cannot blend them (choose gait='walk' or 'run')"
                 )
-    amplitude = np.where(grid < grid_lo, smoothstep(grid / grid_lo), 1.0)
+    amplitude = np.where(grid < grid_lo, blend_weight(grid / grid_lo), 1.0)
     pct, deg, raw = {}, {}, {}
     own_pct, own_deg = ({g: {} for g in used} for _ in range(2)) if len(used) == 2 else ({}, {})
     for joint in JOINT_EXTREMA:
@@ -531,6 +674,8 @@ def _plan_info(request: _Request, transition, templates: TemplateLibrary) -> dic
         "speed_domains_mps": {g: list(request.domains[g]) for g in request.used},
         "lowest_speed_mps": request.lowest_speed_mps,
         "transition_band_mps": list(transition) if transition else None,
+        "gait_rule": (WALK_INTO_RUN_RULE.format(run_lo=transition[1], lo=transition[0])
+                      if request.walk_into_run else None),
         "method": request.method,
         "templates": templates.origin if request.method == "template" else None,
         "standing_pose_deg": dict(STANDING_POSE_DEG),

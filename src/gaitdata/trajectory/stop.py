@@ -32,7 +32,7 @@ from ..parameters import JOINT_EXTREMA
 from .evaluate import SetpointStream, plan_trajectory
 from .planner import lerp
 from .profiles import MAX_ACCEL_MPS2, SpeedProfile, as_speed_profile
-from .shapes import smoothstep
+from .shapes import blend_weight
 from .sizing import SIZING_RATE_HZ, motor_sizing
 
 __all__ = ["SafeStop", "plan_safe_stop", "safe_stop_at", "stop_profile", "shortest_stop_s", "STAND_AFTER_S"]
@@ -142,7 +142,8 @@ def safe_stop_at(model, speed_profile, stop_at_s, rate_hz, *, max_velocity_dps=N
     rate_hz : float
         Setpoint rate, Hz.
     max_velocity_dps, max_accel_dps2, **options
-        As `plan_safe_stop` (``start_phase``/``lead`` set the run's start).
+        As `plan_safe_stop` (``start_phase``/``lead`` set the run's start; ``duration_s``, the run's
+        planned length, sizes the run's own peaks of a constant speed, else the run up to the stop).
 
     Returns
     -------
@@ -152,17 +153,16 @@ def safe_stop_at(model, speed_profile, stop_at_s, rate_hz, *, max_velocity_dps=N
     profile = as_speed_profile(speed_profile)
     t_s = check_positive(stop_at_s, "stop time", "s")
     options = dict(options)
-    options.pop("duration_s", None)
+    duration = options.pop("duration_s", None)
+    if len(profile) < 2:  # a constant speed: its run has no length of its own
+        duration = t_s if duration is None else duration
     v0, a0 = float(profile.speed_at(t_s)), float(profile.acceleration_at(t_s))
     phase0 = _phase_at(model, profile, t_s, options)
     stop_options = {k: v for k, v in options.items() if k not in ("start_phase", "lead")}
     if v0 == 0.0:
         length, swing, ok, limits, source = 0.0, {}, True, {}, "none needed"
     elif max_velocity_dps is None and max_accel_dps2 is None:
-        run = motor_sizing(model, profile, **options)
-        limits = {quantity: {row["joint"]: row[f"peak_{quantity}"] * (1.0 + 1e-3)
-                             for row in run.table.rows() if row["phase"] == "all"}
-                  for quantity in ("velocity_dps", "accel_dps2")}
+        limits = _own_peaks(motor_sizing(model, profile, duration_s=duration, **options))
         source = "the run's own peaks"
         length, swing, ok = _stop_length(model, v0, a0, phase0, limits, stop_options)
     else:
@@ -213,10 +213,14 @@ def stop_profile(v0: float, a0: float, length: float) -> SpeedProfile:
 def shortest_stop_s(v0: float, a0: float = 0.0) -> float:
     """The shortest stop (s) the planner considers from (v0 m/s, a0 m/s^2): its search's first length.
 
-    ``max(1.5 v0 / MAX_ACCEL_MPS2, 0.2 s)`` (the cubic's peak deceleration ``1.5 v0 / T`` within
-    `MAX_ACCEL_MPS2`), plus the easing of a rising speed (`stop_profile`) when ``a0 > 0``.
+    ``max(1.5 u / MAX_ACCEL_MPS2, 0.2 s)`` (the cubic's peak deceleration ``1.5 u / T`` within
+    `MAX_ACCEL_MPS2`), plus the easing of a rising speed (`stop_profile`) when ``a0 > 0``; ``u`` is
+    the speed the cubic starts from: ``v0``, or the top of the easing ``v0 + a0 tau / 2`` (from
+    ``v0`` alone the stop of a run still speeding up broke the bound: 10.19 m/s^2).
     """
-    return max(1.5 * v0 / MAX_ACCEL_MPS2, _MIN_STOP_S) + (_easing_s(a0) if a0 > 0 else 0.0)
+    easing = _easing_s(a0) if a0 > 0 else 0.0
+    top = v0 + 0.5 * a0 * easing
+    return max(1.5 * top / MAX_ACCEL_MPS2 * (1.0 + 1e-9), _MIN_STOP_S) + easing
 
 
 def _easing_s(a0: float) -> float:
@@ -255,10 +259,18 @@ def _limits(model, v0: float, max_velocity_dps, max_accel_dps2, options: dict) -
     else:
         steady = motor_sizing(model, speed, duration_s=cycle, **options)
         reason = f"the steady gait's peaks at {speed:.3g} m/s"
-    limits = {quantity: {row["joint"]: row[f"peak_{quantity}"] * (1.0 + 1e-3)
-                         for row in steady.table.rows() if row["phase"] == "all"}
-              for quantity in ("velocity_dps", "accel_dps2")}
+    limits = _own_peaks(steady)
     return limits, reason, max_velocity_dps is None and max_accel_dps2 is None
+
+
+def _own_peaks(sizing) -> dict:
+    """Limits at a motion's own peaks (0.1 % above), per joint; a joint that never moves (arms held still) has none.
+
+    A limit of 0 deg/s is no limit a motor can be given (and would be refused): a still joint stays still anyway.
+    """
+    return {quantity: {row["joint"]: row[f"peak_{quantity}"] * (1.0 + 1e-3)
+                       for row in sizing.table.rows() if row["phase"] == "all" and row[f"peak_{quantity}"] > 0}
+            for quantity in ("velocity_dps", "accel_dps2")}
 
 
 def _stride_hz(model, speed: float, options: dict) -> float:
@@ -315,7 +327,7 @@ def _swing_finished(stream: SetpointStream, profile: SpeedProfile, length: float
     v_lo = stream.speed_plan.lowest_speed_mps
     times = np.linspace(0.0, length, 2001)
     speeds = profile.speed_at(times)
-    amplitude = np.where(speeds < v_lo, smoothstep(speeds / v_lo), 1.0)
+    amplitude = np.where(speeds < v_lo, blend_weight(speeds / v_lo), 1.0)
     kept = amplitude >= _AMPLITUDE_KEPT * amplitude[0]
     stride = np.interp(speeds, stream.speed_plan.grid_mps, stream.speed_plan.stride_frequency_hz)
     advance = np.concatenate([[0.0], np.cumsum(0.5 * (stride[1:] + stride[:-1]) * np.diff(times))])

@@ -12,6 +12,7 @@ import pytest
 from gaitdata import scenarios as sc
 from gaitdata import trajectory as tr
 from gaitdata.cli import main
+from gaitdata.scaling import trapezoid
 
 
 def _run(capsys, *args):
@@ -73,7 +74,7 @@ def test_trajectory_start_and_stop_distances(capsys, tmp_path):
     speed, time_s = values[:, 2], values[:, 0]
     assert speed[0] == 0.0 and speed.max() == pytest.approx(5 / 3.6)
     reached = int(np.argmax(np.isclose(speed, 5 / 3.6, atol=1e-9)))
-    assert np.trapezoid(speed[:reached + 1], time_s[:reached + 1]) <= 1.0 + 5 / 3.6 / 500
+    assert trapezoid(speed[:reached + 1], time_s[:reached + 1]) <= 1.0 + 5 / 3.6 / 500
     assert "start from standing to 1.389 m/s over 1 m" in err and "starts from standing" in err
     assert "shape a constant speed" in _one_error(capsys, "trajectory", "--speed-profile", str(out), "--rate", "10",
                                                   "--start-distance-m", "1")
@@ -85,10 +86,15 @@ def test_strict_verdict_does_not_depend_on_the_rate(capsys, tmp_path):
     """
     profile = tmp_path / "stop.csv"
     profile.write_text("time_s,speed_mps\n0,1.389\n2,1.389\n2.5,0\n3,0\n")
+    from gaitdata import GaitModel
+    from gaitdata import trajectory as tr
+
+    # a limit just under the stop's sized peak: exceeded, whatever the output rate
+    peak = tr.motor_sizing(GaitModel.load(), tr.read_speed_profile(profile), duration_s=3.0).peak("accel_dps2")[1]
     verdicts = []
     for rate in ("100", "1000"):
-        status = main(["trajectory", "--speed-profile", str(profile), "--rate", rate, "--max-accel-dps2", "9000",
-                       "--strict", "--out", str(tmp_path / f"{rate}.csv")])
+        status = main(["trajectory", "--speed-profile", str(profile), "--rate", rate, "--max-accel-dps2",
+                       f"{0.98 * peak:.1f}", "--strict", "--out", str(tmp_path / f"{rate}.csv")])
         err = capsys.readouterr().err
         verdicts.append((status, "motor limit(s) exceeded" in err))
     assert verdicts[0] == verdicts[1] == (1, True)

@@ -43,8 +43,8 @@ function lookup(c, h, v) {
   const [i, w] = bracket(h, c.heights_cm), dom = {};
   for (const g in c.gaits) dom[g] = [between(c.gaits[g].lo_mps.slice(i, i + 2), w), between(c.gaits[g].hi_mps.slice(i, i + 2), w)];
   const walkTop = dom.walk ? dom.walk[1] : -Infinity;
-  let gait = null;
-  for (const g in dom) if (v >= dom[g][0] && v <= dom[g][1] && (g === 'walk' ? v <= walkTop : v > walkTop)) { gait = gait || g; }
+  let gait = (dom['walk+run'] && v > dom['walk+run'][0] && v < dom['walk+run'][1]) ? 'walk+run' : null;
+  for (const g in dom) if (g !== 'walk+run' && v >= dom[g][0] && v <= dom[g][1] && (g === 'walk' ? v <= walkTop : v > walkTop)) { gait = gait || g; }
   if (!gait) return {dom};
   const t = c.gaits[gait], n = T.speed_points, [lo, hi] = dom[gait];
   const u = Math.min(Math.max((v - lo) / (hi - lo), 0), 1) * (n - 1), k = Math.min(Math.floor(u), n - 2), f = u - k;
@@ -122,7 +122,7 @@ function update() {
   $('notes').textContent = c.notes.join(' · ');
   drawCycles(pop, set, msg ? NaN : v, msg ? NaN : r.values.leg_length_m);
   if (msg) return;
-  $('gait').textContent = r.gait;
+  $('gait').textContent = r.gait + (r.gait === 'walk+run' ? ' (the planner\'s blend, run weight ' + fmt(r.values.run_weight) + ')' : '');
   for (const name of Object.keys(r.values).sort()) {
     const tr = document.createElement('tr'); tr.dataset.name = name;
     const notes = flags(r, name);
@@ -221,7 +221,8 @@ def write_explorer(build: Path, model, *, facts=None, files=()) -> Path:
         "from a table that command's library function wrote for this page (no server; the page works offline). "
         "Type a decimal point or a comma (5,5 is 5.5); the address of the page keeps the values picked, so a link "
         "reproduces the view. The gait is the library's <code>auto</code> choice: walk up to the top of the "
-        "walking data, run above.</p>",
+        "walking data, run above, and in the narrow band between them the planner's walk + run blend (its run "
+        "weight shown), the motion drawn below.</p>",
         _form(table),
         "<p>Speed: <span id='speed_mps'></span>; gait: <b id='gait'>—</b></p><p id='message' role='alert'></p>",
         "<div class='scroll' role='region' tabindex='0' aria-label='parameters'><table id='values-table'><thead>"

@@ -77,18 +77,18 @@ def _facts(preset, phases) -> list[list[str]]:
     ]
 
 
-def _params_command(preset) -> list[str]:
+def _params_command(model, preset) -> list[str]:
     """``gaitdata params`` for the preset's steady speed, body and gait (its arguments)."""
-    options = preset.plan_options()
+    options = preset.plan_options(model=model)
     command = ["params", "--population", preset.target_class, "--height-cm", f"{preset.height_m * 100:g}",
                "--speed-kmh", f"{preset.speed_kmh:.6g}"]
     return command + (["--gait", options["gait"]] if options["gait"] != "auto" else [])
 
 
-def preset_commands(preset) -> list[list[str]]:
+def preset_commands(model, preset) -> list[list[str]]:
     """The commands the page prints for a preset, as argument lists of ``gaitdata`` (each is run by a test)."""
     commands = [["scenario", "show", preset.name], ["scenario", "run", preset.name, "--out", f"{preset.name}.csv"]]
-    return commands + ([_params_command(preset)] if preset.moving else [])
+    return commands + ([_params_command(model, preset)] if preset.moving else [])
 
 
 def _interval(params, name: str) -> str:
@@ -99,15 +99,18 @@ def _interval(params, name: str) -> str:
 
 
 def _steady(model, preset) -> tuple[str, list[list[str]]]:
+    from ...scenarios import steady_parameters
+
     if not preset.moving:
         return "stands (no gait)", []
-    options = preset.plan_options()
-    params = model.params(preset.speed_mps, population=options["population"], height_cm=options["height_cm"],
-                          gait=options["gait"])
+    params = steady_parameters(model, preset)  # the motion planned in the steady phase
     names = sorted(params) if STEADY_PARAMETERS is None else [n for n in STEADY_PARAMETERS if n in params]
     rows = [[name, _num(params[name]), _interval(params, name), params.units.get(name, ""),
              params.provenance.get(name, "")] for name in names]
-    return str(params.gait), rows
+    gait = str(params.gait)
+    if 0.0 < float(params.run_weight) < 1.0:
+        gait += f" (run weight {float(params.run_weight):.2f})"
+    return gait, rows
 
 
 def _motors(sizing) -> list[list[str]]:
@@ -141,8 +144,8 @@ def _figure(build: Path, preset, report) -> str:
             + (f"<p>Figure check: </p><ul>{problems}</ul>" if problems else ""))
 
 
-def _commands(preset) -> str:
-    items = "".join(f"<li><code>gaitdata {_E(' '.join(c))}</code></li>" for c in preset_commands(preset))
+def _commands(model, preset) -> str:
+    items = "".join(f"<li><code>gaitdata {_E(' '.join(c))}</code></li>" for c in preset_commands(model, preset))
     return f"<ul>{items}</ul>"
 
 
@@ -161,10 +164,10 @@ def _preset_section(model, preset, build: Path) -> list[str]:
     return [
         f"<h2 id='{_E(name)}'>{_E(name)} ({_E(aliases)})</h2>",
         _table(["item", "value"], _facts(preset, report["phases"]), label=f"{name}: the preset", fit=True),
-        "<p><b>Commands</b> (each prints or plans what this section shows):</p>" + _commands(preset),
+        "<p><b>Commands</b> (each prints or plans what this section shows):</p>" + _commands(model, preset),
         f"<p><b>At the steady speed</b> (gait: {_E(gait)}): every parameter "
-        "<code>gaitdata params</code> gives, with its 95 % prediction interval for a new person where the refit "
-        "has one, and where it comes from.</p>"
+        "<code>gaitdata params</code> gives for the motion planned there, with its 95 % prediction interval for a "
+        "new person where the refit has one, and where it comes from.</p>"
         + (_table(["parameter", "value", "95 % interval", "unit", "source"], steady, label=f"{name}: parameters",
                   fit=True) if steady else "<p>The target stands.</p>"),
         _figure(build, preset, report),

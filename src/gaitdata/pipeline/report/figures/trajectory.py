@@ -44,13 +44,19 @@ def _speed_colours(n: int):
     return [cmap(x) for x in np.linspace(0.0, 0.9, max(n, 1))]
 
 
-def _notes_footer(fig: Figure, notes) -> None:
-    """Print the plans' notes under a figure (one line each)."""
-    if notes:
-        import textwrap
+#: Characters per footer line per inch of figure width at `_SMALL_PT`: a long note (the walk into a
+#: run's rule) is wrapped to stay on the canvas.
+NOTE_CHARS_PER_INCH = 15
 
-        width = int(fig.get_figwidth() * 15)
-        fig.supxlabel("\n".join(textwrap.fill(f"note: {note}", width) for note in notes), fontsize=_SMALL_PT)
+
+def _notes_footer(fig: Figure, notes) -> None:
+    """Print the plans' notes under a figure (each wrapped to the figure's width)."""
+    import textwrap
+
+    if notes:
+        width = int(fig.get_figwidth() * NOTE_CHARS_PER_INCH)
+        fig.supxlabel("\n".join(textwrap.fill(f"note: {note}", width, subsequent_indent="  ") for note in notes),
+                      fontsize=_SMALL_PT)
 
 
 def _plan_notes(frame: pd.DataFrame) -> list:
