@@ -87,7 +87,7 @@ def test_the_check_finds_broken_pages(tmp_path, chromium):
         "<meta name='viewport' content='width=device-width, initial-scale=1'></head>"
         "<body><main><a href='../index.html'>back</a><div style='width:760px'>a fixed chart</div>"
         "<div style='overflow:hidden;width:100%'><p style='width:900px;white-space:nowrap'>a table cut on paper, "
-        "text text text text text text text text text text text text text text text text text</p></div>"
+        + "text " * 40 + "</p></div>"
         "</main></body></html>")
     index, page = browser.check_report(build, screenshots=None)
     text = " | ".join(index.problems)

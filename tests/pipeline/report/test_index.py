@@ -7,6 +7,7 @@ import html
 import re
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from gaitdata.pipeline import paths
@@ -113,6 +114,39 @@ def test_scenario_numbers_are_what_gaitdata_params_says(index_html, capsys, page
     assert checked >= 8
 
 
+def test_tables_1_and_2_say_what_each_column_gives(build, index_html, page_tables):
+    """A dimensionless polynomial says it gives s / L or f √(L / g) (not m, steps/s); a value derived from the refit's
+    extrema says so and is shown; only a parameter gaitdata params answers from the published set says "not refitted".
+    """
+    from gaitdata import GaitModel
+
+    model = GaitModel.load(build.export_path)
+    tables = [rows for heading, rows in page_tables(index_html).tables if heading == "tables"]
+    assert len(tables) == 2
+    checked = set()
+    for gait, rows in zip(("walk", "run"), tables):
+        header = rows[0]
+        gives, value = header.index("refit in dimensionless speed: what it gives"), len(header) - 1
+        refit = model.document["models"]["refit"]["populations"]["adult"][gait]["parameters"]
+        provenance = model.params(numbers.CHECK_SPEEDS_MPS[gait], population="adult", gait=gait).provenance
+        for row in rows[1:]:
+            name, unit = re.match(r"(\w+) \((.*)\)$", row[0]).groups()
+            spec = refit.get(name)
+            if spec is not None:
+                expected = {"length": "s / L = ", "frequency": "f √(L / g) = "}.get(spec.get("scaling"),
+                                                                                  f"{name} ({unit}) = ")
+                assert row[gives].startswith(expected), (gait, name, row[gives])
+                checked.add(spec.get("scaling"))
+            elif provenance[name] == "derived":
+                assert "derived from the refit's extrema" in row[gives] and "not refitted" not in " ".join(row)
+                assert re.match(r"^[-−]?\d", row[value]), (gait, name, row[value])  # the derived value is shown
+                checked.add("derived")
+            else:
+                assert provenance[name].startswith("yi2013") and "not refitted" in row[gives], (gait, name)
+                assert row[value] == "(published: not refitted)", (gait, name)
+    assert {"length", "frequency", "derived"} <= checked
+
+
 def test_index_escapes_what_it_prints(tmp_path):
     build = tmp_path / "build"
     (build / "figures").mkdir(parents=True)
@@ -216,9 +250,9 @@ def test_the_presets_page_has_every_preset_with_its_numbers(build, page_tables):
         assert facts["target"].endswith(f"{preset.height_m:g} m") and f"{preset.speed_kmh:.4g} km/h" in facts["speed"]
         if not preset.moving:
             continue
-        steady = {row[0]: float(row[1]) for row in mine[1][1:]}
+        steady = {row[0]: row[1] for row in mine[1][1:]}
         truth = steady_parameters(model, preset)  # the preset's own gait at its speed: the motion planned there
-        assert steady["step_length_m"] == pytest.approx(float(truth["step_length_m"]), rel=5e-4)
+        assert float(steady["step_length_m"]) == pytest.approx(float(truth["step_length_m"]), rel=5e-4)
         assert {row[0] for row in mine[2][1:]} == {"hip_left", "hip_right", "knee_left", "knee_right",
                                                    "shoulder_left", "shoulder_right"}
     assert "the protocol says 'running', the data say walk" in text  # Euro NCAP's child at 5 km/h walks, and says so
@@ -229,7 +263,7 @@ def test_the_presets_page_gives_every_parameter_with_its_interval(build, page_ta
     the arms as the plan moves them, and no reference a reader cannot follow (an issue number).
     """
     from gaitdata import GaitModel
-    from gaitdata.scenarios import presets
+    from gaitdata.scenarios import presets, steady_parameters
 
     text = (build.build_dir / "presets.html").read_text(encoding="utf-8").replace("&#x27;", "'")
     assert "None" not in re.sub(r"<[^>]+>", " ", text) and not re.search(r"\bissue \d+", text)
@@ -241,9 +275,7 @@ def test_the_presets_page_gives_every_parameter_with_its_interval(build, page_ta
         assert facts["arms"].startswith("still" if preset.shoulder_factor == 0 else "swing as measured"), preset.name
         if not preset.moving:
             continue
-        options = preset.plan_options()
-        truth = model.params(preset.speed_mps, population=preset.target_class, height_cm=preset.height_m * 100,
-                             gait=options["gait"])
+        truth = steady_parameters(model, preset)  # the preset's own gait (8 km/h: run, by its Froude number)
         rows = {row[0]: row for row in mine[1][1:]}
         assert set(rows) == set(truth), preset.name
         for name, (lo, hi) in truth.prediction_intervals.items():
@@ -260,6 +292,73 @@ def test_every_preset_has_its_figure_and_it_passes_the_figure_check(build):
         name = f"{FIGURE_DIR}/preset_{preset.name}.png"
         assert (build.build_dir / name).stat().st_size > 10_000 and f"src='{name}'" in text, name
     assert "Figure check:" not in text
+
+
+#: The planned cycle's extremum against the printed value: the planner passes through each extremum
+#: (0.1 deg, as tests/runtime/test_scenarios.py asks of ``scenario show``) plus half the printed last digit.
+PLANNED_ABS_DEG = 0.1
+#: Samples of the planned cycle (0.005 % apart: the sampled maximum is the extremum to far below 0.1 deg).
+CYCLE_POINTS = 20001
+
+
+def _printed(cell: str) -> float:
+    return float(cell.rstrip("*†‡! "))
+
+
+def _half_digit(cell: str) -> float:
+    """Half a unit of the last digit printed in ``cell`` (3.14 -> 0.005; 31 -> 0.5)."""
+    digits = cell.rstrip("*†‡! ").lstrip("-−").split("e")[0]
+    return 0.5 * 10.0 ** -(len(digits.split(".")[1]) if "." in digits else 0)
+
+
+def _planned_extrema(model, speed_mps: float, **options) -> dict[str, float]:
+    """The planned steady cycle's hip and knee extrema (deg) and its step frequency (steps/s)."""
+    from gaitdata import trajectory
+
+    cycle = trajectory.plan_cycle(model, speed_mps, points=CYCLE_POINTS, **options)
+    hip, knee = np.asarray(cycle["hip_deg"]), np.asarray(cycle["knee_deg"])
+    return {"hip_flexion_deg": hip.max(), "hip_extension_deg": hip.min(), "knee_swing_flexion_deg": knee.max(),
+            "step_frequency_steps_per_s": 2.0 * trajectory.stride_frequency_hz(model, speed_mps, **options)}
+
+
+def _assert_planned(shown: dict[str, str], planned: dict[str, float], where: str) -> int:
+    for name, value in planned.items():
+        tolerance = _half_digit(shown[name]) + (PLANNED_ABS_DEG if name.endswith("_deg") else 1e-9)
+        assert _printed(shown[name]) == pytest.approx(value, abs=tolerance), (where, name, shown[name], value)
+    return len(planned)
+
+
+def test_printed_steady_values_are_the_planned_cycles_extrema(build, page_tables):
+    """The presets page's and the index's steady values (every speed, 8 km/h too) are the extrema of the cycle the
+    planner plans there (hip flexion and extension, knee swing flexion) and its step frequency.
+    """
+    from gaitdata import GaitModel
+    from gaitdata.scenarios import presets
+
+    model = GaitModel.load(build.export_path)
+    text = (build.build_dir / "presets.html").read_text(encoding="utf-8").replace("&#x27;", "'")
+    tables = page_tables(text).tables
+    checked, speeds = 0, set()
+    for preset in (p for p in presets() if p.moving):
+        rows = [rows for heading, rows in tables if heading == preset.name][1]
+        options = preset.plan_options(model=model)
+        planned = _planned_extrema(model, preset.speed_mps, population=options["population"],
+                                   height_cm=options["height_cm"], gait=options["gait"])
+        checked += _assert_planned({row[0]: row[1] for row in rows[1:]}, planned, preset.name)
+        speeds.add(preset.speed_kmh)
+    index_text = (build.build_dir / "index.html").read_text(encoding="utf-8")
+    for population, height_cm in numbers.SCENARIOS:
+        rows = [rows for h, rows in page_tables(index_text).tables if h == f"numbers-{population}"][0]
+        header, by_name = rows[0], {row[0]: row for row in rows[1:]}
+        for column, title in enumerate(header):
+            if not (title[:1].isdigit() and title.endswith("refit")) or by_name["gait"][column] == "none":
+                continue
+            speed_kmh = float(title.split()[0])
+            planned = _planned_extrema(model, speed_kmh / 3.6, population=population, height_cm=height_cm)
+            checked += _assert_planned({name: row[column] for name, row in by_name.items()}, planned,
+                                       f"index {population} {title}")
+            speeds.add(speed_kmh)
+    assert 8.0 in speeds and checked >= 4 * 10
 
 
 # -- what every page holds: no machine path, no raw warning, real alt text; the take-away data --------------
@@ -284,12 +383,21 @@ def test_no_page_holds_a_path_of_the_machine_that_built_it(build):
     assert {page: paths_ for page, paths_ in found.items() if paths_} == {}
 
 
-def test_no_notebook_page_shows_a_raw_warning_block(build):
-    """A cell's stderr (a Python warning with its source path and line) is a one-line note, never a red block."""
-    for page in sorted((build.build_dir / "html").glob("*.html")):
+def test_no_page_shows_a_raw_warning(build):
+    """A cell's stderr (a Python warning with its source path and line) is a one-line note, never a red block; no
+    page holds a warning in Python's format or a traceback, and the notebook pages' notes are one line per warning.
+    """
+    notes = 0
+    for page in _pages(build):
         text = page.read_text(encoding="utf-8")
-        assert 'data-mime-type="application/vnd.jupyter.stderr"' not in text, page.name  # an output block, not CSS
-        assert not re.search(r"\.py:\d+: \w+Warning", text), page.name
+        name = str(page.relative_to(build.build_dir))
+        assert 'data-mime-type="application/vnd.jupyter.stderr"' not in text, name  # an output block, not CSS
+        assert not re.search(r"\.py:\d+: \w+Warning|Traceback \(most recent call last\)", text), name
+        for note in re.findall(r"<div class=.gaitdata-note. role=.note.>(.*?)</div>", text, re.DOTALL):
+            lines = html.unescape(note).splitlines()
+            assert len(lines) == len(set(lines)), (name, note)  # each warning once
+            notes += sum(line.startswith("gaitdata: warning: ") for line in lines)
+    assert notes >= 1  # the notebooks do warn (extrapolated values): the notes are there, as one line each
 
 
 def test_every_notebook_figure_has_its_caption_as_alt_text(build):
@@ -386,7 +494,8 @@ def test_captions_state_the_counts_of_the_data_they_describe(build, index_html):
 
 def test_no_page_keeps_the_old_running_data(build):
     """'two adults', '8 points from 2 people', 'o subject 01, s subject 02': gone from every page and table."""
-    stale = re.compile(r"two adults|8 points|2 people|subject 01, s subject 02|2 subjects x 4 speeds|both subjects")
+    stale = re.compile(r"\btwo adults|\b8 points|\b2 people|subject 01, s subject 02|\b2 subjects x 4 speeds"
+                       r"|both subjects")
     found = [p.name for p in [*_pages(build), *(build.build_dir / "tables").glob("*.csv")]
              if stale.search(p.read_text(encoding="utf-8"))]
     assert found == []

@@ -183,13 +183,14 @@ def _scenario_section(model) -> list[str]:
              "<p>An adult of 1.80 m and a child of 1.154 m at 3, 5 and 8 km/h, as <code>gaitdata params</code> "
              "gives them: <i>published</i> (Yi et al. 2013) against <i>refit</i>, with the refit's 95 % prediction "
              "interval (PI: where a new person's value falls; derived values have none). Both sets are scaled to the "
-             "body height by dynamic similarity (leg length from height by the JSON's rule, one landmark, trochanteric "
-             f"height: {_leg_rule(model)} x height for adults, the children's proportion of Snyder 1977 by stature; the "
-             "JSON's <code>leg_length_landmark</code> block shows how the values move with another landmark). The gait "
-             "row says which model answered: inside the narrow walk -> run band (an adult at 8 km/h) the values are the "
-             "planner's blend, the motion planned there, with its run weight (the 8 km/h presets run: a Froude number "
-             "above the walk -> run transition). A model that cannot answer (no child model, a speed outside its "
-             "data) says why below. The <i>source</i> column says where each refit value comes from. Every "
+             "body height by dynamic similarity (leg length from height by the JSON's rule, one landmark, "
+             f"trochanteric height: {_leg_rule(model)} x height for adults, the children's proportion of Snyder 1977 "
+             "by stature; the JSON's <code>leg_length_landmark</code> block shows how the values move with another "
+             "landmark). The gait row says which model answered: inside the narrow walk -> run band (an adult at "
+             "8 km/h) the values are the planner's blend, the motion planned there, with its run weight (the 8 km/h "
+             "presets run: a Froude number above the walk -> run transition). A model that cannot answer (no child "
+             "model, a speed outside its data) says why below. The <i>source</i> column says where each refit "
+             "value comes from. Every "
              "preset, with its own start, stop and motor peaks: " + _a(presets.PAGE_NAME, "the presets page")
              + "; any height and speed: " + _a(explorer.PAGE_NAME, "the explorer") + ".</p>"]
     for scenario in numbers.scenario_table(model):

@@ -105,7 +105,7 @@ def commit(root: Path | None = None) -> str:
 
 def about(model) -> About:
     """The identity of a build made from the coefficient file ``model`` (`gaitdata.GaitModel`)."""
-    from ... import __version__
+    from ..._version import __version__
 
     revision = commit()
     package = (f"gaitdata {__version__} (commit {revision}): gait parameters and joint trajectories for "

@@ -56,8 +56,9 @@ nav.gaitdata-page ol { margin: 4px 0 8px; }
 .highlight .nt, .highlight .nc, .highlight .nn, .highlight .nf { color: #0000c8 !important; }
 .highlight .kn, .highlight .k, .highlight .kc, .highlight .nb, .highlight .bp { color: #006000 !important; }
 .highlight .s, .highlight .s1, .highlight .s2, .highlight .sd { color: #a11a1a !important; }
-.gaitdata-hidden { position: absolute; width: 1px; height: 1px; overflow: hidden; clip: rect(0 0 0 0);
-  white-space: nowrap; }
+/* read by a screen reader, shown to no one; not positioned, so it stays inside its table's scroll box */
+.gaitdata-hidden { display: inline-block; width: 1px; height: 1px; margin: -1px; overflow: hidden;
+  clip-path: inset(50%); white-space: nowrap; }
 .gaitdata-note { background: #fff8e1; border-left: 4px solid #8a6d00; padding: 4px 8px; font-family: monospace;
   font-size: 13px; color: #222; white-space: pre-wrap; overflow-wrap: anywhere; }
 /* code and text outputs wrap: nothing beyond a phone's edge or the paper's */

@@ -92,9 +92,12 @@ def preset_commands(model, preset) -> list[list[str]]:
 
 
 def _interval(params, name: str) -> str:
+    """The refit's 95 % interval for a new person, or why there is none (a derived or a published value)."""
     band = params.prediction_intervals.get(name)
     if band is None:
-        return "none (derived or published)" if name in params else "—"
+        origin = params.provenance.get(name, "")
+        return ("none (derived from other values)" if origin == "derived" else
+                "none (published; not refitted)" if origin.startswith("yi2013") else "none")
     return f"{float(band[0]):.4g} to {float(band[1]):.4g}"
 
 
