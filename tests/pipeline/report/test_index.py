@@ -383,6 +383,14 @@ def test_no_page_holds_a_path_of_the_machine_that_built_it(build):
     assert {page: paths_ for page, paths_ in found.items() if paths_} == {}
 
 
+def test_every_scroll_box_of_a_page_has_a_name_of_its_own(build):
+    """A screen reader lists a page's labelled regions by name: no two boxes of one page share one (landmark-unique)."""
+    for page in _pages(build)[:3]:  # the report's own pages (the notebook pages' boxes are nbconvert's, unlabelled)
+        labels = re.findall(r"role='region' tabindex='0' aria-label='([^']*)'", page.read_text(encoding="utf-8"))
+        repeated = sorted({label for label in labels if labels.count(label) > 1})
+        assert labels and repeated == [], (page.name, repeated)
+
+
 def test_no_page_shows_a_raw_warning(build):
     """A cell's stderr (a Python warning with its source path and line) is a one-line note, never a red block; no
     page holds a warning in Python's format or a traceback, and the notebook pages' notes are one line per warning.

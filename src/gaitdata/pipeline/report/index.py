@@ -84,7 +84,7 @@ def _snake(column: str) -> str:
     return _SNAKE.get(column, "_".join(column.lower().split()))
 
 
-def _table(header: Sequence[str], rows: Sequence[Sequence[str]], *, css: str = "", label: str = "table") -> str:
+def _table(header: Sequence[str], rows: Sequence[Sequence[str]], *, css: str = "", label: str) -> str:
     """An HTML table of already-escaped cells, in a labelled box that scrolls sideways (`layout.scroll_table`)."""
     return layout.scroll_table(header, rows, label=label, css=css)
 
@@ -245,7 +245,8 @@ def _refit_section(model) -> list[str]:
                 for r in landmark["sensitivity"]["rows"]]
         parts.append("<p>The scaling's sensitivity to the landmark (" + _E(landmark["sensitivity"]["method"])
                      + "):</p>")
-        parts.append(_table(["landmark", "L / H", "parameter", "at", "value", "change", "children's offset"], rows))
+        parts.append(_table(["landmark", "L / H", "parameter", "at", "value", "change", "children's offset"], rows,
+                            label="the leg-length landmark's sensitivity"))
     tests = [[_E(name), _E(spec.get("children_support", "").split(":")[0]),
               f"{spec['children_offset']['offset']:+.4g}", f"{spec['children_offset']['se']:.3g}",
               f"{spec['children_offset']['t']:+.2f}", f"{spec['children_offset']['p_value']:.3g}"]
@@ -255,7 +256,8 @@ def _refit_section(model) -> list[str]:
                  "cluster-robust by subject and group); where it is significant (p < 0.05) the children's level is "
                  "removed (population term), elsewhere the two are pooled where that predicts a left-out adult "
                  "best (each entry's <code>children_support</code> and <code>children_offset</code>).</p>")
-    parts.append(_table(["parameter", "form", "offset", "SE", "t", "p"], tests))
+    parts.append(_table(["parameter", "form", "offset", "SE", "t", "p"], tests,
+                        label="children's offset from the adults' curve"))
     parts.append(f"<p><b>Running rests on a thin base</b>: {_E(run.get('thin_base', ''))}.</p>")
     return parts
 
@@ -308,7 +310,7 @@ def _errata_section(build: Path) -> list[str]:
         chosen = [[_E(r["severity"]), _E(r["subject"]), _E(r["finding"]), _E(r["evidence"])]
                   for r in rows if r["severity"] == severity]
         if chosen:
-            table = _table(header, chosen, css="wrap")
+            table = _table(header, chosen, css="wrap", label=f"{severity} findings")
             parts.append(f"<h3>{_E(severity)} ({len(chosen)})</h3>{table}" if severity == "error" else
                          f"<details><summary>{_E(severity)} ({len(chosen)})</summary>{table}</details>")
     return parts
