@@ -422,7 +422,9 @@ def test_every_notebook_figure_has_its_caption_as_alt_text(build):
 
 
 def test_every_figure_is_labelled_and_links_its_tables(build, index_html):
-    """Paper Fig. N or Check: ..., and a link to each table that holds its numbers (each table exists)."""
+    """Paper Fig. N or Check: ..., and a link to each table that holds its numbers (each table exists), or the
+    command that writes such data for a figure drawn from the library's output.
+    """
     for name, caption in captions.FIGURES.items():
         assert caption.label.startswith(("Paper Fig. ", "Check: ")), name
         if caption.label.startswith("Paper Fig. "):
@@ -433,6 +435,8 @@ def test_every_figure_is_labelled_and_links_its_tables(build, index_html):
         for table in caption.tables:
             assert (build.build_dir / "tables" / f"{table}.csv").is_file(), (name, table)
             assert f"href='tables/{table}.csv'" in block, (name, table)
+        if not caption.tables:  # drawn from the library: the command that writes such data (test_commands runs it)
+            assert caption.command.startswith("gaitdata ") and f"<code>{html.escape(caption.command)}</code>" in block
 
 
 def test_the_header_says_version_commit_citation_and_licences(build, index_html):

@@ -25,7 +25,8 @@ __all__ = ["Caption", "FIGURES", "figure_order", "facts", "render", "alt_text", 
 class Caption:
     """One figure: title, the paper's counterpart, what its data, published and derived parts are, its tables.
 
-    ``data``, ``derived`` and ``shows`` may hold ``{field}`` names of `facts` (`render` fills them).
+    ``data``, ``derived`` and ``shows`` may hold ``{field}`` names of `facts` (`render` fills them);
+    ``command`` is a ``gaitdata`` command line that writes data like the figure's (the report test runs it).
     """
 
     title: str
@@ -37,6 +38,8 @@ class Caption:
     derived: str
     label: str = ""
     tables: tuple = ()
+    #: For a figure drawn from the library's output (no table): the command that writes such data.
+    command: str = ""
 
 
 _NUMBER_WORDS = {2: "two", 3: "three", 4: "four", 5: "five", 6: "six", 7: "seven", 8: "eight", 9: "nine"}
@@ -267,7 +270,8 @@ FIGURES: dict[str, Caption] = {
         "The measured curve shapes the planner warps (Schwartz 2008 walking, Hamner 2013 running).",
         "None (the refit model set is used).",
         "Every curve: planned by gaitdata.trajectory from the refit's extrema.",
-        "Check: planned cycles, adult 1.80 m", ()),
+        "Check: planned cycles, adult 1.80 m", (),
+        "gaitdata trajectory --speed-kmh 8 --height-cm 180 --duration 2 --rate 1000 --out adult_8kmh.csv"),
     "trajectory_cycles_child": Caption(
         "Planned joint cycles, child", "gaitdata (not in the paper)", _TRAJECTORIES,
         "As for the adult, for the 1.154 m child of the test protocols; child running is adult running scaled by "
@@ -275,7 +279,9 @@ FIGURES: dict[str, Caption] = {
         "The measured curve shapes (as for the adult).",
         "None.",
         "Every curve: planned from the refit's child extrema (scaled adult running above the walking domain).",
-        "Check: planned cycles, child 1.154 m", ()),
+        "Check: planned cycles, child 1.154 m", (),
+        "gaitdata trajectory --speed-kmh 5 --population child --height-cm 115.4 --duration 2 --rate 1000 "
+        "--out child_5kmh.csv"),
     "trajectory_startup": Caption(
         "Start-up: standing to 5 km/h within 1 m", "gaitdata (not in the paper)", _TRAJECTORIES,
         "Speed, distance and joint setpoints (hip, knee, shoulder) of a Euro NCAP-style start of the 1.80 m adult "
@@ -283,7 +289,9 @@ FIGURES: dict[str, Caption] = {
         "None directly (the planner's measured shapes).",
         "None.",
         "The speed ramp and every setpoint: planned.",
-        "Check: start-up to 5 km/h", ()),
+        "Check: start-up to 5 km/h", (),
+        "gaitdata trajectory --speed-kmh 5 --height-cm 180 --start-distance-m 1 --duration 4 --rate 1000 "
+        "--out startup.csv"),
     "trajectory_motor_requirements": Caption(
         "Motor velocity and acceleration against speed", "gaitdata (not in the paper)", _TRAJECTORIES,
         "Peak angular velocity and acceleration each joint motor needs over one steady cycle, adult 1.80 m and "

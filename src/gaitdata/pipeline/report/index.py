@@ -332,7 +332,8 @@ def _figure_data_links(build: Path, caption) -> str:
     """``data: tables/x.csv, ...``: the tables that hold the figure's numbers (those of this build)."""
     present = [name for name in caption.tables if (build / "tables" / f"{name}.csv").is_file()]
     if not present:
-        return "<b>Data:</b> no table (the figure draws the library's output directly)"
+        command = f"; <code>{_E(caption.command)}</code> writes such data" if caption.command else ""
+        return "<b>Data:</b> no table (the figure draws the library's output directly)" + command
     return "<b>Data tables:</b> " + ", ".join(_a(f"tables/{name}.csv", f"tables/{name}.csv") for name in present)
 
 
