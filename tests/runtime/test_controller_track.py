@@ -13,6 +13,7 @@ from hypothesis import strategies as st
 from gaitdata import trajectory as tr
 from gaitdata.controller import GaitController, StandstillThresholds, build_table
 from gaitdata.controller.limits import follow
+from gaitdata.errors import InputValueError
 from gaitdata.scenarios import presets
 from gaitdata.trajectory.output import JOINTS
 from gaitdata.trajectory.scurves import motion_profile
@@ -174,9 +175,14 @@ def test_a_held_10_hz_gnss_speed_needs_the_thresholds_its_correlation_asks(table
     held = np.repeat(rng.normal(0.0, 0.1, 600), 100)
     ticks = _feed(GaitController(table=tables["adult"]), speeds=held)
     assert not all(t.standing for t in ticks)
-    scaled = StandstillThresholds(start_distance_m=0.25, start_drift_mps=0.04)
-    ticks = _feed(GaitController(table=tables["adult"], standstill=scaled), speeds=held)
-    assert all(t.standing for t in ticks)
+    for preset in (StandstillThresholds.gnss_10hz(), "gnss-10hz"):
+        ticks = _feed(GaitController(table=tables["adult"], standstill=preset), speeds=held)
+        assert all(t.standing for t in ticks)
+    start = _feed(GaitController(table=tables["adult"], standstill="gnss-10hz"),
+                  speeds=np.repeat(0.5 * np.arange(1, 31) * 0.1, 100))      # a 0.5 m/s^2 ramp, held at 10 Hz
+    assert any(t.speed_mps > 0.0 for t in start[:1500])                          # taken within 1.5 s
+    with pytest.raises(InputValueError, match="gnss-10hz"):
+        StandstillThresholds.of("gnss-1hz")
 
 
 # -- item 4: emergency stop and faults -------------------------------------------------------------------
@@ -210,6 +216,23 @@ def test_hold_without_limits_freezes_at_once(tables):
     held = controller._last[3:9]
     ticks = [controller.update(DT, speed_mps=KMH[5]) for _ in range(50)]
     assert all(t[3:9] == held and t.emergency for t in ticks) and controller.emergency == "hold"
+
+
+def test_a_gentle_hold_from_a_fast_swing_stops_each_joint_at_its_range(tables):
+    """A hold braking at 20 deg/s^2 from an 8 km/h swing: every setpoint stays in JOINT_RANGE_DEG, as the C's do.
+
+    (Before, the Python hold carried the knee past its 160 deg for seconds while the C twin clamped it.)
+    """
+    controller = GaitController(table=tables["adult"], emergency_accel_dps2=20.0, emergency_velocity_dps=1e6)
+    controller.reset(speed_mps=KMH[8], phase=0.1)
+    _feed(controller, speeds=np.full(300, KMH[8]))
+    controller.emergency_stop("hold")
+    rows = _angles([controller.update(DT) for _ in range(20_000)])
+    for k, joint in enumerate(JOINTS):
+        low, high = tr.JOINT_RANGE_DEG[joint.split("_")[0]]
+        assert low <= rows[:, k].min() and rows[:, k].max() <= high, joint
+    ends = [k for k, joint in enumerate(JOINTS) if rows[-1, k] in tr.JOINT_RANGE_DEG[joint.split("_")[0]]]
+    assert ends and all(rows[-1, k] == rows[-2, k] for k in ends)     # a joint held at its end stands there
 
 
 @pytest.mark.parametrize("limits", [{}, {"emergency_accel_dps2": 3000.0, "emergency_velocity_dps": 400.0}])
@@ -401,6 +424,30 @@ def test_offline_and_online_agree_through_every_presets_start_and_stop(model, na
                                   shoulder_factor=options["shoulder_factor"], shoulder=options["shoulder"])
         same_phase = np.column_stack([at_phase[c] for c in tr.COLUMNS[3:]])
         assert np.abs(rows[in_steady] - same_phase).max() <= 0.05
+
+
+@pytest.mark.parametrize("name", ["euroncap-cpfa", "fmvss127-crossing-left"])
+def test_at_8_kmh_only_the_look_ahead_and_the_filter_separate_offline_and_online(model, name, monkeypatch):
+    """The 8 km/h presets (0 -> 8 km/h within 1.5 m, ending inside the walk -> run band): 0.05 deg everywhere.
+
+    With the planner's constant-speed run weight w(v) (its time window, which looks half a stride
+    ahead, switched off) and the controller unfiltered (``speed_filter_hz=None``) the two agree
+    through start, steady gait and stop: the table, the phase from distance and the stride rule are
+    the planner's inside the band. What separates them by default is those two alone (measured:
+    8.28 deg / 0.69 deg steady as they are; 2.73 / 0.185 with w(v) and the 5 Hz tracker, whose
+    32 ms transient at each change of jerk the band's steep blend magnifies; 0.009 / 0.006 here).
+    """
+    preset = next(p for p in presets() if p.name == name)
+    profile, phases = preset.profile()
+    options = preset.plan_options()
+    table = build_table(model, **options)
+    monkeypatch.setattr(tr.RunWeightSchedule, "run_weight_at", lambda self, time_s, speeds: None)
+    planned = tr.plan_trajectory(model, profile, 1000.0, duration_s=phases["duration_s"], **options)
+    assert table.plan.transition_mps[0] < preset.speed_mps < table.plan.transition_mps[1]
+    controller = GaitController(table=table, speed_filter_hz=None)
+    ticks = [controller.update(DT if k else 0.0, speed_mps=float(v)) for k, v in enumerate(planned.speed_mps)]
+    assert np.abs(_angles(ticks) - planned.to_numpy()[:, 3:]).max() <= 0.05
+    assert np.abs(planned.phase - np.array([t.phase for t in ticks])).max() <= 2e-4      # cycles
 
 
 @pytest.mark.parametrize("speed", [0.8, KMH[5], KMH[8], 3.0])
