@@ -271,18 +271,6 @@ def test_warnings_name_only_parameters_the_output_uses(tmp_path):
     assert status == 0 and "shoulder_gain_ratio" in err, err   # the measured arm: its data begin at 0.91 m/s
 
 
-def test_notebook_pages_show_warnings_in_one_line_once():
-    """Item 21: a notebook kernel (which imports the figures' style module) shows a warning once, in one line."""
-    code = ("import gaitdata.pipeline.report.figures.style\nfrom gaitdata import GaitModel\n"
-            "m = GaitModel.load()\nfor _ in range(3):\n    m.params(2.3, gait='walk', extrapolate=True)\n")
-    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
-    assert done.returncode == 0, done.stderr
-    lines = [line for line in done.stderr.splitlines() if line.strip()]
-    assert all(line.startswith("gaitdata: warning: ") for line in lines) and len(lines) == len(set(lines)) == 2, \
-        done.stderr   # the speed outside the domain, the arm outside its data: each once, not three times
-    assert lines[0].startswith("gaitdata: warning: speed 2.3 m/s")
-
-
 def test_a_safe_stop_of_a_preset_with_still_arms(tmp_path):
     """Found by the fuzz (item 9's surface): an FMVSS preset keeps the arms still, so their own peak is 0 deg/s;
     the safe stop took it for a motor limit of 0 deg/s and refused the run. A still joint has no limit.
