@@ -201,8 +201,17 @@ from .motors import (
     motor_requirements_vs_speed,
 )
 from .output import COLUMNS, Cycle, Table, Trajectory
-from .planner import MAX_EXTRAPOLATION, TRANSITION_BAND_HAT, Bridge, GaitTables, SpeedPlan, plan_speed_grid
+from .planner import (
+    MAX_EXTRAPOLATION,
+    TRANSITION_BAND_HAT,
+    Bridge,
+    GaitPlan,
+    GaitTables,
+    SpeedPlan,
+    plan_speed_grid,
+)
 from .profiles import MAX_ACCEL_MPS2, SpeedProfile, as_speed_profile, check_profile, read_speed_profile
+from .request import PLAN_OPTIONS, PlanRequest
 from .scurves import motion_profile, ramp_profile, s_curve_seconds
 from .shapes import (
     SEGMENT_POINTS,
@@ -218,9 +227,9 @@ from .transition import RunWeightSchedule
 from .writer import PHASE_DEFINITION, JointMap, OutputOptions, read_joint_map, read_npz
 
 __all__ = [
-    # The planner
-    "plan_trajectory", "plan_cycle", "stride_frequency_hz", "COLUMNS", "Trajectory", "Cycle",
-    "SetpointStream", "check_setpoints", "LEADS", "MAX_SHOULDER_FACTOR", "SHOULDER_RULES", "JOINT_RANGE_DEG",
+    # The planner and what it is asked
+    "PlanRequest", "PLAN_OPTIONS", "plan_trajectory", "plan_cycle", "stride_frequency_hz", "COLUMNS", "Trajectory",
+    "Cycle", "SetpointStream", "check_setpoints", "LEADS", "MAX_SHOULDER_FACTOR", "SHOULDER_RULES", "JOINT_RANGE_DEG",
     # Speed profiles, starts and stops
     "SpeedProfile", "read_speed_profile", "as_speed_profile", "ramp_profile", "motion_profile", "s_curve_seconds",
     "MAX_ACCEL_MPS2", "check_profile", "plan_safe_stop", "safe_stop_at", "SafeStop",
@@ -230,7 +239,7 @@ __all__ = [
     # Advanced: control points, shapes, the plan on a speed grid and its evaluation
     "control_points", "cyclic_order", "cycle_angles", "smootherstep", "check_shoulder_factor",
     "ShapeChain", "TemplateLibrary", "load_templates", "TEMPLATES_KEY", "SEGMENT_POINTS",
-    "plan_speed_grid", "plan_angles", "SpeedPlan", "GaitTables", "Bridge", "PlanEvaluator",
+    "plan_speed_grid", "plan_angles", "SpeedPlan", "GaitPlan", "GaitTables", "Bridge", "PlanEvaluator",
     "METHODS", "MAX_SAMPLES", "HUMAN_RANGE_DEG", "STANDING_POSE_DEG", "TRANSITION_BAND_HAT", "MAX_EXTRAPOLATION",
     "RunWeightSchedule",
     # Writing: streamed setpoints, metadata, joint maps, .npz
