@@ -47,6 +47,11 @@ def add_command(subparsers) -> None:
     run.add_argument("--allow-unreleased-values", action="store_true",
                      help="read a coefficient file whose values are not those of a known release")
     run.add_argument("--check", action="store_true", help="print the acceptance checks of the run (JSON) to stderr")
+    run.add_argument("--osi-trace", metavar="FILE.osi", type=Path,
+                     help="also write the run as an ASAM OSI binary trace of GroundTruth messages (the pedestrian "
+                          "and its skeleton; needs the 'osi' extra)")
+    run.add_argument("--osi-rate", metavar="HZ",
+                     help="with --osi-trace: messages per second (must divide --rate; default every sample)")
     add_motion_options(run, start_stop=False)
     run.set_defaults(func=_run)
     _add_from_xosc(sub)
@@ -257,7 +262,13 @@ def _run(args) -> int:
     rate = number(args.rate, "rate", "Hz")
     motion = Motion.from_args(args)
     out = None if args.out is None else check_csv_path(args.out, label="--out")
-    refuse_overwriting_inputs(args, [("--out", out)])
+    osi = None if args.osi_trace is None else check_csv_path(args.osi_trace, label="--osi-trace")
+    osi_rate = None if args.osi_rate is None else number(args.osi_rate, "osi-rate", "Hz")
+    if osi_rate is not None and osi is None:
+        raise InputValueError("--osi-rate needs --osi-trace FILE.osi")
+    refuse_overwriting_inputs(args, [("--out", out), ("--osi-trace", osi)])
+    if out is not None and osi is not None and out.resolve() == osi.resolve():
+        raise InputValueError(f"--out and --osi-trace name one file ({out}); give two paths")
     model = load_model(args)
     start = time.perf_counter()
     profile, phases = preset.profile()
@@ -273,6 +284,8 @@ def _run(args) -> int:
         checks = check_run(ScenarioRun(preset, trajectory, profile, phases, notes, motion.stop))
         print(json.dumps(checks, default=float), file=sys.stderr)
     elapsed = time.perf_counter() - start
+    if osi is not None:
+        _write_osi(osi, trajectory, preset, osi_rate)
     if out is None:
         trajectory.to_csv(sys.stdout)
         return 0
@@ -281,6 +294,16 @@ def _run(args) -> int:
           f"{preset.target_class} {preset.height_m:g} m, {preset.speed_kmh:g} km/h, "
           f"{'/'.join(trajectory.plan['gaits_used']) or 'standing'} (planned in {elapsed:.2f} s)")
     return 0
+
+
+def _write_osi(path: Path, trajectory, preset, rate_hz: float | None) -> None:
+    """Write the run's OSI trace (`gaitdata.exports.osi_trace.write_osi_trace`) and say so on stderr."""
+    from ..exports.osi_trace import write_osi_trace
+
+    write_osi_trace(path, trajectory, height_m=preset.height_m, rate_hz=rate_hz)
+    every = "every sample" if rate_hz is None else f"{rate_hz:g} Hz"
+    print(f"gaitdata: note: wrote {path}: OSI GroundTruth trace of preset {preset.name} ({every}; the pedestrian "
+          f"{preset.height_m:g} m and its skeleton)", file=sys.stderr)
 
 
 def _quiet_args():

@@ -162,3 +162,25 @@ def test_issue_8_profile_files_are_one_line(capsys, tmp_path):
         assert fragment in _one_error(capsys, "trajectory", "--speed-profile", str(path), "--rate", "100")
     assert "is a directory; give a CSV file" in _one_error(capsys, "trajectory", "--speed-profile", str(tmp_path),
                                                           "--rate", "100")
+
+
+def test_scenario_run_writes_an_osi_trace_beside_the_csv(capsys, tmp_path):
+    """Issue 19 item 3: `scenario run --osi-trace` writes the run's GroundTruth messages at --osi-rate."""
+    from gaitdata.exports.osi_trace import read_osi_trace
+
+    csv, osi = tmp_path / "cpna.csv", tmp_path / "cpna.osi"
+    status, _, err = _run(capsys, "scenario", "run", "CPNA", "--rate", "100", "--out", str(csv),
+                          "--osi-trace", str(osi), "--osi-rate", "25")
+    assert status == 0, err
+    rows = np.loadtxt(csv, delimiter=",", skiprows=1, ndmin=2)
+    messages = read_osi_trace(osi)
+    assert len(messages) == len(range(0, len(rows), 4))   # 25 of every 100 samples
+    pedestrian = messages[-1].moving_object[0]
+    assert pedestrian.base.dimension.height == pytest.approx(1.8)
+    speed = rows[::4, tr.COLUMNS.index("speed_mps")]
+    velocity = [m.moving_object[0].base.velocity for m in messages]
+    # the CSV's digits limit the agreement
+    np.testing.assert_allclose(np.hypot([v.x for v in velocity], [v.y for v in velocity]), speed, atol=1e-6)
+    assert f"wrote {osi}: OSI GroundTruth trace of preset euroncap-cpna (25 Hz" in err
+    assert "--osi-trace FILE.osi" in _one_error(capsys, "scenario", "run", "CPNA", "--osi-rate", "25")
+    assert "name one file" in _one_error(capsys, "scenario", "run", "CPNA", "--out", str(csv), "--osi-trace", str(csv))
