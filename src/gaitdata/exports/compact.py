@@ -113,6 +113,27 @@ def c_pair_paths(path) -> tuple[Path, Path]:
     return base.with_name(base.name + ".c"), base.with_name(base.name + ".h")
 
 
+def write_json_document(path: Path, document: dict) -> list[Path]:
+    """Write a table's JSON document compactly and atomically (one line and a newline); return ``[path]``."""
+    with atomic_open(path, "w", encoding="utf-8", newline="") as handle:
+        json.dump(document, handle, separators=(",", ":"))
+        handle.write("\n")
+    return [path]
+
+
+def write_c_pair(path, texts) -> list[Path]:
+    """Write the ``.c`` and ``.h`` of `c_pair_paths` together (both or neither); return both paths.
+
+    ``texts`` is a callable ``(header_name, stem) -> (source, header)``.
+    """
+    source_path, header_path = c_pair_paths(path)
+    source, header = texts(header_path.name, header_path.stem)
+    with atomic_pair(source_path, header_path, "wb") as (c_handle, h_handle):
+        c_handle.write(source.encode("utf-8"))
+        h_handle.write(header.encode("utf-8"))
+    return [source_path, header_path]
+
+
 def write_compact(table: CompactTable, path, fmt: str, *, options: dict | None = None, c_text=None) -> list[Path]:
     """Write the compact table as ``fmt`` (``csv``, ``json`` or ``c``) atomically; return the paths written.
 
@@ -121,17 +142,9 @@ def write_compact(table: CompactTable, path, fmt: str, *, options: dict | None =
     metadata = compact_metadata(table, options=options)
     path = Path(path)
     if fmt == "json":
-        with atomic_open(path, "w", encoding="utf-8", newline="") as handle:
-            json.dump(compact_document(table, metadata), handle, separators=(",", ":"))
-            handle.write("\n")
-        return [path]
+        return write_json_document(path, compact_document(table, metadata))
     if fmt == "c":
-        source_path, header_path = c_pair_paths(path)
-        source, header = c_text(table, metadata, header_path.name, header_path.stem)
-        with atomic_pair(source_path, header_path, "wb") as (c_handle, h_handle):
-            c_handle.write(source.encode("utf-8"))
-            h_handle.write(header.encode("utf-8"))
-        return [source_path, header_path]
+        return write_c_pair(path, lambda header_name, stem: c_text(table, metadata, header_name, stem))
     with atomic_open(path, "w", encoding="utf-8", newline="") as handle:
         handle.write(_csv(table, metadata))
     return [path]

@@ -32,12 +32,11 @@ rule, and the table's largest deviation from the planner (`max_error_deg`).
 from __future__ import annotations
 
 import io
-import json
 from pathlib import Path
 
 import numpy as np
 
-from .._atomic import atomic_open, atomic_pair
+from .._atomic import atomic_pair
 from .._checks import check_choice
 from .._version import __version__
 from ..controller import TABLE_JOINTS, GaitController, LookupTable
@@ -46,7 +45,7 @@ from ..errors import InputValueError
 from ..trajectory import plan_angles
 from ..trajectory.writer import check_csv_path, format_rows, header_lines
 from .c_source import comment_block, float_array, guard_name
-from .compact import c_pair_paths, export_metadata, write_compact
+from .compact import export_metadata, write_c_pair, write_compact, write_json_document
 
 __all__ = ["TABLE_FORMATS", "INTERPOLATION", "REFERENCE_C", "C_FORMAT_VERSION", "table_metadata", "table_document",
            "c_header", "c_source", "write_table", "max_error_deg", "stride_path"]
@@ -241,18 +240,10 @@ def write_table(table, path, fmt: str, *, options: dict | None = None) -> list[P
         return write_compact(table, path, fmt, options=options, c_text=c_files)
     metadata = table_metadata(table, options=options, error_deg=max_error_deg(table))
     if fmt == "json":
-        with atomic_open(path, "w", encoding="utf-8", newline="") as handle:
-            json.dump(table_document(table, metadata), handle, separators=(",", ":"))
-            handle.write("\n")
-        return [path]
+        return write_json_document(path, table_document(table, metadata))
     if fmt == "c":
-        source_path, header_path = c_pair_paths(path)
-        source = c_source(table, metadata, header_name=header_path.name)
-        header = c_header(table, metadata, stem=header_path.stem)
-        with atomic_pair(source_path, header_path, "wb") as (c_handle, h_handle):
-            c_handle.write(source.encode("utf-8"))
-            h_handle.write(header.encode("utf-8"))
-        return [source_path, header_path]
+        return write_c_pair(path, lambda header_name, stem: (c_source(table, metadata, header_name=header_name),
+                                                             c_header(table, metadata, stem=stem)))
     side = stride_path(path)
     with atomic_pair(path, side, "wb") as (angles, stride):
         angles.write(_csv_angles(table, metadata).encode("utf-8"))
