@@ -1,24 +1,39 @@
-"""Mutation check of the runtime: plausible single-line mutations, each run against the tests of its module.
+"""Mutation check of the runtime: plausible single-line mutations, each run against the tests that execute its line.
 
 Each mutation changes one operator or number on one line of a runtime module (``<`` -> ``<=``,
 ``+`` -> ``-``, ``*`` -> ``/``, ``min`` -> ``max``, ``and`` -> ``or``, ``True`` -> ``False``, a
 number x -> x * 1.5 or 0 -> 1), the slips a person makes; error messages, docstrings and
 annotations are left alone. The package is copied to a scratch directory, the mutated module is
-written there, and the module's tests (`TARGETS`) run against the copy (``PYTHONPATH``); a mutation
-is *killed* when a test fails (or the run times out), else it *survives* and is printed with its
-line. The kill rate is printed last (issue 20 item 6: target >= 95 % of plausible single-line
-mutations).
+written there, and tests run against the copy (``PYTHONPATH``); a mutation is *killed* when a test
+fails (or the run times out, counted apart), else it *survives* and is printed with its line. The
+kill rate is printed last, per module and in all (issue 20 item 6: target >= 95 % of plausible
+single-line mutations).
 
-    .venv/bin/python benchmarks/mutation.py --sample 40 --seed 1      # 40 mutations drawn at random
-    .venv/bin/python benchmarks/mutation.py --module trajectory/stop.py --sample 0   # every one of a module
+Which tests: the test files of the module (`TARGETS`) are run once, unmutated, under coverage.py
+with one context per test; a mutation then runs only the tests of those files that execute its
+statement (``-x -q -n 0 -p no:cacheprovider``, fastest first), or all of them for a statement run
+at import (module level, class bodies, defaults). A test that cannot reach the mutated line cannot
+see the mutation, so the selection loses no kill (tests that start a process are not traced: their
+kills may be missed, which only lowers the rate). A mutation on a line no test executes is not run
+and counts as a survivor ("not executed"), never excluded. The coverage map is cached under
+build/ (keyed by the sources' and tests' contents).
 
-On a shared machine this is slow (one pytest run per mutation); run it niced.
+Equivalent mutations (no behaviour changes) are excluded from the rate only when listed, each with
+a written reason, in benchmarks/mutation_equivalent.toml; the run prints how many it excluded.
+
+    nice -n 15 .venv/bin/python benchmarks/mutation.py --sample 160 --seed 1 --json build/mutation.json
+    nice -n 15 .venv/bin/python benchmarks/mutation.py --rerun build/mutation.json   # its survivors again
+    nice -n 15 .venv/bin/python benchmarks/mutation.py --module trajectory/stop.py --sample 0   # every one
+
+Needs coverage.py (``pip install coverage``; pinned in requirements.lock, extra ``dev``).
 """
 
 from __future__ import annotations
 
 import argparse
 import ast
+import hashlib
+import json
 import os
 import random
 import shutil
@@ -26,29 +41,47 @@ import subprocess
 import sys
 import tempfile
 import time
-from dataclasses import dataclass
+import tomllib
+from collections import defaultdict
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 PACKAGE = REPO / "src" / "gaitdata"
-#: Runtime module (relative to src/gaitdata) -> the tests that cover it.
+EQUIVALENT = Path(__file__).with_name("mutation_equivalent.toml")
+CACHE = REPO / "build" / "mutation-coverage"
+_RT = "tests/runtime/"
+_TR = "tests/runtime/trajectory/"
+#: Runtime module (relative to src/gaitdata) -> the test files that cover it (in-process, quick ones).
 TARGETS = {
-    "scaling.py": ["tests/runtime/test_model.py", "tests/runtime/test_derived.py"],
-    "model.py": ["tests/runtime/test_model.py"],
-    "trajectory/stop.py": ["tests/runtime/trajectory/test_stop.py",
-                           "tests/runtime/trajectory/test_sizing_limits_stop.py"],
-    "trajectory/scurves.py": ["tests/runtime/trajectory/test_profiles.py",
-                              "tests/runtime/trajectory/test_smooth_motion.py"],
-    "trajectory/profiles.py": ["tests/runtime/trajectory/test_profiles.py"],
-    "trajectory/grid.py": ["tests/runtime/trajectory/test_planner.py", "tests/runtime/trajectory/test_guards.py"],
-    "trajectory/control_points.py": ["tests/runtime/trajectory/test_control_points.py"],
-    "trajectory/hermite.py": ["tests/runtime/trajectory/test_hermite.py", "tests/runtime/trajectory/test_c2.py"],
-    "trajectory/sizing.py": ["tests/runtime/trajectory/test_sizing_limits_stop.py",
-                             "tests/runtime/trajectory/test_motors.py"],
-    "trajectory/limits.py": ["tests/runtime/trajectory/test_sizing_limits_stop.py"],
-    "trajectory/request.py": ["tests/runtime/trajectory/test_request.py"],
-    "controller/tracker.py": ["tests/runtime/test_controller_track.py"],
-    "controller/standstill.py": ["tests/runtime/test_controller_track.py"],
+    "scaling.py": [_RT + "test_model.py", _RT + "test_derived.py"],
+    "model.py": [_RT + "test_model.py"],
+    "document.py": [_RT + "test_document.py", _RT + "test_model.py"],
+    "results.py": [_RT + "test_model.py"],
+    "trajectory/stop.py": [_TR + "test_stop.py", _TR + "test_sizing_limits_stop.py"],
+    "trajectory/scurves.py": [_TR + "test_profiles.py", _TR + "test_smooth_motion.py"],
+    "trajectory/profiles.py": [_TR + "test_profiles.py", _TR + "test_smooth_motion.py"],
+    "trajectory/grid.py": [_TR + "test_planner.py", _TR + "test_guards.py"],
+    "trajectory/planner.py": [_TR + "test_planner.py", _TR + "test_guards.py"],
+    "trajectory/control_points.py": [_TR + "test_control_points.py"],
+    "trajectory/hermite.py": [_TR + "test_hermite.py", _TR + "test_c2.py"],
+    "trajectory/shapes.py": [_TR + "test_shapes.py"],
+    "trajectory/cycle.py": [_TR + "test_cycle.py"],
+    "trajectory/arm.py": [_TR + "test_arm.py"],
+    "trajectory/transition.py": [_TR + "test_transition.py"],
+    "trajectory/dynamics.py": [_TR + "test_dynamics.py"],
+    "trajectory/layout.py": [_TR + "test_layout.py"],
+    "trajectory/output.py": [_TR + "test_output.py"],
+    "trajectory/writer.py": [_TR + "test_writer.py"],
+    "trajectory/evaluate.py": [_TR + "test_evaluate.py"],
+    "trajectory/sizing.py": [_TR + "test_sizing_limits_stop.py", _TR + "test_motors.py"],
+    "trajectory/motors.py": [_TR + "test_motors.py"],
+    "trajectory/limits.py": [_TR + "test_sizing_limits_stop.py"],
+    "trajectory/request.py": [_TR + "test_request.py"],
+    "controller/tracker.py": [_RT + "test_controller_track.py"],
+    "controller/standstill.py": [_RT + "test_controller_track.py"],
+    "controller/limits.py": [_RT + "test_controller_track.py"],
 }
 #: Operator swaps: an operator -> the one a slip gives.
 SWAPS = {
@@ -59,16 +92,31 @@ SWAPS = {
 
 @dataclass(frozen=True)
 class Mutation:
-    """One change: in ``module``, the ``index``-th candidate node (line ``line``), described by ``what``."""
+    """One change: in ``module``, the ``index``-th candidate node (line ``line``, column ``col``), ``what``.
+
+    ``source`` is the stripped text of the line (what `EQUIVALENT` matches, so that a listed
+    mutation survives edits elsewhere in the module); ``first``-``last`` the lines of its statement;
+    ``at_import`` whether the statement runs when the module is imported.
+    """
 
     module: str
     index: int
     line: int
+    col: int
     what: str
+    source: str
+    first: int
+    last: int
+    at_import: bool
+
+    @property
+    def key(self) -> str:
+        return f"{self.module}:{self.line}:{self.col} {self.what}"
 
 
+# -- the mutations ------------------------------------------------------------------------------------------
 def _messages(tree: ast.AST) -> set[int]:
-    """Ids of the nodes inside raise statements, f-strings, docstrings and annotations (left alone)."""
+    """Ids of the nodes inside raise statements, f-strings, asserts and annotations (left alone)."""
     skip = set()
     for node in ast.walk(tree):
         inside = []
@@ -83,24 +131,45 @@ def _messages(tree: ast.AST) -> set[int]:
     return skip
 
 
+def _what(node: ast.AST) -> str | None:
+    """What a mutation of ``node`` would do, or None if it is no candidate."""
+    if isinstance(node, ast.Compare) and type(node.ops[0]) in SWAPS:
+        return f"{type(node.ops[0]).__name__} -> {SWAPS[type(node.ops[0])].__name__}"
+    if isinstance(node, (ast.BinOp, ast.BoolOp)) and type(node.op) in SWAPS:
+        return f"{type(node.op).__name__} -> {SWAPS[type(node.op)].__name__}"
+    if isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and node.func.id in ("min", "max"):
+        return f"{node.func.id} -> {'max' if node.func.id == 'min' else 'min'}"
+    if isinstance(node, ast.Constant) and isinstance(node.value, bool):
+        return f"{node.value} -> {not node.value}"
+    if isinstance(node, ast.Constant) and type(node.value) in (int, float):
+        return f"{node.value!r} -> {_changed_number(node.value)!r}"
+    return None
+
+
 def _candidates(tree: ast.AST) -> list[tuple[ast.AST, str]]:
     """The nodes a mutation may change, with what it would do, in a stable order."""
     skip = _messages(tree)
-    found = []
-    for node in ast.walk(tree):
-        if id(node) in skip:
-            continue
-        if isinstance(node, ast.Compare) and type(node.ops[0]) in SWAPS:
-            found.append((node, f"{type(node.ops[0]).__name__} -> {SWAPS[type(node.ops[0])].__name__}"))
-        elif isinstance(node, (ast.BinOp, ast.BoolOp)) and type(node.op) in SWAPS:
-            found.append((node, f"{type(node.op).__name__} -> {SWAPS[type(node.op)].__name__}"))
-        elif isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and node.func.id in ("min", "max"):
-            found.append((node, f"{node.func.id} -> {'max' if node.func.id == 'min' else 'min'}"))
-        elif isinstance(node, ast.Constant) and type(node.value) in (int, float) and not isinstance(node.value, bool):
-            found.append((node, f"{node.value!r} -> {_changed_number(node.value)!r}"))
-        elif isinstance(node, ast.Constant) and isinstance(node.value, bool):
-            found.append((node, f"{node.value} -> {not node.value}"))
-    return [(n, what) for n, what in found if hasattr(n, "lineno")]
+    found = [(node, _what(node)) for node in ast.walk(tree) if id(node) not in skip]
+    return [(n, what) for n, what in found if what is not None and hasattr(n, "lineno")]
+
+
+def _statements(tree: ast.AST) -> tuple[dict[int, ast.stmt], dict[int, bool]]:
+    """Node id -> its innermost statement, and node id -> whether that runs at import (outside any function body)."""
+    statement, at_import = {}, {}
+
+    def visit(node: ast.AST, stmt: ast.stmt | None, importing: bool) -> None:
+        for field, value in ast.iter_fields(node):
+            for child in value if isinstance(value, list) else [value]:
+                if not isinstance(child, ast.AST):
+                    continue
+                body = isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.Lambda)) and field == "body"
+                inner = importing and not body
+                here = child if isinstance(child, ast.stmt) else stmt
+                statement[id(child)], at_import[id(child)] = here, inner
+                visit(child, here, inner)
+
+    visit(tree, None, True)
+    return statement, at_import
 
 
 def _changed_number(value):
@@ -125,8 +194,16 @@ def _apply(node: ast.AST) -> None:
 
 def mutations(module: str) -> list[Mutation]:
     """Every candidate mutation of a module (relative to src/gaitdata)."""
-    tree = ast.parse((PACKAGE / module).read_text(encoding="utf-8"))
-    return [Mutation(module, i, node.lineno, what) for i, (node, what) in enumerate(_candidates(tree))]
+    text = (PACKAGE / module).read_text(encoding="utf-8")
+    lines = text.splitlines()
+    tree = ast.parse(text)
+    statement, at_import = _statements(tree)
+    out = []
+    for i, (node, what) in enumerate(_candidates(tree)):
+        stmt = statement[id(node)]
+        out.append(Mutation(module, i, node.lineno, node.col_offset, what, lines[node.lineno - 1].strip(),
+                            stmt.lineno, max(node.end_lineno, node.lineno), at_import[id(node)]))
+    return out
 
 
 def mutated_source(mutation: Mutation) -> str:
@@ -137,22 +214,154 @@ def mutated_source(mutation: Mutation) -> str:
     return ast.unparse(tree)
 
 
-def run(mutation: Mutation, scratch: Path, timeout_s: float) -> bool:
-    """Whether the module's tests kill the mutation (fail or time out) against a copy with it applied."""
-    target = scratch / "gaitdata" / mutation.module
+def equivalent() -> dict[tuple[str, str, str], str]:
+    """(module, stripped line, what) -> the written reason why that mutation changes no behaviour."""
+    if not EQUIVALENT.is_file():
+        return {}
+    entries = tomllib.loads(EQUIVALENT.read_text(encoding="utf-8")).get("equivalent", [])
+    for entry in entries:
+        if not entry.get("reason", "").strip():
+            raise SystemExit(f"mutation: error: {EQUIVALENT.name}: {entry} has no reason")
+    return {(e["module"], e["line"].strip(), e["what"]): e["reason"] for e in entries}
+
+
+# -- which tests execute which line -------------------------------------------------------------------------
+_COLLECT = r"""
+import json, sys, time
+import coverage
+out, package, tests = sys.argv[1], sys.argv[2], sys.argv[3:]
+cov = coverage.Coverage(data_file=None, source=[package], branch=False)
+cov.start()
+import pytest
+durations, failed = {}, []
+class Contexts:
+    @pytest.hookimpl(hookwrapper=True)
+    def pytest_runtest_protocol(self, item, nextitem):
+        cov.switch_context(item.nodeid)
+        start = time.perf_counter()
+        yield
+        durations[item.nodeid] = time.perf_counter() - start
+    def pytest_runtest_logreport(self, report):
+        if report.failed:
+            failed.append(report.nodeid)
+code = pytest.main(["-q", "-n", "0", "-p", "no:cacheprovider", *tests], plugins=[Contexts()])
+cov.stop()
+data = cov.get_data()
+lines = {}
+for name in data.measured_files():
+    rel = name[len(package) + 1:].replace("\\", "/")
+    lines[rel] = {str(n): sorted(c) for n, c in data.contexts_by_lineno(name).items()}
+json.dump({"code": int(code), "durations": durations, "failed": failed, "lines": lines}, open(out, "w"))
+"""
+
+
+def _digest(tests: list[str]) -> str:
+    """A hash of the package's sources and the test files (the coverage map's cache key)."""
+    h = hashlib.sha256()
+    conftests = sorted((REPO / "tests").rglob("conftest.py"))
+    for path in sorted(PACKAGE.rglob("*.py")) + [REPO / t for t in tests] + conftests:
+        h.update(str(path.relative_to(REPO)).encode() + b"\0" + path.read_bytes())
+    return h.hexdigest()[:16]
+
+
+def coverage_map(tests: list[str], source: Path) -> dict:
+    """The tests' per-test coverage of the package (run once unmutated; cached under build/)."""
+    cached = CACHE / f"{_digest(tests)}.json"
+    if cached.is_file():
+        return json.loads(cached.read_text(encoding="utf-8"))
+    CACHE.mkdir(parents=True, exist_ok=True)
+    print(f"tracing {len(tests)} test files once under coverage (cached in {cached.relative_to(REPO)}) ...",
+          flush=True)
+    start = time.perf_counter()
+    env = dict(os.environ, PYTHONPATH=str(source), PYTHONDONTWRITEBYTECODE="1")
+    done = subprocess.run([sys.executable, "-c", _COLLECT, str(cached) + ".part", str(source / "gaitdata"), *tests],
+                          cwd=REPO, env=env, capture_output=True, text=True)
+    if not Path(str(cached) + ".part").is_file():
+        raise SystemExit(f"mutation: error: tracing the tests failed:\n{done.stdout[-3000:]}\n{done.stderr[-3000:]}")
+    os.replace(str(cached) + ".part", cached)
+    found = json.loads(cached.read_text(encoding="utf-8"))
+    print(f"traced {len(found['durations'])} tests in {time.perf_counter() - start:.0f} s; "
+          f"{len(found['failed'])} failing unmutated (left out)", flush=True)
+    return found
+
+
+def selected_tests(mutation: Mutation, covered: dict) -> list[str]:
+    """The tests of the module's files that execute the mutated statement, fastest first ([] if none)."""
+    files = tuple(TARGETS[mutation.module])
+    failed = set(covered["failed"])
+    durations = covered["durations"]
+    ours = [t for t in durations if t.split("::")[0] in files and t not in failed]
+    lines = covered["lines"].get(mutation.module, {})
+    if mutation.at_import:
+        if not any(lines.get(str(n)) is not None for n in range(mutation.first, mutation.last + 1)):
+            return []
+        chosen = set(ours)
+    else:
+        contexts = {c for n in range(mutation.first, mutation.last + 1) for c in lines.get(str(n), [])}
+        chosen = contexts & set(ours)
+    return sorted(chosen, key=lambda t: (durations[t], t))
+
+
+# -- running ------------------------------------------------------------------------------------------------
+def run(mutation: Mutation, source: Path, tests: list[str], timeout_s: float) -> str:
+    """``killed``, ``timeout`` or ``survived``: the selected tests against a copy with the mutation applied."""
+    target = source / "gaitdata" / mutation.module
     original = target.read_text(encoding="utf-8")
     target.write_text(mutated_source(mutation), encoding="utf-8")
     try:
-        env = dict(os.environ, PYTHONPATH=str(scratch), PYTHONDONTWRITEBYTECODE="1")
-        command = [sys.executable, "-m", "pytest", "-q", "-x", "-n", "0", "-p", "no:cacheprovider",
-                   *TARGETS[mutation.module]]
+        env = dict(os.environ, PYTHONPATH=str(source), PYTHONDONTWRITEBYTECODE="1")
+        command = [sys.executable, "-m", "pytest", "-q", "-x", "-n", "0", "-p", "no:cacheprovider", *tests]
         try:
             done = subprocess.run(command, cwd=REPO, env=env, capture_output=True, text=True, timeout=timeout_s)
         except subprocess.TimeoutExpired:
-            return True
-        return done.returncode != 0
+            return "timeout"
+        if done.returncode in (0, 1, 2):  # passed; a test failed; an error (a mutant that breaks an import)
+            return "survived" if done.returncode == 0 else "killed"
+        raise SystemExit(f"mutation: error: pytest exit {done.returncode} for {mutation.key} (tests not found?):\n"
+                         f"{done.stdout[-2000:]}")
     finally:
         target.write_text(original, encoding="utf-8")
+
+
+def _scratch(root: Path, n: int) -> Path:
+    """A copy of the package at root/<n>/src/gaitdata beside root/<n>/data (a link to the checkout's data)."""
+    top = root / str(n)
+    shutil.copytree(PACKAGE, top / "src" / "gaitdata", ignore=shutil.ignore_patterns("__pycache__"))
+    (top / "data").symlink_to(REPO / "data")
+    return top / "src"
+
+
+def _sample(args) -> list[Mutation]:
+    if args.rerun:
+        previous = json.loads(Path(args.rerun).read_text(encoding="utf-8"))
+        wanted = {r["key"] for r in previous["results"] if r["outcome"] in ("survived", "not executed")}
+        pool = [m for module in sorted({r["module"] for r in previous["results"]}) for m in mutations(module)]
+        return [m for m in pool if m.key in wanted]
+    modules = args.module or sorted(TARGETS)
+    pool = [m for module in modules if (PACKAGE / module).is_file() for m in mutations(module)]
+    return pool if not args.sample else random.Random(args.seed).sample(pool, min(args.sample, len(pool)))
+
+
+def _summary(results: list[dict]) -> None:
+    """The kill rate per module and in all, the survivors with their lines, the excluded equivalents."""
+    per = defaultdict(lambda: defaultdict(int))
+    for r in results:
+        per[r["module"]][r["outcome"]] += 1
+    print(f"\n{'module':32s} {'killed':>6s} {'of':>4s} {'rate':>7s}  (timeouts; equivalent excluded)")
+    total_k = total_n = 0
+    for module in sorted(per):
+        c = per[module]
+        k = c["killed"] + c["timeout"]
+        n = sum(c.values()) - c["equivalent"]
+        total_k, total_n = total_k + k, total_n + n
+        share = 100 * k / n if n else float("nan")
+        print(f"{module:32s} {k:6d} {n:4d} {share:6.1f} %  ({c['timeout']}; {c['equivalent']})")
+    rate = 100 * total_k / total_n if total_n else float("nan")
+    print(f"kill rate {total_k}/{total_n} = {rate:.1f} % (target >= 95 %) over {len(per)} modules; "
+          f"{sum(r['outcome'] == 'equivalent' for r in results)} listed equivalent excluded")
+    for r in results:
+        if r["outcome"] in ("survived", "not executed"):
+            print(f"  {r['outcome']}: {r['key']}    {r['source']}")
 
 
 def main(argv=None) -> int:
@@ -160,29 +369,50 @@ def main(argv=None) -> int:
     parser.add_argument("--module", action="append", choices=sorted(TARGETS), help="only these modules")
     parser.add_argument("--sample", type=int, default=40, help="mutations drawn at random (0: every one)")
     parser.add_argument("--seed", type=int, default=1)
-    parser.add_argument("--timeout", type=float, default=600.0, help="seconds per test run (a timeout kills)")
+    parser.add_argument("--timeout", type=float, help="seconds per mutant (default 30 + 3x its tests' traced time)")
+    parser.add_argument("--jobs", type=int, default=1, help="mutants run at once (each on its own copy)")
+    parser.add_argument("--json", help="write every result here (for --rerun)")
+    parser.add_argument("--rerun", help="run again the survivors of a previous --json (e.g. after adding tests)")
     args = parser.parse_args(argv)
-    pool = [m for module in (args.module or sorted(TARGETS)) for m in mutations(module)]
-    chosen = pool if not args.sample else random.Random(args.seed).sample(pool, min(args.sample, len(pool)))
-    print(f"{len(chosen)} of {len(pool)} candidate mutations (seed {args.seed})", flush=True)
-    killed, survived = 0, []
+    chosen = _sample(args)
+    listed = equivalent()
+    print(f"{len(chosen)} mutations (seed {args.seed}{', rerun of ' + args.rerun if args.rerun else ''})", flush=True)
     with tempfile.TemporaryDirectory(prefix="gaitdata-mutation-") as scratch:
-        # scratch/src/gaitdata beside scratch/data (a link): the package finds the checkout's files as in place
-        source = Path(scratch) / "src"
-        shutil.copytree(PACKAGE, source / "gaitdata", ignore=shutil.ignore_patterns("__pycache__"))
-        (Path(scratch) / "data").symlink_to(REPO / "data")
-        for number, mutation in enumerate(chosen, 1):
+        sources = [_scratch(Path(scratch), n) for n in range(max(args.jobs, 1))]
+        tests = sorted({t for m in {m.module for m in chosen} for t in TARGETS[m]})
+        covered = coverage_map(tests, sources[0])
+        free = list(sources)
+
+        def one(numbered):
+            number, mutation = numbered
             start = time.perf_counter()
-            dead = run(mutation, source, args.timeout)
-            killed += dead
-            if not dead:
-                survived.append(mutation)
-            print(f"[{number}/{len(chosen)}] {'killed  ' if dead else 'SURVIVED'} {mutation.module}:{mutation.line} "
-                  f"{mutation.what} ({time.perf_counter() - start:.0f} s)", flush=True)
-    rate = killed / len(chosen) if chosen else float("nan")
-    print(f"kill rate {killed}/{len(chosen)} = {100 * rate:.1f} % (target >= 95 %)")
-    for mutation in survived:
-        print(f"  survived: {mutation.module}:{mutation.line} {mutation.what}")
+            reason = listed.get((mutation.module, mutation.source, mutation.what))
+            selection = selected_tests(mutation, covered)
+            if reason is not None:
+                outcome = "equivalent"
+            elif not selection:
+                outcome = "not executed"
+            else:
+                timeout = args.timeout or 30.0 + 3.0 * sum(covered["durations"][t] for t in selection)
+                source = free.pop()
+                try:
+                    outcome = run(mutation, source, selection, timeout)
+                finally:
+                    free.append(source)
+            print(f"[{number}/{len(chosen)}] {outcome:12s} {mutation.key} ({len(selection)} tests, "
+                  f"{time.perf_counter() - start:.0f} s)    {mutation.source[:70]}", flush=True)
+            return dict(asdict(mutation), key=mutation.key, outcome=outcome, tests=len(selection), reason=reason)
+
+        with ThreadPoolExecutor(max_workers=max(args.jobs, 1)) as pool:
+            results = list(pool.map(one, enumerate(chosen, 1)))
+    if args.rerun:  # the previous run's kills stand (tests were only added): merge
+        previous = json.loads(Path(args.rerun).read_text(encoding="utf-8"))
+        again = {r["key"]: r for r in results}
+        results = [again.get(r["key"], r) for r in previous["results"]]
+    if args.json:
+        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.json).write_text(json.dumps({"seed": args.seed, "results": results}, indent=1), encoding="utf-8")
+    _summary(results)
     return 0
 
 
