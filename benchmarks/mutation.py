@@ -55,14 +55,14 @@ _RT = "tests/runtime/"
 _TR = "tests/runtime/trajectory/"
 #: Runtime module (relative to src/gaitdata) -> the test files that cover it (in-process, quick ones).
 TARGETS = {
-    "scaling.py": [_RT + "test_model.py", _RT + "test_derived.py"],
+    "scaling.py": [_RT + "test_scaling.py", _RT + "test_model.py", _RT + "test_derived.py"],
     "model.py": [_RT + "test_model.py"],
     "document.py": [_RT + "test_document.py", _RT + "test_model.py"],
     "results.py": [_RT + "test_model.py"],
     "trajectory/stop.py": [_TR + "test_stop.py", _TR + "test_sizing_limits_stop.py"],
     "trajectory/scurves.py": [_TR + "test_profiles.py", _TR + "test_smooth_motion.py"],
     "trajectory/profiles.py": [_TR + "test_profiles.py", _TR + "test_smooth_motion.py"],
-    "trajectory/grid.py": [_TR + "test_planner.py", _TR + "test_guards.py"],
+    "trajectory/grid.py": [_TR + "test_grid.py", _TR + "test_planner.py", _TR + "test_guards.py"],
     "trajectory/planner.py": [_TR + "test_planner.py", _TR + "test_guards.py"],
     "trajectory/control_points.py": [_TR + "test_control_points.py"],
     "trajectory/hermite.py": [_TR + "test_hermite.py", _TR + "test_c2.py"],
@@ -80,7 +80,7 @@ TARGETS = {
     "trajectory/limits.py": [_TR + "test_sizing_limits_stop.py"],
     "trajectory/request.py": [_TR + "test_request.py"],
     "controller/tracker.py": [_RT + "test_controller_track.py"],
-    "controller/standstill.py": [_RT + "test_controller_track.py"],
+    "controller/standstill.py": [_RT + "controller/test_standstill.py", _RT + "test_controller_track.py"],
     "controller/limits.py": [_RT + "test_controller_track.py"],
 }
 #: Operator swaps: an operator -> the one a slip gives.

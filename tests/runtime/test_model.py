@@ -355,3 +355,9 @@ def test_params_inside_the_walk_run_band_are_the_planned_blend(model):
     assert many["knee_swing_flexion_deg"][1] == pytest.approx(p["knee_swing_flexion_deg"], abs=1e-9)
     # an explicit gait is never blended
     assert model.params(speed, height_cm=180, gait="walk")["knee_swing_flexion_deg"] == walk["knee_swing_flexion_deg"]
+
+
+def test_auto_gait_walks_at_the_top_of_the_walking_domain_and_runs_above(model):
+    """choose_gait: the walking domain's top speed itself (within rounding) walks, a speed 1e-9 above it runs."""
+    _, top = model.speed_domain_mps(population="adult", gait="walk")
+    assert list(model.choose_gait([top, top * (1 + 1e-13), top * (1 + 1e-9)])) == ["walk", "walk", "run"]

@@ -241,3 +241,17 @@ def test_a_profile_through_a_denormal_speed_is_planned(model):
     profile = ([0.32036282839373653, 1.823356246029418, 3.213356246029418], [0.5100477079, 2.225073858507203e-309, 0])
     trajectory = tr.plan_trajectory(model, profile, 20)
     assert np.isfinite(trajectory.to_numpy()).all() and len(trajectory) == 64
+
+
+def test_a_two_row_profile_whose_given_accelerations_dip_below_zero_is_refused():
+    """Two rows (0.1 m/s at -2 m/s^2, then 0 m/s): the cubic between them falls below 0, refused naming the rows."""
+    from gaitdata.trajectory.profiles import SpeedProfile
+
+    with pytest.raises(InputValueError, match="between rows 1 and 2 the speed would fall to"):
+        tr.as_speed_profile(SpeedProfile([0.0, 1.0], [0.1, 0.0], [-2.0, 0.0]))
+
+
+def test_a_motion_without_start_or_stop_has_no_jerk():
+    """A constant-speed motion profile (no start, no stop): its phases say a peak jerk of 0 and no start or stop."""
+    _, phases = tr.motion_profile(1.2, duration_s=3.0)
+    assert phases["peak_jerk_mps3"] == 0.0 and phases["start_s"] is None and phases["stop_s"] is None

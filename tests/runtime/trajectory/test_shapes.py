@@ -54,3 +54,15 @@ def test_monotone_segment_and_smootherstep():
     s = np.linspace(0.0, 1.0, 5)
     np.testing.assert_allclose(shapes.smootherstep(s), 6 * s**5 - 15 * s**4 + 10 * s**3)
     np.testing.assert_allclose(shapes.smoothstep([-1.0, 0.5, 2.0]), [0.0, 0.5, 1.0])
+
+
+def test_a_monotone_segment_treats_samples_beyond_its_ends_as_the_ends():
+    """Samples above 1 (an overshoot) or below 0 give the shape of the same samples clipped to 0-1 first."""
+    u = np.array([0.0, -0.1, 0.2, 0.5, 1.2, 0.9, 1.0])
+    np.testing.assert_array_equal(shapes.monotone_segment(u), shapes.monotone_segment(np.clip(u, 0.0, 1.0)))
+
+
+def test_the_template_library_keeps_its_document_out_of_its_repr(model):
+    """The coefficient document a TemplateLibrary was built from is not printed in its repr."""
+    library = tr.load_templates(model)
+    assert library.document is not None and "document=" not in repr(library)

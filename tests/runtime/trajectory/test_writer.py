@@ -261,3 +261,16 @@ def test_a_stream_that_fails_midway_is_told_what_went_out(long_run):
     text = stream.getvalue()
     assert text.endswith("\n") and len(text.splitlines()) == went + 1   # the header, then whole rows
     assert went % writer.CSV_BLOCK_ROWS == 0 and "no space left" in message and "\n" not in message
+
+
+def test_radians_and_a_joint_map_without_derivative_columns(model, tmp_path):
+    """Units rad and a joint map, no derivatives: each angle mapped and scaled, and no velocity column added."""
+    (tmp_path / "map.csv").write_text("joint,sign,offset_deg\nknee_left,-1,5\n")
+    mapping = tr.read_joint_map(tmp_path / "map.csv", joints=tr.output.JOINTS)
+    run = tr.plan_trajectory(model, 1.2, 200.0, duration_s=2.0)
+    options = writer.OutputOptions(units="rad", joint_map=mapping)
+    columns = writer.setpoint_columns(tr.COLUMNS, options)
+    out = np.concatenate(list(writer.setpoint_blocks(run, options, rate_hz=200.0)), axis=1)
+    assert out.shape == (len(tr.COLUMNS), len(run)) and not any("velocity" in c for c in columns)
+    np.testing.assert_allclose(out[columns.index("knee_left_rad")], (-run["knee_left_deg"] + 5) * math.pi / 180)
+    np.testing.assert_allclose(out[columns.index("hip_left_rad")], run["hip_left_deg"] * math.pi / 180)
