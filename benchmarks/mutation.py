@@ -36,6 +36,7 @@ import hashlib
 import json
 import os
 import random
+import re
 import shutil
 import subprocess
 import sys
@@ -95,7 +96,8 @@ class Mutation:
     """One change: in ``module``, the ``index``-th candidate node (line ``line``, column ``col``), ``what``.
 
     ``source`` is the stripped text of the line (what `EQUIVALENT` matches, so that a listed
-    mutation survives edits elsewhere in the module); ``first``-``last`` the lines of its statement;
+    mutation survives edits elsewhere in the module); ``first``-``last`` the lines of its statement
+    up to it (from a decorator's line for a decorated definition);
     ``at_import`` whether the statement runs when the module is imported.
     """
 
@@ -202,7 +204,7 @@ def mutations(module: str) -> list[Mutation]:
     for i, (node, what) in enumerate(_candidates(tree)):
         stmt = statement[id(node)]
         out.append(Mutation(module, i, node.lineno, node.col_offset, what, lines[node.lineno - 1].strip(),
-                            stmt.lineno, max(node.end_lineno, node.lineno), at_import[id(node)]))
+                            min(stmt.lineno, node.lineno), max(node.end_lineno, node.lineno), at_import[id(node)]))
     return out
 
 
@@ -264,9 +266,13 @@ def _digest(tests: list[str]) -> str:
     return h.hexdigest()[:16]
 
 
-def coverage_map(tests: list[str], source: Path) -> dict:
-    """The tests' per-test coverage of the package (run once unmutated; cached under build/)."""
-    cached = CACHE / f"{_digest(tests)}.json"
+def coverage_map(tests: list[str], source: Path, cached: Path | None = None) -> dict:
+    """The tests' per-test coverage of the package (run once unmutated; cached under build/).
+
+    ``cached``: a map traced before (``--coverage-map``), e.g. before tests were added: still
+    exact for the tests it has, the newer ones are then not run.
+    """
+    cached = cached or CACHE / f"{_digest(tests)}.json"
     if cached.is_file():
         return json.loads(cached.read_text(encoding="utf-8"))
     CACHE.mkdir(parents=True, exist_ok=True)
@@ -357,14 +363,19 @@ def _summary(results: list[dict]) -> None:
         share = 100 * k / n if n else float("nan")
         print(f"{module:32s} {k:6d} {n:4d} {share:6.1f} %  ({c['timeout']}; {c['equivalent']})")
     rate = 100 * total_k / total_n if total_n else float("nan")
+    listed = sum(r["outcome"] == "equivalent" for r in results)
     print(f"kill rate {total_k}/{total_n} = {rate:.1f} % (target >= 95 %) over {len(per)} modules; "
-          f"{sum(r['outcome'] == 'equivalent' for r in results)} listed equivalent excluded")
+          f"{listed} listed equivalent excluded (counting them as survivors: "
+          f"{100 * total_k / (total_n + listed) if results else float('nan'):.1f} %)")
     for r in results:
         if r["outcome"] in ("survived", "not executed"):
             print(f"  {r['outcome']}: {r['key']}    {r['source']}")
+    for r in results:
+        if r["outcome"] == "equivalent":
+            print(f"  equivalent: {r['key']}    {r['source']}\n      ({r['reason']})")
 
 
-def main(argv=None) -> int:
+def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--module", action="append", choices=sorted(TARGETS), help="only these modules")
     parser.add_argument("--sample", type=int, default=40, help="mutations drawn at random (0: every one)")
@@ -373,14 +384,62 @@ def main(argv=None) -> int:
     parser.add_argument("--jobs", type=int, default=1, help="mutants run at once (each on its own copy)")
     parser.add_argument("--json", help="write every result here (for --rerun)")
     parser.add_argument("--rerun", help="run again the survivors of a previous --json (e.g. after adding tests)")
-    args = parser.parse_args(argv)
+    parser.add_argument("--coverage-map", help="a coverage map traced before (build/mutation-coverage/*.json)")
+    parser.add_argument("--skip", action="append", default=[], help="leave out the mutations of this --json")
+    parser.add_argument("--combine", nargs="+", metavar="JSON", help="only summarise these results together "
+                        "(--json files or their .partial lines; a key's first result counts; listed equivalents "
+                        "applied as listed now)")
+    return parser
+
+
+def _results(path: str) -> list[dict]:
+    """The results of a --json file, or of its ``.partial`` lines (a run stopped early)."""
+    text = Path(path).read_text(encoding="utf-8")
+    if path.endswith(".log"):  # the printed lines of a run (one without --json)
+        known = {m.key: m for module in TARGETS if (PACKAGE / module).is_file() for m in mutations(module)}
+        found = (re.match(r"\[\d+/\d+\] (killed|survived|timeout|not executed|equivalent)\s+(\S+ .+?) \((\d+) tests",
+                          line) for line in text.splitlines())
+        return [dict(asdict(known[m[2]]), key=m[2], outcome=m[1], tests=int(m[3]), reason=None)
+                for m in found if m and m[2] in known]
+    if path.endswith(".partial"):
+        return [json.loads(line) for line in text.splitlines() if line.strip()]
+    return json.loads(text)["results"]
+
+
+def combine(paths: list[str]) -> list[dict]:
+    """The results of several runs, each mutation once, with the equivalent list as it is now."""
+    listed, seen, out = equivalent(), set(), []
+    for path in paths:
+        for r in _results(path):
+            if r["key"] in seen:
+                continue
+            seen.add(r["key"])
+            reason = listed.get((r["module"], r["source"], r["what"]))
+            if reason is not None:
+                r = dict(r, outcome="equivalent", reason=reason)
+            elif r["outcome"] == "equivalent":  # no longer listed: it counts as the survivor it is
+                r = dict(r, outcome="survived", reason=None)
+            out.append(r)
+    return out
+
+
+def main(argv=None) -> int:
+    args = _parser().parse_args(argv)
+    if args.combine:
+        results = combine(args.combine)
+        if args.json:
+            Path(args.json).write_text(json.dumps({"seed": None, "results": results}, indent=1), encoding="utf-8")
+        _summary(results)
+        return 0
     chosen = _sample(args)
+    done = {r["key"] for path in args.skip for r in json.loads(Path(path).read_text(encoding="utf-8"))["results"]}
+    chosen = [m for m in chosen if m.key not in done]
     listed = equivalent()
     print(f"{len(chosen)} mutations (seed {args.seed}{', rerun of ' + args.rerun if args.rerun else ''})", flush=True)
     with tempfile.TemporaryDirectory(prefix="gaitdata-mutation-") as scratch:
         sources = [_scratch(Path(scratch), n) for n in range(max(args.jobs, 1))]
         tests = sorted({t for m in {m.module for m in chosen} for t in TARGETS[m]})
-        covered = coverage_map(tests, sources[0])
+        covered = coverage_map(tests, sources[0], Path(args.coverage_map) if args.coverage_map else None)
         free = list(sources)
 
         def one(numbered):
@@ -401,7 +460,11 @@ def main(argv=None) -> int:
                     free.append(source)
             print(f"[{number}/{len(chosen)}] {outcome:12s} {mutation.key} ({len(selection)} tests, "
                   f"{time.perf_counter() - start:.0f} s)    {mutation.source[:70]}", flush=True)
-            return dict(asdict(mutation), key=mutation.key, outcome=outcome, tests=len(selection), reason=reason)
+            result = dict(asdict(mutation), key=mutation.key, outcome=outcome, tests=len(selection), reason=reason)
+            if args.json:  # as it goes, so that a run stopped early keeps what it found
+                with open(args.json + ".partial", "a", encoding="utf-8") as partial:
+                    partial.write(json.dumps(result) + "\n")
+            return result
 
         with ThreadPoolExecutor(max_workers=max(args.jobs, 1)) as pool:
             results = list(pool.map(one, enumerate(chosen, 1)))

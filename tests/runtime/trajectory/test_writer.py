@@ -274,3 +274,13 @@ def test_radians_and_a_joint_map_without_derivative_columns(model, tmp_path):
     assert out.shape == (len(tr.COLUMNS), len(run)) and not any("velocity" in c for c in columns)
     np.testing.assert_allclose(out[columns.index("knee_left_rad")], (-run["knee_left_deg"] + 5) * math.pi / 180)
     np.testing.assert_allclose(out[columns.index("hip_left_rad")], run["hip_left_deg"] * math.pi / 180)
+
+
+def test_a_joint_map_is_frozen(tmp_path):
+    """A JointMap read from a file cannot be changed afterwards (its sign, offsets and source stay as read)."""
+    import dataclasses
+
+    (tmp_path / "map.csv").write_text("joint,sign,offset_deg\nknee_left,-1,5\n")
+    mapping = tr.read_joint_map(tmp_path / "map.csv", joints=tr.output.JOINTS)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        mapping.sign = {}
