@@ -214,7 +214,6 @@ class _Accumulator:
     def __init__(self, dt: float, inertia: dict, segments=None, gear=None):
         self.dt, self.inertia, self.segments, self.gear = dt, inertia, segments, gear
         self.stats: dict = {}
-        self.first = True
 
     def add(self, values: np.ndarray, labels: dict, carriage_accel=None) -> None:
         """Add the samples of ``values`` (9, m) whose stencils are complete (not yet counted)."""
