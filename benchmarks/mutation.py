@@ -208,9 +208,9 @@ def mutations(module: str) -> list[Mutation]:
     return out
 
 
-def mutated_source(mutation: Mutation) -> str:
-    """The module's source with the mutation applied (the rest of the file unparsed unchanged in meaning)."""
-    tree = ast.parse((PACKAGE / mutation.module).read_text(encoding="utf-8"))
+def mutated_source(mutation: Mutation, text: str | None = None) -> str:
+    """The module's source (``text``: the copy's) with the mutation applied (the rest unparsed, same meaning)."""
+    tree = ast.parse(text if text is not None else (PACKAGE / mutation.module).read_text(encoding="utf-8"))
     node, _ = _candidates(tree)[mutation.index]
     _apply(node)
     return ast.unparse(tree)
@@ -313,7 +313,7 @@ def run(mutation: Mutation, source: Path, tests: list[str], timeout_s: float) ->
     """``killed``, ``timeout`` or ``survived``: the selected tests against a copy with the mutation applied."""
     target = source / "gaitdata" / mutation.module
     original = target.read_text(encoding="utf-8")
-    target.write_text(mutated_source(mutation), encoding="utf-8")
+    target.write_text(mutated_source(mutation, original), encoding="utf-8")  # the copy: the checkout may move
     try:
         env = dict(os.environ, PYTHONPATH=str(source), PYTHONDONTWRITEBYTECODE="1")
         command = [sys.executable, "-m", "pytest", "-q", "-x", "-n", "0", "-p", "no:cacheprovider", *tests]
