@@ -255,3 +255,11 @@ def test_a_motion_without_start_or_stop_has_no_jerk():
     """A constant-speed motion profile (no start, no stop): its phases say a peak jerk of 0 and no start or stop."""
     _, phases = tr.motion_profile(1.2, duration_s=3.0)
     assert phases["peak_jerk_mps3"] == 0.0 and phases["start_s"] is None and phases["stop_s"] is None
+
+
+def test_a_motion_s_peak_jerk_is_that_of_its_shorter_s_curve():
+    """Start over 1 m and stop over 3 m at 1.2 m/s: the peak jerk is the start's 6 v / T^2, the larger of the two."""
+    _, phases = tr.motion_profile(1.2, duration_s=8.0, start_distance_m=1.0, stop_distance_m=3.0)
+    start = phases["start_s"][1] - phases["start_s"][0]
+    stop = phases["stop_s"][1] - phases["stop_s"][0]
+    assert start < stop and phases["peak_jerk_mps3"] == pytest.approx(6.0 * 1.2 / start ** 2, rel=1e-12)

@@ -100,3 +100,14 @@ def test_a_stop_from_a_gently_rising_speed_is_planned_over_the_speeds_it_reaches
     top = v0 + 0.5 * a0 * _easing_s(a0)
     assert stop.ok and stop.begins_s == 0.0 and stop.trajectory.time_s[0] == 0.0
     assert stop.trajectory.speed_mps.max() == pytest.approx(top, abs=1e-4) and top > v0 + 0.01
+
+
+def test_a_stop_during_a_run_starts_from_the_run_s_phase_at_the_command(model):
+    """safe_stop_at 1.6 s into a run at 1.39 m/s finds the swing of the run's phase there, not of t = 0."""
+    limits = {"max_velocity_dps": 2000, "max_accel_dps2": 1e5}
+    run = tr.plan_trajectory(model, 1.39, 1000, duration_s=2.0)
+    phase = float(np.interp(1.6, run.time_s, run.phase)) % 1.0
+    stop = tr.safe_stop_at(model, ([0.0, 10.0], [1.39, 1.39]), 1.6, 200, **limits)
+    alone = tr.plan_safe_stop(model, speed_mps=1.39, phase=phase, rate_hz=200, **limits)
+    assert set(stop.swing) == set(alone.swing) == {"right"}
+    assert stop.swing["right"] == pytest.approx(alone.swing["right"], abs=1e-3)
