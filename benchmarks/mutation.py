@@ -67,7 +67,7 @@ TARGETS = {
     "trajectory/planner.py": [_TR + "test_planner.py", _TR + "test_guards.py"],
     "trajectory/control_points.py": [_TR + "test_control_points.py"],
     "trajectory/hermite.py": [_TR + "test_hermite.py", _TR + "test_c2.py"],
-    "trajectory/shapes.py": [_TR + "test_shapes.py"],
+    "trajectory/shapes.py": [_TR + "test_shapes.py", _TR + "test_c2.py", _TR + "test_layout.py"],
     "trajectory/cycle.py": [_TR + "test_cycle.py"],
     "trajectory/arm.py": [_TR + "test_arm.py"],
     "trajectory/transition.py": [_TR + "test_transition.py"],

@@ -150,3 +150,13 @@ def test_sizing_gear_and_series():
     with pytest.raises(InputValueError, match="not both"):
         motor_sizing(model, profile, duration_s=phases["duration_s"], rate_hz=1000, segments=links,
                      inertia_kgm2="0.1", **preset.plan_options())
+
+
+def test_links_and_limb_segments_are_frozen():
+    """A Link and a LimbSegments cannot be changed once made (a sized motor's inputs stay as given)."""
+    import dataclasses
+
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        LEG.thigh.mass_kg = 1.0
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        LEG.source = "changed"

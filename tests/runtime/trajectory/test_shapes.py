@@ -66,3 +66,10 @@ def test_the_template_library_keeps_its_document_out_of_its_repr(model):
     """The coefficient document a TemplateLibrary was built from is not printed in its repr."""
     library = tr.load_templates(model)
     assert library.document is not None and "document=" not in repr(library)
+
+
+def test_a_shape_whose_spline_stays_non_monotone_keeps_limited_slopes():
+    """With no smoothing passes left, a steep step keeps Fritsch-Carlson slopes: 3 x its smaller neighbouring step."""
+    values, slopes = shapes.c2_shapes(np.array([[0.0, 0.0, 0.01, 0.02, 0.98, 0.99, 1.0, 1.0]]), passes=0, max_passes=0)
+    np.testing.assert_allclose(slopes, [[0.0, 0.0, 0.0, 0.03, 0.03, 0.0, 0.0, 0.0]], atol=1e-15)   # spline's: 0.61
+    assert not shapes._pieces_decrease(shapes._cubic_coefficients(values, slopes), 1e-12).any()
