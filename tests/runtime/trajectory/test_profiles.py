@@ -263,3 +263,8 @@ def test_a_motion_s_peak_jerk_is_that_of_its_shorter_s_curve():
     start = phases["start_s"][1] - phases["start_s"][0]
     stop = phases["stop_s"][1] - phases["stop_s"][0]
     assert start < stop and phases["peak_jerk_mps3"] == pytest.approx(6.0 * 1.2 / start ** 2, rel=1e-12)
+
+
+def test_a_one_row_profile_has_no_acceleration():
+    """A constant speed given as one row: its peak acceleration is 0 m/s^2, at row 0."""
+    assert tr.as_speed_profile(1.2).peak_acceleration() == (0.0, 0)
