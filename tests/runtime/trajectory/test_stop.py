@@ -111,3 +111,10 @@ def test_a_stop_during_a_run_starts_from_the_run_s_phase_at_the_command(model):
     alone = tr.plan_safe_stop(model, speed_mps=1.39, phase=phase, rate_hz=200, **limits)
     assert set(stop.swing) == set(alone.swing) == {"right"}
     assert stop.swing["right"] == pytest.approx(alone.swing["right"], abs=1e-3)
+
+
+def test_a_stop_during_a_run_with_one_limit_given_is_fitted_to_that_limit(model):
+    """safe_stop_at with only a velocity limit: the stop is fitted to it ("given"), not to the run's own peaks."""
+    stop = tr.safe_stop_at(model, ([0.0, 10.0], [1.39, 1.39]), 1.6, 200, max_velocity_dps=2000)
+    assert stop.ok and stop.limits["source"] == "given"
+    assert set(stop.limits["velocity_dps"].values()) == {2000.0}
