@@ -82,7 +82,7 @@ TARGETS = {
     "trajectory/request.py": [_TR + "test_request.py"],
     "controller/tracker.py": [_RT + "test_controller_track.py"],
     "controller/standstill.py": [_RT + "controller/test_standstill.py", _RT + "test_controller_track.py"],
-    "controller/limits.py": [_RT + "test_controller_track.py"],
+    "controller/limits.py": [_RT + "controller/test_limits.py", _RT + "test_controller_track.py"],
 }
 #: Operator swaps: an operator -> the one a slip gives.
 SWAPS = {

@@ -232,3 +232,14 @@ def test_the_physical_check_covers_the_whole_domain(tmp_path, document):
         coefficient_file.read(path, allow_unreleased_values=True)
     said = float(re.search(r"gives (-[\d.]+) steps/s inside its domain", str(refused.value)).group(1))
     assert said == pytest.approx(lowest, abs=0.01)   # the dip's own depth, found between the three samples
+
+
+def test_a_coefficient_file_over_the_readme_s_8_mb_is_refused_by_its_size(tmp_path):
+    """A (sparse) file of 8 MiB + 1 byte, the README's limit, is refused by its size before anything is read."""
+    from gaitdata.errors import CoefficientFileError
+
+    path = tmp_path / "big.json"
+    with open(path, "wb") as handle:
+        handle.truncate(8 * 1024 * 1024 + 1)
+    with pytest.raises(CoefficientFileError, match=r"is 8388609 bytes; at most 8388608 are read"):
+        coefficient_file.read(path)

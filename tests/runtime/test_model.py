@@ -361,3 +361,10 @@ def test_auto_gait_walks_at_the_top_of_the_walking_domain_and_runs_above(model):
     """choose_gait: the walking domain's top speed itself (within rounding) walks, a speed 1e-9 above it runs."""
     _, top = model.speed_domain_mps(population="adult", gait="walk")
     assert list(model.choose_gait([top, top * (1 + 1e-13), top * (1 + 1e-9)])) == ["walk", "walk", "run"]
+
+
+def test_the_published_set_s_notes_name_its_errata(model):
+    """gait_notes of the yi2013 set name the audit findings recorded as errata of its equations."""
+    notes = model.gait_notes(population="adult", gait="walk", model_set="yi2013")
+    errata = [n for n in notes if "published equations with errata" in n]
+    assert len(errata) == 1 and "units.table1.speed_unit" in errata[0] and "gaitdata audit" in errata[0]

@@ -268,3 +268,23 @@ def test_a_motion_s_peak_jerk_is_that_of_its_shorter_s_curve():
 def test_a_one_row_profile_has_no_acceleration():
     """A constant speed given as one row: its peak acceleration is 0 m/s^2, at row 0."""
     assert tr.as_speed_profile(1.2).peak_acceleration() == (0.0, 0)
+
+
+def test_a_profile_file_over_the_readme_s_64_mb_is_refused_by_its_size(tmp_path):
+    """A (sparse) profile file of 64 MiB + 1 byte, the README's limit, is refused by its size before it is read."""
+    path = tmp_path / "big.csv"
+    with open(path, "wb") as handle:
+        handle.truncate(64 * 1024 * 1024 + 1)
+    with pytest.raises(InputValueError, match=r"is 67108865 bytes; at most 67108864 are read"):
+        tr.read_speed_profile(path)
+
+
+def test_segment_ranges_find_a_cubic_s_overshoot_between_its_rows():
+    """Rows 1 m/s at +2 m/s^2 then 1 m/s: the piece between rises to its vertex, the densely sampled maximum."""
+    from gaitdata.trajectory.profiles import SpeedProfile
+
+    profile = SpeedProfile([0.0, 0.8, 2.0], [1.0, 1.0, 1.0], [2.0, 0.0, 0.0])
+    lo, hi = profile.segment_ranges()
+    sampled = profile.speed_at(np.linspace(0.0, 0.8, 200001))
+    assert hi[0] == pytest.approx(sampled.max(), rel=1e-9) and hi[0] > 1.2 and lo[0] == 1.0
+    assert (lo[1], hi[1]) == (1.0, 1.0)

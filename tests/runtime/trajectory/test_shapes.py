@@ -73,3 +73,10 @@ def test_a_shape_whose_spline_stays_non_monotone_keeps_limited_slopes():
     values, slopes = shapes.c2_shapes(np.array([[0.0, 0.0, 0.01, 0.02, 0.98, 0.99, 1.0, 1.0]]), passes=0, max_passes=0)
     np.testing.assert_allclose(slopes, [[0.0, 0.0, 0.0, 0.03, 0.03, 0.0, 0.0, 0.0]], atol=1e-15)   # spline's: 0.61
     assert not shapes._pieces_decrease(shapes._cubic_coefficients(values, slopes), 1e-12).any()
+
+
+def test_the_slope_floor_leaves_the_first_and_last_three_steps_alone():
+    """A shape flat over its first and last four of ten steps: only the fourth from each end is raised to the floor."""
+    values = np.array([0.0, 0.0, 0.0, 0.0, 0.0, 0.3, 0.7, 1.0, 1.0, 1.0, 1.0])
+    steps = np.diff(shapes._slope_floor(values, floor=0.5))
+    assert (steps[:3] == 0).all() and (steps[-3:] == 0).all() and steps[3] > 0 and steps[-4] > 0

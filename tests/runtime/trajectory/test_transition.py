@@ -71,3 +71,11 @@ def test_a_constant_speed_in_the_band_keeps_its_blend(model):
     plan = tr.plan_speed_grid(model, [speed])
     np.testing.assert_allclose(held["knee_right_deg"], tr.plan_angles(plan, held.phase, speed)["knee_right_deg"],
                                atol=1e-9)
+
+
+def test_walk_run_windows_that_overlap_within_the_margin_are_merged():
+    """Intervals (0-1), (1.5-3), (2-2.5) and (5-6) with a margin of 0.3: the first three become one (0-3)."""
+    from gaitdata.trajectory.transition import _merge
+
+    assert _merge([(5.0, 6.0), (1.5, 3.0), (0.0, 1.0), (2.0, 2.5)], 0.3) == [(0.0, 3.0), (5.0, 6.0)]
+    assert _merge([(0.0, 1.0), (1.7, 2.0)], 0.3) == [(0.0, 1.0), (1.7, 2.0)]     # 0.7 apart > 2 x 0.3

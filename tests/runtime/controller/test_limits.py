@@ -1,0 +1,19 @@
+"""The motors' limiter (`gaitdata.controller.limits`) on its own, tick by tick."""
+
+from __future__ import annotations
+
+from gaitdata.controller.limits import MotorLimiter
+from gaitdata.trajectory.output import JOINTS
+
+
+def test_a_ramp_within_the_limits_is_caught_up_and_then_followed_exactly():
+    """Targets rising at 50 deg/s from rest (limits 100 deg/s, 1000 deg/s^2): after 1 s every setpoint is its target."""
+    limiter = MotorLimiter.of(max_velocity_dps=100.0, max_accel_dps2=1000.0)
+    limiter.reset([0.0] * len(JOINTS))
+    acted = []
+    for k in range(1, 201):
+        targets = [50.0 * k * 0.01] * len(JOINTS)
+        output, limited = limiter.step(targets, 0.01)
+        acted.append(limited)
+    assert acted[0] and not any(acted[100:])                  # the start from rest is limited, the ramp is not
+    assert all(abs(o - 100.0) < 1e-9 for o in output) and all(abs(v - 50.0) < 1e-9 for v in limiter.velocity)
