@@ -32,3 +32,18 @@ def test_template_cycle_needs_a_speed(model):
         tr.cycle_angles(PARAMS, [0.0], joint="hip", chain=chain)
     y = tr.cycle_angles(PARAMS, [90.0, 52.0, 190.0], joint="hip", chain=chain, speed_hat=0.4)
     np.testing.assert_allclose(y, [25.0, -18.0, 25.0], atol=1e-9)
+
+
+@pytest.mark.parametrize("speed, gait", [(1.2, "walk"), (3.0, "run")])
+def test_one_template_cycle_is_the_planner_s_cycle(model, speed, gait):
+    """cycle_angles (templates, the planner's leg length) gives plan_cycle's hip and knee to rounding."""
+    from gaitdata.scaling import dimensionless_speed
+
+    cycle = tr.plan_cycle(model, speed, points=101)
+    pct = np.asarray(cycle["cycle_pct"])
+    speed_hat = float(dimensionless_speed(speed, cycle.plan["leg_length_m"][gait]))
+    chain = tr.load_templates(model).chain(gait)
+    for joint in ("hip", "knee"):
+        angles = tr.cycle_angles(model.params(speed, gait=gait), pct, joint=joint, method="template", chain=chain,
+                                 speed_hat=speed_hat)
+        np.testing.assert_allclose(angles, np.asarray(cycle[f"{joint}_deg"]), rtol=0, atol=1e-9)
