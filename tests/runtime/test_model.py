@@ -368,3 +368,11 @@ def test_the_published_set_s_notes_name_its_errata(model):
     notes = model.gait_notes(population="adult", gait="walk", model_set="yi2013")
     errata = [n for n in notes if "published equations with errata" in n]
     assert len(errata) == 1 and "units.table1.speed_unit" in errata[0] and "gaitdata audit" in errata[0]
+
+
+def test_only_parameters_whose_data_cover_less_than_the_domain_are_narrower():
+    """Of data domains 0.5-2, 0.8-2, 0.5-1.5 and none in a 0.5-2 m/s block, the second and third are the narrower."""
+    from gaitdata.model import _narrower_domains
+
+    found = _narrower_domains((0.5, 2.0), ["a", "b", "c", "d"], [(0.5, 2.0), (0.8, 2.0), (0.5, 1.5), None])
+    assert found == (("b", 0.8, 2.0), ("c", 0.5, 1.5))
