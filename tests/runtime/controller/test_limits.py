@@ -17,3 +17,10 @@ def test_a_ramp_within_the_limits_is_caught_up_and_then_followed_exactly():
         acted.append(limited)
     assert acted[0] and not any(acted[100:])                  # the start from rest is limited, the ramp is not
     assert all(abs(o - 100.0) < 1e-9 for o in output) and all(abs(v - 50.0) < 1e-9 for v in limiter.velocity)
+
+
+def test_a_limit_for_a_joint_pair_applies_to_both_sides_only():
+    """A velocity limit given for "knee" limits knee_left and knee_right and no other joint."""
+    limiter = MotorLimiter.of(max_velocity_dps={"knee": 100.0})
+    limits = dict(zip(JOINTS, limiter.velocity_limits))
+    assert {j: v for j, v in limits.items() if v != float("inf")} == {"knee_left": 100.0, "knee_right": 100.0}

@@ -128,3 +128,16 @@ def test_a_lookup_table_with_extrapolate_is_built(model):
     plain = build_table(model, phase_points=16, tolerance_deg=0.05)
     np.testing.assert_array_equal(table.speeds_mps, plain.speeds_mps)
     np.testing.assert_array_equal(table.angles_deg["knee"], plain.angles_deg["knee"])
+
+
+def test_the_plan_says_its_templates_and_its_walk_run_band(model):
+    """A template plan names its templates' origin (linear: none); an explicit run's walk band: 0.05 sqrt(g L)."""
+    from gaitdata.scaling import G_MPS2
+
+    plan = tr.plan_trajectory(model, 1.2, 100, duration_s=1.0).plan
+    assert plan["method"] == "template" and plan["templates"] == "coefficient JSON"
+    assert tr.plan_trajectory(model, 1.2, 100, duration_s=1.0, method="linear").plan["templates"] is None
+    run = tr.plan_trajectory(model, ([0.0, 3.0], [1.0, 3.0]), 100, gait="run").plan   # starts below the run's domain
+    lo, hi = run["transition_band_mps"]
+    assert run["gaits_used"] == ["walk", "run"] and hi == model.speed_domain_mps(population="adult", gait="run")[0]
+    assert hi - lo == pytest.approx(0.05 * (G_MPS2 * run["leg_length_m"]["walk"]) ** 0.5, rel=1e-12)
