@@ -272,7 +272,15 @@ def coverage_map(tests: list[str], source: Path, cached: Path | None = None) -> 
     ``cached``: a map traced before (``--coverage-map``), e.g. before tests were added: still
     exact for the tests it has, the newer ones are then not run.
     """
-    cached = cached or CACHE / f"{_digest(tests)}.json"
+    if cached is not None:  # given: it must have traced every test file asked for
+        found = json.loads(cached.read_text(encoding="utf-8"))
+        traced = {t.split("::")[0] for t in found["durations"]}
+        missing = sorted(set(tests) - traced)
+        if missing:
+            raise SystemExit(f"mutation: error: {cached} has no test of {', '.join(missing)}; trace again "
+                             "(leave out --coverage-map)")
+        return found
+    cached = CACHE / f"{_digest(tests)}.json"
     if cached.is_file():
         return json.loads(cached.read_text(encoding="utf-8"))
     CACHE.mkdir(parents=True, exist_ok=True)
