@@ -115,6 +115,11 @@ class Mutation:
     def key(self) -> str:
         return f"{self.module}:{self.line}:{self.col} {self.what}"
 
+    @property
+    def identity(self) -> tuple:
+        """What names the mutation when lines move (an edit above it): module, line text, column, change."""
+        return self.module, self.source, self.col, self.what
+
 
 # -- the mutations ------------------------------------------------------------------------------------------
 def _messages(tree: ast.AST) -> set[int]:
@@ -348,9 +353,10 @@ def _scratch(root: Path, n: int) -> Path:
 def _sample(args) -> list[Mutation]:
     if args.rerun:
         previous = json.loads(Path(args.rerun).read_text(encoding="utf-8"))
-        wanted = {r["key"] for r in previous["results"] if r["outcome"] in ("survived", "not executed")}
+        wanted = {(r["module"], r["source"], r["col"], r["what"]) for r in previous["results"]
+                  if r["outcome"] in ("survived", "not executed")}
         pool = [m for module in sorted({r["module"] for r in previous["results"]}) for m in mutations(module)]
-        return [m for m in pool if m.key in wanted]
+        return [m for m in pool if m.identity in wanted]
     modules = args.module or sorted(TARGETS)
     pool = [m for module in modules if (PACKAGE / module).is_file() for m in mutations(module)]
     return pool if not args.sample else random.Random(args.seed).sample(pool, min(args.sample, len(pool)))
@@ -366,7 +372,7 @@ def _summary(results: list[dict]) -> None:
     for module in sorted(per):
         c = per[module]
         k = c["killed"] + c["timeout"]
-        n = sum(c.values()) - c["equivalent"]
+        n = sum(c.values()) - c["equivalent"] - c["gone"]
         total_k, total_n = total_k + k, total_n + n
         share = 100 * k / n if n else float("nan")
         print(f"{module:32s} {k:6d} {n:4d} {share:6.1f} %  ({c['timeout']}; {c['equivalent']})")
@@ -379,8 +385,28 @@ def _summary(results: list[dict]) -> None:
         if r["outcome"] in ("survived", "not executed"):
             print(f"  {r['outcome']}: {r['key']}    {r['source']}")
     for r in results:
+        if r["outcome"] == "gone":
+            print(f"  gone (its line was removed): {r['key']}    {r['source']}")
+    for r in results:
         if r["outcome"] == "equivalent":
             print(f"  equivalent: {r['key']}    {r['source']}\n      ({r['reason']})")
+
+
+def _merged(previous: list[dict], again: list[dict]) -> list[dict]:
+    """The previous results with those run again replaced; a survivor whose line is no longer there is ``gone``."""
+    def identity(r):
+        return r["module"], r["source"], r["col"], r["what"]
+
+    by_identity = {identity(r): r for r in again}
+    out = []
+    for r in previous:
+        if identity(r) in by_identity:
+            out.append(by_identity[identity(r)])
+        elif r["outcome"] in ("survived", "not executed"):
+            out.append(dict(r, outcome="gone", reason="its line is no longer in the module"))
+        else:
+            out.append(r)
+    return out
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -477,9 +503,7 @@ def main(argv=None) -> int:
         with ThreadPoolExecutor(max_workers=max(args.jobs, 1)) as pool:
             results = list(pool.map(one, enumerate(chosen, 1)))
     if args.rerun:  # the previous run's kills stand (tests were only added): merge
-        previous = json.loads(Path(args.rerun).read_text(encoding="utf-8"))
-        again = {r["key"]: r for r in results}
-        results = [again.get(r["key"], r) for r in previous["results"]]
+        results = _merged(json.loads(Path(args.rerun).read_text(encoding="utf-8"))["results"], results)
     if args.json:
         Path(args.json).parent.mkdir(parents=True, exist_ok=True)
         Path(args.json).write_text(json.dumps({"seed": args.seed, "results": results}, indent=1), encoding="utf-8")
