@@ -421,8 +421,8 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("--coverage-map", help="a coverage map traced before (build/mutation-coverage/*.json)")
     parser.add_argument("--skip", action="append", default=[], help="leave out the mutations of this --json")
     parser.add_argument("--combine", nargs="+", metavar="JSON", help="only summarise these results together "
-                        "(--json files or their .partial lines; a key's first result counts; listed equivalents "
-                        "applied as listed now)")
+                        "(--json files, their .partial lines or a printed .log; a mutation's first result counts; "
+                        "listed equivalents applied as listed now)")
     return parser
 
 
@@ -445,9 +445,10 @@ def combine(paths: list[str]) -> list[dict]:
     listed, seen, out = equivalent(), set(), []
     for path in paths:
         for r in _results(path):
-            if r["key"] in seen:
+            identity = (r["module"], r["source"], r["col"], r["what"])   # the same mutation if lines moved
+            if identity in seen:
                 continue
-            seen.add(r["key"])
+            seen.add(identity)
             reason = listed.get((r["module"], r["source"], r["what"]))
             if reason is not None:
                 r = dict(r, outcome="equivalent", reason=reason)
