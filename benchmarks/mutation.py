@@ -221,15 +221,20 @@ def mutated_source(mutation: Mutation, text: str | None = None) -> str:
     return ast.unparse(tree)
 
 
-def equivalent() -> dict[tuple[str, str, str], str]:
-    """(module, stripped line, what) -> the written reason why that mutation changes no behaviour."""
+def equivalent() -> dict[tuple, str]:
+    """(module, stripped line, what, column or None) -> the written reason why that mutation changes no behaviour."""
     if not EQUIVALENT.is_file():
         return {}
     entries = tomllib.loads(EQUIVALENT.read_text(encoding="utf-8")).get("equivalent", [])
     for entry in entries:
         if not entry.get("reason", "").strip():
             raise SystemExit(f"mutation: error: {EQUIVALENT.name}: {entry} has no reason")
-    return {(e["module"], e["line"].strip(), e["what"]): e["reason"] for e in entries}
+    return {(e["module"], e["line"].strip(), e["what"], e.get("col")): e["reason"] for e in entries}
+
+
+def listed_reason(listed: dict, module: str, source: str, what: str, col: int) -> str | None:
+    """The reason an equivalent mutation is listed (an entry with ``col`` names one change of a line, else all)."""
+    return listed.get((module, source, what, col), listed.get((module, source, what, None)))
 
 
 # -- which tests execute which line -------------------------------------------------------------------------
@@ -449,7 +454,7 @@ def combine(paths: list[str]) -> list[dict]:
             if identity in seen:
                 continue
             seen.add(identity)
-            reason = listed.get((r["module"], r["source"], r["what"]))
+            reason = listed_reason(listed, r["module"], r["source"], r["what"], r["col"])
             if reason is not None:
                 r = dict(r, outcome="equivalent", reason=reason)
             elif r["outcome"] == "equivalent":  # no longer listed: it counts as the survivor it is
@@ -480,7 +485,7 @@ def main(argv=None) -> int:
         def one(numbered):
             number, mutation = numbered
             start = time.perf_counter()
-            reason = listed.get((mutation.module, mutation.source, mutation.what))
+            reason = listed_reason(listed, mutation.module, mutation.source, mutation.what, mutation.col)
             selection = selected_tests(mutation, covered)
             if reason is not None:
                 outcome = "equivalent"

@@ -243,3 +243,13 @@ def test_a_coefficient_file_over_the_readme_s_8_mb_is_refused_by_its_size(tmp_pa
         handle.truncate(8 * 1024 * 1024 + 1)
     with pytest.raises(CoefficientFileError, match=r"is 8388609 bytes; at most 8388608 are read"):
         coefficient_file.read(path)
+
+
+def test_an_integer_longer_than_400_digits_is_refused_before_it_is_parsed(tmp_path):
+    """A coefficient file holding a 401-digit integer is refused by its length, not left to overflow a float."""
+    from gaitdata.errors import CoefficientFileError
+
+    path = tmp_path / "long.json"
+    path.write_text('{"values_version": ' + "9" * 401 + "}")
+    with pytest.raises(CoefficientFileError, match="an integer of 401 digits is not a coefficient"):
+        coefficient_file.read(path)

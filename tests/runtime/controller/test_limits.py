@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import pytest
+
 from gaitdata.controller.limits import MotorLimiter
 from gaitdata.trajectory.output import JOINTS
 
@@ -24,3 +26,13 @@ def test_a_limit_for_a_joint_pair_applies_to_both_sides_only():
     limiter = MotorLimiter.of(max_velocity_dps={"knee": 100.0})
     limits = dict(zip(JOINTS, limiter.velocity_limits))
     assert {j: v for j, v in limits.items() if v != float("inf")} == {"knee_left": 100.0, "knee_right": 100.0}
+
+
+def test_the_braking_speed_of_a_whole_number_of_braking_ticks():
+    """A distance of m (m + 1) / 2 ticks of A dt^2 plus A dt^2 / 8 gives exactly m A dt (m = 5, 1000 deg/s^2, 1 ms)."""
+    from gaitdata.controller.limits import braking_speed
+
+    accel, dt = 1000.0, 1e-3
+    distance = accel * dt * dt * (5 * 6 / 2 + 1 / 8)
+    assert braking_speed(distance, accel, dt) == pytest.approx(5 * accel * dt, rel=1e-12)
+    assert braking_speed(accel * dt * dt / 8, accel, dt) == 0.0

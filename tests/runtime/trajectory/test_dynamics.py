@@ -164,10 +164,14 @@ def test_links_and_limb_segments_are_frozen():
 
 def test_a_thigh_s_inertia_is_its_mass_times_the_square_of_its_radius_of_gyration():
     """The thigh of a 1.8 m, 80 kg man (de Leva 1996): I = m (r L)^2 about its centre of mass (r: gyration)."""
-    from gaitdata.trajectory.dynamics import DE_LEVA_1996
+    from gaitdata.trajectory.dynamics import DE_LEVA_1996, PROPORTIONS
 
-    thigh = segments_from_anthropometry(1.8, 80.0).thigh
+    segments = segments_from_anthropometry(1.8, 80.0)
+    thigh = segments.thigh
     fraction, com, radius = DE_LEVA_1996["male"]["thigh"]
+    assert thigh.length_m == pytest.approx((PROPORTIONS["hip_height"] - PROPORTIONS["knee_height"]) * 1.8, rel=1e-12)
+    assert segments.shank.length_m == pytest.approx((PROPORTIONS["knee_height"] - PROPORTIONS["ankle_height"]) * 1.8,
+                                                    rel=1e-12)
     assert thigh.mass_kg == pytest.approx(fraction * 80.0, rel=1e-12)
     assert thigh.com_m == pytest.approx(com * thigh.length_m, rel=1e-12)
     assert thigh.inertia_kgm2 == pytest.approx(thigh.mass_kg * (radius * thigh.length_m) ** 2, rel=1e-12)

@@ -73,3 +73,11 @@ def test_centred_slopes_are_linear_in_the_values_and_exact_for_parabolas():
     at_one = int(np.argmin(np.abs(grid - 1.0)))
     assert hermite.centred_slopes(grid, kinked, breaks=[at_one])[at_one] == pytest.approx(1.0, abs=1e-12)
     assert hermite.centred_slopes(grid, kinked)[at_one] != pytest.approx(1.0, abs=1e-3)
+
+
+def test_the_derivatives_outside_the_nodes_are_zero():
+    """Outside its first and last node the Hermite curve is held flat: first and second derivatives 0."""
+    x = np.array([0.0, 1.0, 2.0])
+    first, second = hermite.hermite_derivatives(x, np.array([0.0, 1.0, 0.0]), np.array([1.0, 0.0, -1.0]),
+                                                np.array([-0.5, 0.5, 2.5]))
+    assert first[0] == first[2] == second[0] == second[2] == 0.0 and second[1] != 0.0

@@ -141,3 +141,4 @@ def test_the_plan_says_its_templates_and_its_walk_run_band(model):
     lo, hi = run["transition_band_mps"]
     assert run["gaits_used"] == ["walk", "run"] and hi == model.speed_domain_mps(population="adult", gait="run")[0]
     assert hi - lo == pytest.approx(0.05 * (G_MPS2 * run["leg_length_m"]["walk"]) ** 0.5, rel=1e-12)
+    assert f"blend into running over {lo:.4g}-{hi:.4g} m/s" in run["gait_rule"]
