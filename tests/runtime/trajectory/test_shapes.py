@@ -80,3 +80,12 @@ def test_the_slope_floor_leaves_the_first_and_last_three_steps_alone():
     values = np.array([0.0, 0.0, 0.0, 0.0, 0.0, 0.3, 0.7, 1.0, 1.0, 1.0, 1.0])
     steps = np.diff(shapes._slope_floor(values, floor=0.5))
     assert (steps[:3] == 0).all() and (steps[-3:] == 0).all() and steps[3] > 0 and steps[-4] > 0
+
+
+def test_a_point_symmetric_shape_with_bumps_stays_point_symmetric():
+    """A shape that turns back (smoothed by the binomial kernel) and is point-symmetric: out[::-1] == 1 - out."""
+    half = np.concatenate([np.linspace(0.0, 0.3, 15), [0.33], np.full(10, 0.3)])
+    u = np.concatenate([half, [0.5], 1.0 - half[::-1]])
+    out = shapes.monotone_segment(u)
+    assert np.abs(out - u).max() > 1e-3                         # the smoothing path, not only clipping
+    np.testing.assert_allclose(out[::-1], 1.0 - out, rtol=0, atol=1e-12)

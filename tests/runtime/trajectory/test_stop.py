@@ -118,3 +118,11 @@ def test_a_stop_during_a_run_with_one_limit_given_is_fitted_to_that_limit(model)
     stop = tr.safe_stop_at(model, ([0.0, 10.0], [1.39, 1.39]), 1.6, 200, max_velocity_dps=2000)
     assert stop.ok and stop.limits["source"] == "given"
     assert set(stop.limits["velocity_dps"].values()) == {2000.0}
+
+
+def test_a_stop_commanded_while_standing_needs_no_stop(model):
+    """safe_stop_at 0.5 s into a run that stands for its first second: no stop (0 s), then standing 0.5 s."""
+    stop = tr.safe_stop_at(model, ([0.0, 1.0, 3.0], [0.0, 0.0, 1.2]), 0.5, 100)
+    assert stop.ok and stop.stop_time_s == 0.0 and stop.stop_distance_m == 0.0 and "none needed" in stop.note
+    assert stop.trajectory.time_s[-1] == pytest.approx(0.5 + tr.stop.STAND_AFTER_S, abs=0.011)
+    assert (stop.trajectory.speed_mps == 0.0).all()
