@@ -140,3 +140,11 @@ def test_safe_stop_with_limits_the_gait_already_exceeds(model):
     stop = tr.plan_safe_stop(model, speed_mps=5 / 3.6, phase=0.3, max_accel_dps2="knee=4000")
     assert not stop.ok and stop.stop_time_s < 5.0
     assert "the given limits cannot be met from this state" in stop.note and "knee_" in stop.note
+
+
+def test_sizing_needs_seven_samples(model):
+    """Motor sizing over 6 samples (1.2 m/s, 1 kHz) is refused naming the 7 its stencils need; 7 samples are sized."""
+    with pytest.raises(InputValueError, match="motor sizing needs at least 7 samples at 1000 Hz"):
+        tr.motor_sizing(model, 1.2, duration_s=0.006, rate_hz=1000)
+    sized = tr.motor_sizing(model, 1.2, duration_s=0.007, rate_hz=1000)
+    assert sized.row("knee_left")["peak_velocity_dps"] > 0
