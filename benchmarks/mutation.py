@@ -424,6 +424,7 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("--json", help="write every result here (for --rerun)")
     parser.add_argument("--rerun", help="run again the survivors of a previous --json (e.g. after adding tests)")
     parser.add_argument("--coverage-map", help="a coverage map traced before (build/mutation-coverage/*.json)")
+    parser.add_argument("--trace-only", action="store_true", help="only trace the tests (fill the cache) and stop")
     parser.add_argument("--skip", action="append", default=[], help="leave out the mutations of this --json")
     parser.add_argument("--combine", nargs="+", metavar="JSON", help="only summarise these results together "
                         "(--json files, their .partial lines or a printed .log; a mutation's first result counts; "
@@ -478,8 +479,11 @@ def main(argv=None) -> int:
     print(f"{len(chosen)} mutations (seed {args.seed}{', rerun of ' + args.rerun if args.rerun else ''})", flush=True)
     with tempfile.TemporaryDirectory(prefix="gaitdata-mutation-") as scratch:
         sources = [_scratch(Path(scratch), n) for n in range(max(args.jobs, 1))]
-        tests = sorted({t for m in {m.module for m in chosen} for t in TARGETS[m]})
+        # every module's test files, whatever the sample: one map (one cache entry) serves every run
+        tests = sorted({t for files in TARGETS.values() for t in files if (REPO / t).is_file()})
         covered = coverage_map(tests, sources[0], Path(args.coverage_map) if args.coverage_map else None)
+        if args.trace_only:
+            return 0
         free = list(sources)
 
         def one(numbered):
