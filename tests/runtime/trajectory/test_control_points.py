@@ -43,3 +43,10 @@ def test_error_messages_show_plain_numbers():
         tr.control_points({"hip_flexion_deg": 1.0}, "knee")
     with pytest.raises(InputValueError, match="joint 'elbow' is not known"):
         tr.control_points({}, "elbow")
+
+
+def test_standing_is_thigh_vertical_and_knee_straight(model):
+    """At speed 0 the planner's hip and knee setpoints are exactly 0 deg (thigh vertical, knee straight)."""
+    run = tr.plan_trajectory(model, 0.0, 100, duration_s=0.1)
+    for joint in ("hip_left", "hip_right", "knee_left", "knee_right"):
+        assert (run[f"{joint}_deg"] == 0.0).all(), joint
