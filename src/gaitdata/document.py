@@ -29,14 +29,19 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+import os
 import re
-from pathlib import Path
+import stat
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ._structure import check_models, check_templates, check_top_level
 from ._version import __version__
 from .errors import CoefficientFileError
+
+if TYPE_CHECKING:  # pathlib (and the urllib.parse it imports) is not needed to read the packaged file
+    from pathlib import Path
 
 __all__ = [
     "FORMAT_ID", "SCHEMA_VERSION", "VALUES_VERSION", "VALUES_HISTORY", "COEFFICIENTS_FILENAME",
@@ -118,16 +123,25 @@ _VALUE_KEYS = ("models", "trajectory_templates")
 
 
 def _hashes(document: dict) -> tuple[str, str]:
-    """(`content_hash`, `values_hash`) of a document, its values serialised once for both.
+    """(`content_hash`, `values_hash`) of a document, its values serialised once for both."""
+    version = str(document.get("schema_version", SCHEMA_VERSION))
+    if version == "1.0.0":
+        return content_hash(document), values_hash(document)
+    return _member_hashes(_compact_members(document))
+
+
+def _compact_members(document: dict) -> dict[str, bytes]:
+    """Top-level key -> ``"key":value`` in compact canonical JSON (all but ``content_sha256``)."""
+    return {key: _compact(key) + b":" + _compact(value) for key, value in document.items() if key != "content_sha256"}
+
+
+def _member_hashes(parts: dict[str, bytes]) -> tuple[str, str]:
+    """(`content_hash`, `values_hash`) from `_compact_members`.
 
     The compact canonical form of an object is ``{"key":value,...}`` in sorted key order, so both
     hash inputs are put together from the compact form of each top-level field: the same bytes
     as `_hash_bytes` of each body.
     """
-    version = str(document.get("schema_version", SCHEMA_VERSION))
-    if version == "1.0.0":
-        return content_hash(document), values_hash(document)
-    parts = {key: _compact(key) + b":" + _compact(value) for key, value in document.items() if key != "content_sha256"}
     content = b"{" + b",".join(parts[key] for key in sorted(parts)) + b"}"
     values = b"{" + b",".join(parts.get(key, _compact(key) + b":null") for key in _VALUE_KEYS) + b"}"
     return hashlib.sha256(content).hexdigest(), hashlib.sha256(values).hexdigest()
@@ -151,12 +165,20 @@ def content_hash(document: dict) -> str:
 
 def default_path() -> Path:
     """The coefficient JSON shipped in the wheel (``gaitdata/_fitted``), else the checkout's ``data/fitted``."""
+    from pathlib import Path
+
+    return Path(_default_location())
+
+
+def _default_location() -> str:
+    """`default_path` as text (os.path: no pathlib at start-up)."""
     # The package's own directory (what importlib.resources gives for an installed package, without
     # importing it: zipfile, tempfile and shutil come with it).
-    packaged = Path(__file__).resolve().parent / "_fitted" / COEFFICIENTS_FILENAME
-    if packaged.is_file():
+    here = os.path.dirname(os.path.realpath(__file__))
+    packaged = os.path.join(here, "_fitted", COEFFICIENTS_FILENAME)
+    if os.path.isfile(packaged):
         return packaged
-    return Path(__file__).resolve().parents[2] / "data" / "fitted" / COEFFICIENTS_FILENAME
+    return os.path.join(os.path.dirname(os.path.dirname(here)), "data", "fitted", COEFFICIENTS_FILENAME)
 
 
 def _refuse_constant(name: str):
@@ -202,15 +224,43 @@ def read(path: Path | str | None = None, *, allow_unreleased_values: bool = Fals
     CoefficientFileError
         Missing, a directory, empty, too large, not UTF-8, not JSON, non-finite numbers, too deeply
         nested, or failing `validate`; the message names the file and the problem.
+
+    Notes
+    -----
+    A file holding the values of this release (`values_hash` = ``VALUES_HISTORY[VALUES_VERSION]``,
+    checked in full by the tests) skips the structural and physical checks of those values, the
+    slow part of loading; everything else is checked as for any file (`_is_current_release`). Any
+    other file, or any problem, goes through every check in order, with the same messages.
     """
-    path = Path(path) if path is not None else default_path()
-    if path.is_dir():
-        raise CoefficientFileError(f"coefficient file {path} is a directory; give the path of the JSON file")
+    if path is None:
+        path = _default_location()
+    else:
+        from pathlib import Path
+
+        path = Path(path)
+    raw = _file_bytes(path)
     try:
-        size = path.stat().st_size
-        if size > MAX_FILE_BYTES:
+        document = _parse(raw)
+    except (UnicodeDecodeError, json.JSONDecodeError, RecursionError, CoefficientFileError):
+        document = None  # refused below, by the checks in their order and with their messages
+    if document is not None and _is_current_release(document, path):
+        return document
+    _check_depth(raw, path)
+    if document is None:
+        document = _parse_or_refuse(raw, path)
+    validate(document, path=path, allow_unreleased_values=allow_unreleased_values)
+    return document
+
+
+def _file_bytes(path) -> bytes:
+    """The file's bytes; a directory, a missing, unreadable, empty or too large file is refused."""
+    try:
+        status = os.stat(path)
+        if stat.S_ISDIR(status.st_mode):
+            raise CoefficientFileError(f"coefficient file {path} is a directory; give the path of the JSON file")
+        if status.st_size > MAX_FILE_BYTES:
             raise CoefficientFileError(
-                f"coefficient file {path} is {size} bytes; at most {MAX_FILE_BYTES} are read "
+                f"coefficient file {path} is {status.st_size} bytes; at most {MAX_FILE_BYTES} are read "
                 "(a gaitdata coefficient file is about 0.3 MB)"
             )
         with open(path, "rb") as handle:
@@ -223,13 +273,26 @@ def read(path: Path | str | None = None, *, allow_unreleased_values: bool = Fals
         raise CoefficientFileError(f"coefficient file {path} is larger than {MAX_FILE_BYTES} bytes")
     if not raw.strip():
         raise CoefficientFileError(f"coefficient file {path} is empty")
+    return raw
+
+
+def _parse(raw: bytes):
+    """The parsed JSON of UTF-8 bytes; NaN, Infinity and integers a float cannot hold are refused."""
+    return json.loads(raw.decode("utf-8"), parse_constant=_refuse_constant, parse_int=_checked_integer)
+
+
+def _check_depth(raw: bytes, path) -> None:
     depth = _nesting_depth(raw)
     if depth > MAX_DEPTH:
         raise CoefficientFileError(
             f"coefficient file {path} nests {depth} levels deep; a coefficient file nests at most {MAX_DEPTH}"
         )
+
+
+def _parse_or_refuse(raw: bytes, path):
+    """`_parse`, its failures as one-line `CoefficientFileError` naming the file and the position."""
     try:
-        document = json.loads(raw.decode("utf-8"), parse_constant=_refuse_constant, parse_int=_checked_integer)
+        return _parse(raw)
     except UnicodeDecodeError as exc:
         raise CoefficientFileError(
             f"coefficient file {path} is not UTF-8 text: {exc.reason} at byte {exc.start}") from None
@@ -242,8 +305,38 @@ def read(path: Path | str | None = None, *, allow_unreleased_values: bool = Fals
         raise CoefficientFileError(f"coefficient file {path} is nested too deeply to be a coefficient file") from None
     except CoefficientFileError as exc:
         raise CoefficientFileError(f"coefficient file {path}: {exc}") from None
-    validate(document, path=path, allow_unreleased_values=allow_unreleased_values)
-    return document
+
+
+def _is_current_release(document, path) -> bool:
+    """Whether `read` would accept ``document`` with no further check: it holds the values of this release.
+
+    The values (``models`` and ``trajectory_templates``) of release `VALUES_VERSION` pass every
+    structural and physical check of this gaitdata and nest at most `MAX_DEPTH` deep (the tests
+    check the committed file, whose values they are). A document whose `values_hash` is that
+    release's therefore needs only the rest checked: its header and top-level fields, the depth of
+    the fields beside the values, its content hash and the release it names. Anything else
+    (another release, unreleased values, any failure) returns False, and `read` runs every check
+    in its usual order, so each refusal keeps its message.
+    """
+    release = VALUES_HISTORY[VALUES_VERSION]
+    if not isinstance(document, dict) or str(document.get("schema_version")) == "1.0.0" \
+            or VALUES_HISTORY.get(str(document.get("values_version"))) != release:
+        return False
+    try:
+        parts = _compact_members(document)
+    except (RecursionError, TypeError, ValueError, OverflowError):
+        return False
+    content, values = _member_hashes(parts)
+    if values != release or document.get("content_sha256") != content:
+        return False
+    if 1 + max((_nesting_depth(part) for key, part in parts.items() if key not in _VALUE_KEYS), default=0) \
+            > MAX_DEPTH:
+        return False
+    try:
+        _check_header(document, path)
+    except CoefficientFileError:
+        return False
+    return True
 
 
 #: A JSON string (unrolled loop: fast on long strings).
@@ -304,19 +397,7 @@ def validate(document, *, path: Path | str = "<document>", allow_unreleased_valu
     CoefficientFileError
         The first problem found, naming where in the document it is.
     """
-    if not isinstance(document, dict):
-        raise CoefficientFileError(f"{path}: expected a JSON object, got {type(document).__name__}")
-    if document.get("format") != FORMAT_ID:
-        raise CoefficientFileError(
-            f"{path}: format is {document.get('format')!r}, expected {FORMAT_ID!r}: not a gaitdata coefficient file"
-        )
-    version = str(document.get("schema_version", ""))
-    if version.split(".")[0] != SCHEMA_VERSION.split(".")[0]:
-        raise CoefficientFileError(
-            f"{path}: schema_version {version!r} is not supported; this gaitdata {__version__} reads "
-            f"schema {SCHEMA_VERSION.split('.')[0]}.x"
-        )
-    check_top_level(path, document)
+    _check_header(document, path)
     check_models(path, document.get("models"), physical_sets=PHYSICALLY_CHECKED_SETS)
     if TEMPLATES_KEY in document:
         check_templates(path, document[TEMPLATES_KEY], segment_points=SEGMENT_POINTS, format_id=TEMPLATES_FORMAT,
@@ -338,3 +419,20 @@ def validate(document, *, path: Path | str = "<document>", allow_unreleased_valu
             f"{path}: {note}. Use a released file, or load it with allow_unreleased_values=True "
             "(--allow-unreleased-values), and every output says so"
         )
+
+
+def _check_header(document, path) -> None:
+    """The document is an object of this format and schema major version, with well-typed top-level fields."""
+    if not isinstance(document, dict):
+        raise CoefficientFileError(f"{path}: expected a JSON object, got {type(document).__name__}")
+    if document.get("format") != FORMAT_ID:
+        raise CoefficientFileError(
+            f"{path}: format is {document.get('format')!r}, expected {FORMAT_ID!r}: not a gaitdata coefficient file"
+        )
+    version = str(document.get("schema_version", ""))
+    if version.split(".")[0] != SCHEMA_VERSION.split(".")[0]:
+        raise CoefficientFileError(
+            f"{path}: schema_version {version!r} is not supported; this gaitdata {__version__} reads "
+            f"schema {SCHEMA_VERSION.split('.')[0]}.x"
+        )
+    check_top_level(path, document)

@@ -29,8 +29,7 @@ from __future__ import annotations
 
 import math
 import warnings
-from dataclasses import dataclass
-from pathlib import Path
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
@@ -40,6 +39,9 @@ from .errors import ExtrapolationWarning, InputValueError, SpeedDomainError
 from .parameters import DERIVED_UNITS, GAIT_CHOICES, GAITS, KMH_PER_MPS, POPULATIONS, derived_values, physical_problems
 from .results import GaitParameters, IntervalSource
 from .scaling import G_MPS2, Polynomials
+
+if TYPE_CHECKING:  # pathlib is imported only when a path is given (start-up)
+    from pathlib import Path
 
 __all__ = ["GaitModel", "GaitParameters", "HEIGHT_RANGE_CM", "LEG_LENGTH_RANGE_M", "MAX_EXTRAPOLATION_FACTOR",
            "TRANSITION_BAND_HAT", "BLEND_GAIT"]
@@ -65,9 +67,10 @@ TRANSITION_BAND_HAT = 0.05
 BLEND_GAIT = "walk+run"
 
 
-@dataclass(frozen=True)
-class _Compiled:
+class _Compiled(NamedTuple):
     """What evaluating one gait block needs, taken out of the document once.
+
+    (A named tuple, not a dataclass: a dataclass costs about a millisecond of start-up to build.)
 
     ``domain_mps`` is the block's speed domain at the reference leg length; ``narrower`` lists the
     parameters whose own data cover less, as ``(name, low, high)`` in m/s at that leg length.
@@ -125,7 +128,11 @@ class GaitModel:
             edited file); `values_note` then says so and every output shows it.
         """
         document = _document.read(path, allow_unreleased_values=allow_unreleased_values)
-        return cls(document, path=Path(path) if path else None, allow_unreleased_values=allow_unreleased_values,
+        if path:
+            from pathlib import Path
+
+            path = Path(path)
+        return cls(document, path=path or None, allow_unreleased_values=allow_unreleased_values,
                    _checked=True)
 
     # -- introspection -------------------------------------------------------------------

@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 
@@ -174,9 +175,11 @@ class GaitParameters(Mapping):
         return pd.DataFrame(data)
 
 
-@dataclass(frozen=True)
-class IntervalSource:
-    """What a `GaitParameters` needs to compute its prediction intervals when asked (one gait's part)."""
+class IntervalSource(NamedTuple):
+    """What a `GaitParameters` needs to compute its prediction intervals when asked (one gait's part).
+
+    A named tuple (a dataclass costs about a millisecond of start-up to build).
+    """
 
     names: tuple
     polynomials: Polynomials

@@ -9,7 +9,7 @@ are dimensionless already.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -103,8 +103,7 @@ def polyval(coefficients, x):
     return out
 
 
-@dataclass(frozen=True)
-class _Term:
+class _Term(NamedTuple):
     """One compiled parameter: coefficients, its speed variable, scaling, reference body, prediction, domain."""
 
     coefficients: tuple

@@ -6,6 +6,8 @@ import json
 import re
 
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from gaitdata import document as coefficient_file
 from gaitdata.errors import CoefficientFileError
@@ -232,3 +234,107 @@ def test_the_physical_check_covers_the_whole_domain(tmp_path, document):
         coefficient_file.read(path, allow_unreleased_values=True)
     said = float(re.search(r"gives (-[\d.]+) steps/s inside its domain", str(refused.value)).group(1))
     assert said == pytest.approx(lowest, abs=0.01)   # the dip's own depth, found between the three samples
+
+
+def _read_with_every_check(path, *, allow_unreleased_values: bool = False) -> dict:
+    """What `read` did before its release shortcut: depth, parse, then every check of `validate`."""
+    raw = coefficient_file._file_bytes(path)
+    coefficient_file._check_depth(raw, path)
+    document = coefficient_file._parse_or_refuse(raw, path)
+    coefficient_file.validate(document, path=path, allow_unreleased_values=allow_unreleased_values)
+    return document
+
+
+def _outcome(read, path, allow: bool):
+    """The document read, or the refusal's message."""
+    try:
+        return read(path, allow_unreleased_values=allow)
+    except CoefficientFileError as exc:
+        return f"refused: {exc}"
+
+
+def test_the_current_release_passes_every_check(coefficients_path):
+    """The premise of `read`'s shortcut: release VALUES_VERSION (the committed file) passes every check."""
+    document = _read_with_every_check(coefficients_path)
+    assert document["values_version"] == coefficient_file.VALUES_VERSION
+    assert coefficient_file.values_hash(document) == coefficient_file.VALUES_HISTORY[coefficient_file.VALUES_VERSION]
+    assert coefficient_file._is_current_release(document, coefficients_path)
+    assert coefficient_file.read(coefficients_path) == document
+
+
+def test_the_release_shortcut_skips_only_the_checks_of_the_values(tmp_path, coefficients_path, monkeypatch):
+    """The committed file (and a re-indented copy) loads without `validate`; any other file goes through it."""
+    def refuse(*args, **kwargs):
+        raise CoefficientFileError("validate was called")
+
+    monkeypatch.setattr(coefficient_file, "validate", refuse)
+    assert coefficient_file.read(coefficients_path)["values_version"] == coefficient_file.VALUES_VERSION
+    document = json.loads(coefficients_path.read_text(encoding="utf-8"))
+    reindented = tmp_path / "reindented.json"
+    reindented.write_text(json.dumps(document, indent=4), encoding="utf-8")   # same content: same hashes
+    assert coefficient_file.read(reindented) == document
+    _walk(document)["parameters"]["step_length_m"]["coefficients"][0] += 0.01
+    with pytest.raises(CoefficientFileError, match="validate was called"):
+        coefficient_file.read(_write(tmp_path, _rehashed(document)), allow_unreleased_values=True)
+
+
+def _deep(levels: int):
+    value: list = []
+    for _ in range(levels - 1):
+        value = [value]
+    return value
+
+
+def _then_rehashed(change):
+    """A tamper: ``change`` the document, then recompute its content hash."""
+    def tamper(document):
+        change(document)
+        return _rehashed(document)
+    return tamper
+
+
+def _as_is(change):
+    """A tamper: ``change`` the document and leave its content hash as it was."""
+    def tamper(document):
+        change(document)
+        return document
+    return tamper
+
+
+_RELEASE_TAMPERS = {
+    "content hash of another file": _as_is(lambda d: d.__setitem__("content_sha256", "0" * 64)),
+    "an edited input, not rehashed": _as_is(lambda d: d["inputs"][0].__setitem__("path", "elsewhere.csv")),
+    "an edited input, rehashed": _then_rehashed(lambda d: d["inputs"][0].__setitem__("path", "x.csv")),
+    "deep nesting beside the values": _then_rehashed(lambda d: d.__setitem__("extra", _deep(40))),
+    "an input with deep nesting": _then_rehashed(lambda d: d["inputs"][0].__setitem__("x", _deep(35))),
+    "another release's name": _then_rehashed(lambda d: d.__setitem__("values_version", "0.2.0")),
+    "an unknown release's name": _then_rehashed(lambda d: d.__setitem__("values_version", "9.9.9")),
+    "a bad writer": _then_rehashed(lambda d: d.__setitem__("written_by", {"package": "x"})),
+    "another format": _then_rehashed(lambda d: d.__setitem__("format", "x")),
+    "schema 2": _then_rehashed(lambda d: d.__setitem__("schema_version", "2.0.0")),
+    "schema 1.0.0": _then_rehashed(lambda d: d.__setitem__("schema_version", "1.0.0")),
+    "no default model set": _then_rehashed(lambda d: d.__setitem__("default_model", "x")),
+    "no templates": _then_rehashed(lambda d: d.pop(coefficient_file.TEMPLATES_KEY)),
+    "an extra field": _then_rehashed(lambda d: d.__setitem__("note", "hello")),
+}
+
+
+@pytest.mark.parametrize("allow", [False, True])
+@pytest.mark.parametrize("tamper", sorted(_RELEASE_TAMPERS))
+def test_the_release_shortcut_agrees_with_every_check(tmp_path, coefficients_path, tamper, allow):
+    """A file with the release's values, changed elsewhere: read or refused (same message) as by every check."""
+    document = json.loads(coefficients_path.read_text(encoding="utf-8"))
+    path = _write(tmp_path, _RELEASE_TAMPERS[tamper](document))
+    assert _outcome(coefficient_file.read, path, allow) == _outcome(_read_with_every_check, path, allow)
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(position=st.integers(min_value=0), byte=st.integers(min_value=0, max_value=255))
+def test_a_changed_byte_is_read_or_refused_as_by_every_check(tmp_path, coefficients_path, position, byte):
+    """One byte of the committed file changed anywhere: the same document or the same message as every check gives."""
+    raw = bytearray(coefficients_path.read_bytes())
+    raw[position % len(raw)] = byte
+    path = tmp_path / "changed.json"
+    path.write_bytes(bytes(raw))
+    for allow in (False, True):
+        assert _outcome(coefficient_file.read, path, allow) == _outcome(_read_with_every_check, path, allow)
