@@ -18,7 +18,8 @@ which sees NumPy's allocations, i.e. the peak of memory allocated by the call):
    any numpy program pays; best of ``--repeat`` x 3 runs): ``gaitdata params --speed 1.39`` in this
    checkout and from the built wheel in a clean venv (``--skip-wheel`` leaves that out: it builds
    the wheel and a venv, about half a minute), and ``import gaitdata`` + ``GaitModel.load()`` after
-   numpy, timed inside the interpreter (targets: params <= 2x numpy, import + load <= 30 ms). The
+   numpy, timed inside the interpreter, the median (wall and CPU time) of ``--load-runs`` fresh
+   interpreters (targets: params <= 2x numpy, import + load <= 30 ms). The
    interpreters write and use bytecode (``PYTHONDONTWRITEBYTECODE`` is dropped), as an installed
    package does;
 5. ``gaitdata reproduce`` in a subprocess (wall time; peak resident memory of the child from
@@ -31,6 +32,7 @@ import argparse
 import os
 import platform
 import resource
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -125,9 +127,12 @@ def setpoint_rows(model, repeat: int) -> list[str]:
     return rows
 
 
-#: What ``import gaitdata`` + ``GaitModel.load()`` costs after numpy, printed in ms by a fresh interpreter.
-IMPORT_AND_LOAD = ("import time, numpy; t = time.perf_counter(); import gaitdata; gaitdata.GaitModel.load(); "
-                   "print((time.perf_counter() - t) * 1e3)")
+#: What ``import gaitdata`` + ``GaitModel.load()`` costs after numpy, printed by a fresh interpreter: wall and
+#: CPU time in ms (the CPU time does not count the waits for a core on a shared machine).
+IMPORT_AND_LOAD = ("import time, numpy; t, c = time.perf_counter(), time.process_time(); import gaitdata; "
+                   "gaitdata.GaitModel.load(); print((time.perf_counter() - t) * 1e3, (time.process_time() - c) * 1e3)")
+#: Fresh interpreters timed for the import + load row (its median is reported).
+LOAD_RUNS = 40
 
 
 def _quiet_env() -> dict:
@@ -154,7 +159,20 @@ def _wheel_python(scratch: Path) -> Path:
     return python
 
 
-def startup_rows(repeat: int, *, wheel: bool) -> list[str]:
+def import_and_load_ms(python: str, env: dict, runs: int = LOAD_RUNS) -> tuple[float, float]:
+    """Median (wall, CPU) ms of ``import gaitdata`` + ``GaitModel.load()`` after numpy, in ``runs`` interpreters."""
+    subprocess.run([python, "-c", "import gaitdata"], env=env, check=True)  # bytecode written once
+    walls, cpus = [], []
+    for _ in range(runs):
+        out = subprocess.run([python, "-c", IMPORT_AND_LOAD], env=env, check=True, capture_output=True,
+                             text=True).stdout
+        wall, cpu = (float(v) for v in out.split())
+        walls.append(wall)
+        cpus.append(cpu)
+    return statistics.median(walls), statistics.median(cpus)
+
+
+def startup_rows(repeat: int, *, wheel: bool, load_runs: int = LOAD_RUNS) -> list[str]:
     """Start-up of `gaitdata params` (checkout, wheel) against `python -c "import numpy"`, and import + load."""
     env = _quiet_env()
     here = Path(sys.executable).with_name("gaitdata")
@@ -170,16 +188,16 @@ def startup_rows(repeat: int, *, wheel: bool) -> list[str]:
                 for kind, argv in (("numpy", [python, "-c", "import numpy"]),
                                    ("params", [*command, "params", "--speed", "1.39"])):
                     best[where, kind] = min(best.get((where, kind), float("inf")), _wall(argv, env))
-                out = subprocess.run([python, "-c", IMPORT_AND_LOAD], env=env, check=True, capture_output=True,
-                                     text=True).stdout
-                best[where, "load"] = min(best.get((where, "load"), float("inf")), float(out) / 1e3)
+        loads = {where: import_and_load_ms(python, env, load_runs) for where, (python, _) in pythons.items()}
     rows = []
     for where in pythons:
         ratio = best[where, "params"] / best[where, "numpy"]
         rows.append(f"{'gaitdata params, ' + where + ' (subprocess)':<58} {best[where, 'params']:9.3f} {'':>9}"
                     f"   import numpy {best[where, 'numpy']:.3f} s, ratio {ratio:.2f} (target <= 2)")
-        rows.append(f"{'import gaitdata + GaitModel.load() after numpy, ' + where:<58} {best[where, 'load']:9.4f}"
-                    f" {'':>9}   target <= 0.030 s")
+        wall, cpu = loads[where]
+        rows.append(f"{'import gaitdata + GaitModel.load() after numpy, ' + where:<58} {wall / 1e3:9.4f}"
+                    f" {'':>9}   median of {load_runs} fresh interpreters (CPU time {cpu / 1e3:.4f} s); "
+                    "target <= 0.030 s")
     if not wheel:
         rows.append("gaitdata params from the wheel: skipped (--skip-wheel)")
     return rows
@@ -197,11 +215,29 @@ def reproduce_available() -> bool:
     return False
 
 
+def reproduce_row() -> str:
+    """`gaitdata reproduce` in a subprocess: wall time and the peak resident memory of the children."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    start = time.perf_counter()
+    result = subprocess.run([sys.executable, "-m", "gaitdata", "reproduce"], cwd=ROOT,
+                            capture_output=True, text=True)
+    wall = time.perf_counter() - start
+    peak_rss = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    note = ("" if result.returncode == 0
+            else f"  (exit {result.returncode}: {result.stderr.strip().splitlines()[-1:]})")
+    return (f"{'gaitdata reproduce (subprocess; peak RSS of children)':<58} {wall:9.1f} "
+            f"{max(peak_rss, before) / 1024:9.1f}{note}")
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--skip-reproduce", action="store_true", help="do not run `gaitdata reproduce`")
     parser.add_argument("--repeat", type=int, default=3, help="runs per measurement (best is reported)")
     parser.add_argument("--skip-wheel", action="store_true", help="do not build the wheel to time its start-up")
+    parser.add_argument("--load-runs", type=int, default=LOAD_RUNS,
+                        help="fresh interpreters timed for import + load (the median is reported)")
+    parser.add_argument("--only", choices=("params", "trajectory", "startup"),
+                        help="run only this part (and skip reproduce)")
     args = parser.parse_args(argv)
 
     print("gaitdata speed benchmark")
@@ -223,37 +259,35 @@ def main(argv=None) -> int:
     print()
     print(f"load average (1 min) before: {os.getloadavg()[0]:.2f} on {os.cpu_count()} CPUs")
     print(f"{'what':<58} {'wall s':>9} {'peak MiB':>9}")
-    for label, function in rows:
-        wall, peak = measure(function, args.repeat)
-        print(f"{label:<58} {wall:9.3f} {peak:9.1f}")
-    for line in setpoint_rows(model, args.repeat):
-        print(line)
+    if args.only in (None, "params"):
+        for label, function in rows:
+            wall, peak = measure(function, args.repeat)
+            print(f"{label:<58} {wall:9.3f} {peak:9.1f}")
+    if args.only in (None, "trajectory"):
+        for line in setpoint_rows(model, args.repeat):
+            print(line)
     print(f"load average (1 min) after: {os.getloadavg()[0]:.2f}")
-    calls = 2000
-    start = time.perf_counter()
-    for _ in range(calls):
-        model.params(1.39)
-    per_call = (time.perf_counter() - start) / calls
-    _, peak = measure(lambda: model.params(1.39), 1)
-    print(f"{'params, one scalar speed (mean of 2000 calls)':<58} {per_call:9.6f} {peak:9.3f}")
-    for line in startup_rows(args.repeat, wheel=not args.skip_wheel):
-        print(line)
+    if args.only in (None, "params"):
+        calls = 2000
+        start = time.perf_counter()
+        for _ in range(calls):
+            model.params(1.39)
+        per_call = (time.perf_counter() - start) / calls
+        _, peak = measure(lambda: model.params(1.39), 1)
+        print(f"{'params, one scalar speed (mean of 2000 calls)':<58} {per_call:9.6f} {peak:9.3f}")
+    if args.only in (None, "startup"):
+        for line in startup_rows(args.repeat, wheel=not args.skip_wheel, load_runs=args.load_runs):
+            print(line)
+        print(f"load average (1 min) after the start-up rows: {os.getloadavg()[0]:.2f}")
 
-    if args.skip_reproduce:
+    if args.only is not None:
+        print("gaitdata reproduce: skipped (--only)")
+    elif args.skip_reproduce:
         print("gaitdata reproduce: skipped (--skip-reproduce)")
     elif not reproduce_available():
         print("gaitdata reproduce: not measured - the command does not exist in this checkout")
     else:
-        before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
-        start = time.perf_counter()
-        result = subprocess.run([sys.executable, "-m", "gaitdata", "reproduce"], cwd=ROOT,
-                                capture_output=True, text=True)
-        wall = time.perf_counter() - start
-        peak_rss = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
-        note = ("" if result.returncode == 0
-                else f"  (exit {result.returncode}: {result.stderr.strip().splitlines()[-1:]})")
-        print(f"{'gaitdata reproduce (subprocess; peak RSS of children)':<58} {wall:9.1f} "
-              f"{max(peak_rss, before) / 1024:9.1f}{note}")
+        print(reproduce_row())
     return 0
 
 
