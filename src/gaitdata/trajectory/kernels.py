@@ -22,6 +22,7 @@ import numpy as np
 from ..scaling import G_MPS2
 from .arm import ArmSwing, check_shoulder
 from .control_points import STANDING_POSE_DEG
+from .corrections import CorrectionBlocks
 from .layout import (
     PIECES,
     Chunk,
@@ -38,7 +39,6 @@ from .output import COLUMNS
 from .planner import SpeedPlan, lerp
 from .shapes import (
     blend_weight,
-    chain_pieces,
     corrected_pieces,
     correction_basis,
     cubic_in_place,
@@ -54,6 +54,8 @@ JOINT_ROWS = {"hip": (COLUMNS.index("hip_left_deg"), COLUMNS.index("hip_right_de
 _SHOULDER_ROWS = (COLUMNS.index("shoulder_left_deg"), COLUMNS.index("shoulder_right_deg"))
 #: Most gait runs (walk / band / run) a chunk is cut into before both gaits are evaluated throughout.
 _MAX_GAIT_RUNS = 32
+#: `correction_basis` as rows (p's four coefficients, then q's) of the pieces, for one look-up per sample.
+_CORRECTION_BASIS = np.ascontiguousarray(correction_basis().reshape(8, PIECES))
 
 
 class PlanEvaluator:
@@ -179,7 +181,7 @@ class PlanEvaluator:
                 for joint in JOINT_ROWS:
                     self._fill_varying(joint, sub, phase[part], self._targets(joint, block, arm, part),
                                        self._tables_for(joint, gait, run_weight),
-                                       self._corrections_for(joint, gait, run_weight))
+                                       self._corrections_for(joint, gait, sub.index))
         left, right = _SHOULDER_ROWS
         if arm is not None and self._arm is not None:
             self._arm.finish(arm, block[left], block[right])
@@ -329,7 +331,7 @@ class PlanEvaluator:
         """Speeds varying per sample: geometry and shapes interpolated per sample, per (row, shift).
 
         ``corrections``: the C2 curvature corrections (A0, A1) of the joint's segments, interpolated
-        in speed like the geometry (`_correction_tables`), or None.
+        in speed like the geometry (`_corrections_for`), or None.
         """
         work, n = self._workspace, phase.size
         index, weight = chunk.index, chunk.weight
@@ -367,72 +369,42 @@ class PlanEvaluator:
                 self._add_corrections(corrections, flat, weight, position, chunk.amplitude, target)
 
     def _add_corrections(self, corrections, flat, weight, position, amplitude, target) -> None:
-        """Add ``A0 p(s) + A1 q(s)`` (`shapes.correction_basis`) to ``target``; ``position`` = s x m pieces."""
+        """Add ``A0 p(s) + A1 q(s)`` (`shapes.correction_basis`) to ``target``; ``position`` = s x m pieces.
+
+        ``corrections``: (A0, A1) fused (`CorrectionBlocks`): one look-up gives both amplitudes, one
+        more the eight coefficients of p and q in the sample's piece.
+        """
         work, n = self._workspace, target.size
-        scratch = work.floats("scratch", n)
         piece = work.ints("correction_piece", n)
         np.copyto(piece, position, casting="unsafe")
         np.clip(piece, 0, PIECES - 1, out=piece)
         tau = np.subtract(position, piece, out=work.floats("correction_tau", n))
-        for interpolant, basis in zip(corrections, correction_basis()):
-            amplitude_deg = interpolant.at(flat, weight, work.floats("correction_amplitude", n), scratch)
-            if amplitude is not None:
-                amplitude_deg *= amplitude
-            a, b, c, d = (np.take(row, piece, out=work.floats(f"correction_{name}", n))
-                          for row, name in zip(basis, "abcd"))
+        amplitudes = corrections.at(flat, weight, work, "correction_amplitudes")    # (2, n) deg
+        if amplitude is not None:
+            amplitudes *= amplitude
+        basis = work.block("correction_basis", (8, n))
+        _CORRECTION_BASIS.take(piece, axis=1, out=basis, mode="clip")   # every piece lies in the basis
+        for k in range(2):
+            a, b, c, d = basis[4 * k:4 * k + 4]
             value = cubic_in_place(a, b, c, d, tau)
-            value *= amplitude_deg
+            value *= amplitudes[k]
             target += value
 
-    def _correction_tables(self, gait: str | None) -> dict:
-        """Joint -> (A0, A1) `Interpolant` (G * K) of the C2 corrections at the grid nodes, of one gait or the plan.
+    def _corrections_for(self, joint: str, gait, index):
+        """The joint's (A0, A1) corrections at the grid intervals ``index`` of a run of samples, or None.
 
-        At each node the corrections of the cycle there (`shapes.curvature_corrections` of the node's
-        control points and shapes); between nodes interpolated in speed as the control points are,
-        so that the acceleration is continuous at the control points exactly at the nodes and to the
-        interpolation's accuracy between them. ``gait`` None: the plan's own cycle (two gaits: their
-        blend by the grid's run weight, exactly the constant-speed kernel's cycle at the nodes).
-        """
-        if gait in self._corrections:
-            return self._corrections[gait]
-        plan = self.plan
-        weights = {gait: 1.0} if gait is not None else (
-            {g: (plan.run_weight if g == "run" else 1.0 - plan.run_weight) for g in plan.gaits}
-            if len(plan.gaits) == 2 else {next(iter(plan.gaits)): 1.0})
-        out = {}
-        for joint in JOINT_ROWS:
-            pct = plan.pct[joint] if gait is None else plan.gait_pct[gait][joint]
-            deg = plan.raw_deg[joint] if gait is None else plan.gait_deg[gait][joint]
-            bounds = np.concatenate([np.zeros((1, pct.shape[1])), (pct[1:] - pct[0]) % 100.0,
-                                     np.full((1, pct.shape[1]), 100.0)]) * 0.01
-            widths, rises = np.diff(bounds, axis=0).T, (np.roll(deg, -1, axis=0) - deg).T    # (G, K)
-            a0, a1 = np.empty(widths.shape), np.empty(widths.shape)
-            for start in range(0, widths.shape[0], 512):
-                part = slice(start, start + 512)
-                pieces = 0.0
-                for g, weight in weights.items():
-                    tables = plan.gaits[g]
-                    w = weight if np.ndim(weight) == 0 else np.asarray(weight)[part][None, :, None, None]
-                    pieces = pieces + w * chain_pieces(tables.chain, joint, tables.coordinate[part],
-                                                       tables.rotation[joint])
-                a0[part], a1[part] = curvature_corrections(pieces, widths[part], rises[part])
-            out[joint] = tuple(Interpolant.of(a.T, plan.grid_mps, plan.break_nodes) for a in (a0, a1))
-        self._corrections[gait] = out
-        return out
-
-    def _corrections_for(self, joint: str, gait, run_weight):
-        """The joint's corrections for a run of samples (as `_tables_for`), or None (not the template method).
-
-        Where both gaits have weight the corrections are those of the blend by the grid's run weight:
-        exact at constant speed; while the run weight follows time (`gaitdata.trajectory.transition`)
-        the acceleration keeps a small step at the control points there.
+        None: not the template method. One gait alone: its own corrections; both (the band): those of
+        the plan's blend by the grid's run weight at the nodes, exact at constant speed; while the
+        run weight follows time (`gaitdata.trajectory.transition`) the acceleration keeps a small
+        step at the control points there. Computed where first reached (`CorrectionBlocks`).
         """
         if self.plan.method != "template":
             return None
-        if not self.plan.gait_pct:
-            return self._correction_tables(None)[joint]
-        # one gait alone: its own corrections; both (the band): those of the plan's blend at the nodes
-        return self._correction_tables(gait)[joint]
+        key = (None if not self.plan.gait_pct else gait, joint)
+        blocks = self._corrections.get(key)
+        if blocks is None:
+            blocks = self._corrections[key] = CorrectionBlocks(self.plan, joint, key[0])
+        return blocks.covering(index)
 
     def _locate(self, tables: JointLookup, node, weight, bounds: tuple, rel: np.ndarray):
         """Each sample's segment, its start angle and rise (deg); ``rel`` becomes the position.
@@ -588,3 +560,4 @@ class PlanEvaluator:
                                 for joint in JOINT_ROWS}
                             for g, tables in self.plan.gaits.items() if tables.chain is not None}
         return self._shapes
+

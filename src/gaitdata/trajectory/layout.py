@@ -162,6 +162,13 @@ class FusedInterpolant:
         self.table = np.ascontiguousarray([getattr(part, term) for term in terms for part in parts])
         self.terms, self.values = len(terms), len(parts)
 
+    @classmethod
+    def over(cls, table: np.ndarray, terms: int, values: int) -> "FusedInterpolant":
+        """One over an existing (``terms`` x ``values``, F) table, laid out as above (not copied)."""
+        fused = cls.__new__(cls)
+        fused.table, fused.terms, fused.values = table, terms, values
+        return fused
+
     def at(self, flat, weight, work: "Workspace", name: str) -> np.ndarray:
         """Every value at flat indices ``flat`` (n,) and fractions ``weight`` (n,): (V, n)."""
         n = flat.size

@@ -1,0 +1,87 @@
+"""The C2 curvature corrections of a plan on its speed grid, computed block by block when first reached.
+
+`PlanEvaluator` adds to each sample of a varying-speed chunk the corrections ``A0 p(s) + A1 q(s)``
+of its segment (`gaitdata.trajectory.shapes.curvature_corrections`), interpolated in speed as the
+control points are (`Interpolant`, cubic in speed). Their tables cover every node of the grid,
+but a chunk reaches only the nodes of the speeds it passes through, and each gait (and the walk
+-> run blend) only those of the samples that use it: `CorrectionBlocks` computes the nodes in
+blocks of `BLOCK_NODES`, when a chunk first reaches one. Each node's corrections depend on that
+node alone and an interval's cubic on the nodes within three of it (`centred_slopes`), so a
+block is computed from a window three nodes wider on each side: the same numbers, in the same
+order of operations, as the whole table at once.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .layout import FusedInterpolant, Interpolant
+from .shapes import chain_pieces, curvature_corrections
+
+__all__ = ["BLOCK_NODES", "CorrectionBlocks"]
+
+#: Grid nodes computed at once (the memory of one block's pieces: 4 x 512 x K x 50 floats).
+BLOCK_NODES = 512
+#: Nodes on each side of a block that its cubic in speed depends on (`centred_slopes`: the slope at a
+#: node takes two neighbours each side at a break, an interval the slopes at both its ends).
+_MARGIN = 3
+
+
+class CorrectionBlocks:
+    """One joint's (A0, A1) of one gait (or of the plan's blend) as one `FusedInterpolant`, filled block by block.
+
+    Parameters
+    ----------
+    plan : SpeedPlan
+    joint : str
+    gait : str or None
+        One gait's own corrections, or (None) those of the plan's cycle: two gaits blended by the
+        grid's run weight.
+    """
+
+    def __init__(self, plan, joint: str, gait: str | None):
+        self.plan, self.joint = plan, joint
+        self.weights = {gait: 1.0} if gait is not None else (
+            {g: (plan.run_weight if g == "run" else 1.0 - plan.run_weight) for g in plan.gaits}
+            if len(plan.gaits) == 2 else {next(iter(plan.gaits)): 1.0})
+        pct = plan.pct[joint] if gait is None else plan.gait_pct[gait][joint]
+        deg = plan.raw_deg[joint] if gait is None else plan.gait_deg[gait][joint]
+        bounds = np.concatenate([np.zeros((1, pct.shape[1])), (pct[1:] - pct[0]) % 100.0,
+                                 np.full((1, pct.shape[1]), 100.0)]) * 0.01
+        self.widths, self.rises = np.diff(bounds, axis=0).T, (np.roll(deg, -1, axis=0) - deg).T    # (G, K)
+        nodes, count = self.widths.shape
+        self.count = count
+        self.terms = ("low", "c1", "c2", "c3") if nodes >= 3 else ("low", "c1")  # `Interpolant.of`: linear below 3
+        self.table = np.zeros((len(self.terms) * 2, nodes * count))
+        self.fused = FusedInterpolant.over(self.table, len(self.terms), 2)
+        self.done = np.zeros(-(-nodes // BLOCK_NODES), dtype=bool)
+
+    def covering(self, index) -> FusedInterpolant:
+        """(A0, A1) with every node of the grid intervals ``index`` (int or array) computed."""
+        low, high = (int(index), int(index)) if np.ndim(index) == 0 else (int(index.min()), int(index.max()))
+        first, last = low // BLOCK_NODES, high // BLOCK_NODES
+        for block in range(first, last + 1):
+            if not self.done[block]:
+                start = block * BLOCK_NODES
+                self._fill(start, min(start + BLOCK_NODES, self.widths.shape[0]))
+        return self.fused
+
+    def _fill(self, start: int, stop: int) -> None:
+        """Compute nodes ``start .. stop - 1`` from the window three nodes wider each side."""
+        nodes = self.widths.shape[0]
+        lo, hi = max(0, start - _MARGIN), min(nodes, stop + _MARGIN)
+        window = slice(lo, hi)
+        pieces = 0.0
+        for g, weight in self.weights.items():
+            tables = self.plan.gaits[g]
+            w = weight if np.ndim(weight) == 0 else np.asarray(weight)[window][None, :, None, None]
+            pieces = pieces + w * chain_pieces(tables.chain, self.joint, tables.coordinate[window],
+                                               tables.rotation[self.joint])
+        a0, a1 = curvature_corrections(pieces, self.widths[window], self.rises[window])
+        breaks = [i - lo for i in self.plan.break_nodes if lo <= i < hi]
+        for value, corrections in enumerate((a0, a1)):
+            local = Interpolant.of(corrections.T, self.plan.grid_mps[window], breaks)
+            keep = slice((start - lo) * self.count, (stop - lo) * self.count)
+            for term, name in enumerate(self.terms):
+                self.table[term * 2 + value, start * self.count:stop * self.count] = getattr(local, name)[keep]
+        self.done[start // BLOCK_NODES:-(-stop // BLOCK_NODES)] = True
