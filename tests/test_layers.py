@@ -22,7 +22,7 @@ LEVELS = {
     "gaitdata.errors": "R0", "gaitdata.parameters": "R0", "gaitdata._checks": "R0",
     "gaitdata._atomic": "R0", "gaitdata._version": "R0", "gaitdata._optional": "R0", "gaitdata.anthropometry": "R0",
     "gaitdata.document": "R1", "gaitdata.scaling": "R1", "gaitdata._structure": "R1",
-    "gaitdata.model": "R2", "gaitdata.results": "R2",
+    "gaitdata.model": "R2", "gaitdata.results": "R2", "gaitdata.extrapolation": "R2",
     "gaitdata.trajectory": "R3",
     "gaitdata.controller": "R4", "gaitdata.exports": "R4", "gaitdata.scenarios": "R4",
     "gaitdata.openscenario": "R4", "gaitdata.runcheck": "R4",

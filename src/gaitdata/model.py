@@ -28,15 +28,21 @@ taken from the planner itself, so that what `params` prints at a speed is the mo
 from __future__ import annotations
 
 import math
-import warnings
 from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
 from . import document as _document
 from ._checks import check_choice, check_in_range, check_speeds
-from .errors import ExtrapolationWarning, InputValueError, SpeedDomainError
-from .parameters import DERIVED_UNITS, GAIT_CHOICES, GAITS, KMH_PER_MPS, POPULATIONS, derived_values, physical_problems
+from .errors import InputValueError
+from .extrapolation import (
+    MAX_EXTRAPOLATION_FACTOR,
+    check_domain,
+    check_physical,
+    outside_own_data,
+    physical_extrapolation_mps,
+)
+from .parameters import DERIVED_UNITS, GAIT_CHOICES, GAITS, POPULATIONS, derived_values
 from .results import GaitParameters, IntervalSource
 from .scaling import G_MPS2, Polynomials
 
@@ -51,15 +57,6 @@ __all__ = ["GaitModel", "GaitParameters", "HEIGHT_RANGE_CM", "LEG_LENGTH_RANGE_M
 #: (metres for centimetres) than a body.
 HEIGHT_RANGE_CM = (50.0, 250.0)
 LEG_LENGTH_RANGE_M = (0.25, 1.35)
-#: With ``extrapolate=True``, speeds from the bottom of a model's domain divided by this factor up to
-#: the top times it are evaluated (with a warning); slower and faster ones are refused: a polynomial
-#: fitted to walking or running data says nothing about speeds far beyond them (gaitdata's stated
-#: limit, not from a source). The bound is a ratio of dimensionless speeds v / sqrt(g L), the same
-#: for every body: domains scale with sqrt(L), so in m/s it is [low / 1.5, 1.5 high] of the body's
-#: own domain. And every extrapolated value must keep the physical relations of
-#: `gaitdata.parameters.physical_problems` (ranges, step length x frequency = speed within 3 %, the
-#: order of the extrema and of their timing), or the speed is refused.
-MAX_EXTRAPOLATION_FACTOR = 1.5
 #: Width of the walk -> run blend, in dimensionless speed v / sqrt(g L), ending at the top of walking
 #: (gaitdata's choice: about 0.15 m/s for the adult).
 TRANSITION_BAND_HAT = 0.05
@@ -349,96 +346,11 @@ class GaitModel:
             )
         return available
 
-    def _check_domain(self, speeds, gait: str, population: str, model_set: str, leg: float, extrapolate: bool):
-        """Boolean mask of speeds outside the gait's domain; raise unless extrapolating."""
-        lo, hi = self.speed_domain_mps(population=population, gait=gait, model_set=model_set, leg_length_m=leg)
-        outside = (speeds < lo * (1 - 1e-12)) | (speeds > hi * (1 + 1e-12))
-        if not np.any(outside):
-            return outside
-        bad = float(np.asarray(speeds)[outside].ravel()[0]) if np.ndim(speeds) else float(speeds)
-        message = (f"speed {bad:.6g} m/s ({bad * KMH_PER_MPS:.6g} km/h) is outside the {model_set} {population} "
-                   f"{gait} model's domain {lo:.6g}-{hi:.6g} m/s (leg length {leg:.4g} m)")
-        if not extrapolate:
-            raise SpeedDomainError(
-                message + "; the fits are not supported by data there. Pass extrapolate=True (--extrapolate) "
-                "to evaluate anyway" + ("" if model_set == "yi2013" else ", or try model_set='yi2013'")
-            )
-        fastest, slowest = float(np.max(speeds)), float(np.min(speeds))
-        if fastest > hi * MAX_EXTRAPOLATION_FACTOR:
-            raise SpeedDomainError(
-                f"speed {fastest:.6g} m/s is beyond what gaitdata extrapolates: at most {MAX_EXTRAPOLATION_FACTOR:g} x "
-                f"the top of the {model_set} {population} {gait} model's domain "
-                f"({hi * MAX_EXTRAPOLATION_FACTOR:.6g} m/s)"
-            )
-        if slowest < lo / MAX_EXTRAPOLATION_FACTOR:
-            raise SpeedDomainError(
-                f"speed {slowest:.6g} m/s is below what gaitdata extrapolates: at least the bottom of the {model_set} "
-                f"{population} {gait} model's domain / {MAX_EXTRAPOLATION_FACTOR:g} "
-                f"({lo / MAX_EXTRAPOLATION_FACTOR:.6g} m/s; the same factor in dimensionless speed as at the top)"
-            )
-        warnings.warn(message + "; extrapolating", ExtrapolationWarning, stacklevel=4)
-        return outside
-
-    def _check_physical(self, values: dict, speeds, gait: str, population: str, model_set: str, leg: float) -> None:
-        """Refuse extrapolated values (at speeds outside the gait's domain) that break a physical relation.
-
-        The relations are `gaitdata.parameters.physical_problems`; the orderings are checked for the
-        physically checked model sets only (the published equations break them inside their own
-        domain: the audit's errata), the ranges and the step product for every set.
-        """
-        problem = physical_problems(values, speeds, ordered=model_set in _document.PHYSICALLY_CHECKED_SETS)
-        if problem is None:
-            return
-        index, what = problem
-        speed = float(np.atleast_1d(speeds)[index])
-        lo, hi = self.speed_domain_mps(population=population, gait=gait, model_set=model_set, leg_length_m=leg)
-        low, high = self._physical_extrapolation_mps(gait, population, model_set, leg)
-        keeps = f"this model keeps them from {low:.4g} to {high:.4g} m/s" if (low, high) != (lo, hi) else \
-            "this model keeps them nowhere outside its domain"
-        raise SpeedDomainError(
-            f"speed {speed:.6g} m/s is outside the {model_set} {population} {gait} model's domain "
-            f"{lo:.6g}-{hi:.6g} m/s "
-            f"and extrapolated there the model {what}: gaitdata refuses an extrapolation that breaks a physical "
-            f"relation ({keeps})"
-        )
-
-    def _physical_extrapolation_mps(self, gait: str, population: str, model_set: str, leg: float) -> tuple:
-        """The speeds (m/s) around the domain where extrapolated values keep the physical relations (for messages).
-
-        Scanned outward from each end of the domain in 256 steps up to `MAX_EXTRAPOLATION_FACTOR`.
-        """
-        lo, hi = self.speed_domain_mps(population=population, gait=gait, model_set=model_set, leg_length_m=leg)
-        compiled = self._compile(model_set, population, gait)
-        ordered = model_set in _document.PHYSICALLY_CHECKED_SETS
-        ends = []
-        for edge, far in ((lo, lo / MAX_EXTRAPOLATION_FACTOR), (hi, hi * MAX_EXTRAPOLATION_FACTOR)):
-            speeds = np.linspace(edge, far, 257)
-            problem = physical_problems(dict(zip(compiled.names, compiled.polynomials.evaluate(speeds, leg))),
-                                        speeds, ordered=ordered)
-            ends.append(far if problem is None else float(speeds[max(problem[0] - 1, 0)]))
-        return ends[0], ends[1]
-
-    @staticmethod
-    def _outside_own_data(compiled: _Compiled, speeds, factor: float, provenance: dict, gait: str,
-                          warn_for=None) -> tuple:
-        """(name -> domain in m/s, mask of speeds outside some parameter's own data), with a warning and notes."""
-        scalar = type(speeds) is float  # the common single-speed call: plain comparisons, no arrays
-        outside, mask = {}, (False if scalar else np.zeros(np.shape(speeds), dtype=bool))
-        values = speeds if scalar else np.asarray(speeds)
-        for name, lo, hi in compiled.narrower:
-            lo, hi = lo * factor, hi * factor
-            beyond = (values < lo * (1 - 1e-12)) | (values > hi * (1 + 1e-12))
-            if beyond if scalar else beyond.any():
-                outside[name] = (lo, hi)
-                mask |= beyond
-                provenance[name] += f"; outside its data ({lo:.4g}-{hi:.4g} m/s)"
-        said = {n: d for n, d in outside.items() if warn_for is None or n in warn_for}
-        if said:
-            listed = ", ".join(f"{n} ({lo:.4g}-{hi:.4g} m/s)" for n, (lo, hi) in said.items())
-            warnings.warn(f"{listed}: the speed(s) asked for lie inside the {gait} model's domain but outside "
-                          "the data of these parameters; their values are extrapolated and flagged",
-                          ExtrapolationWarning, stacklevel=4)
-        return outside, mask
+    # the speeds outside a model's data (`gaitdata.extrapolation`), as methods
+    _check_domain = check_domain
+    _check_physical = check_physical
+    _physical_extrapolation_mps = physical_extrapolation_mps
+    _outside_own_data = staticmethod(outside_own_data)
 
     def _compile(self, model_set: str, population: str, gait: str) -> _Compiled:
         key = (model_set, population, gait)

@@ -3,26 +3,42 @@
 `plan_speed_grid` evaluates `GaitModel.params` once per gait on a grid of speeds covering what a
 profile reaches (`_gait_table`), continues each gait below the speed where its values are held
 (`Bridge`), and blends walking into running and everything into standing (`_blend_gaits`).
+What a call is asked, resolved against the model, and the checks before planning are
+`gaitdata.trajectory.resolve`'s.
 """
 
 from __future__ import annotations
 
-import dataclasses
 import math
-import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from .._checks import plain
-from ..errors import InputValueError, SpeedDomainError
+from ..errors import InputValueError
 from ..model import TRANSITION_BAND_HAT
-from ..parameters import ARM_PARAMETERS, JOINT_EXTREMA
+from ..parameters import JOINT_EXTREMA
 from ..scaling import G_MPS2
 from .arm import arm_values, blend_arm
 from .control_points import STANDING_POSE_DEG, control_points, cyclic_order
-from .cycle import METHODS, check_separation, template_rotation
+from .cycle import check_separation, template_rotation
 from .grid import lerp, speed_grid, unwrap_pct
+from .resolve import (
+    MAX_EXTRAPOLATION,
+    WALK_INTO_RUN_RULE,
+    GridRequest,
+    check_call,
+    check_explicit_gait_floor,
+    check_extrapolation,
+    evaluated_range,
+    lowest_moving_speed,
+    quiet_params,
+    resolve_request,
+    rule_marks,
+    transition_band,
+    used_parameters,
+    walk_into_run,
+)
 from .shapes import ShapeChain, TemplateLibrary, blend_weight, load_templates
 
 __all__ = ["TRANSITION_BAND_HAT", "MAX_NODE_SPEEDS", "MAX_EXTRAPOLATION", "GaitPlan", "GaitTables", "Bridge",
@@ -34,9 +50,6 @@ __all__ = ["TRANSITION_BAND_HAT", "MAX_NODE_SPEEDS", "MAX_EXTRAPOLATION", "GaitP
 TOP_CONTINUATION_FRACTION = 0.1
 #: Most distinct speeds `plan_speed_grid` keeps as grid nodes (more are covered as one interval).
 MAX_NODE_SPEEDS = 4096
-#: With ``extrapolate=True``, the fastest speed planned: this times the top of the fastest gait's
-#: domain (gaitdata's bound; beyond it the polynomials are far from any data and are refused).
-MAX_EXTRAPOLATION = 1.5
 _STANDING_RULE = (
     "below the lowest speed v_lo of the auto gait set: control points of v_lo "
     "(continued by the slope bridge P(v_lo) + P'(v_lo) (v - v_lo) v / v_lo) pulled "
@@ -203,24 +216,6 @@ class SpeedPlan:
     gait_arm: dict = field(default_factory=dict)
 
 
-@dataclass(frozen=True)
-class _Request:
-    """The options of one `plan_speed_grid` call, and what follows from them before the grid."""
-
-    population: str
-    gait: str
-    model_set: str
-    height_cm: float | None
-    leg_length_m: float | None
-    extrapolate: bool
-    method: str
-    used: tuple          # gaits the plan uses (both for "auto", and for a "run" that starts from walking)
-    legs: dict           # gait -> leg length, m (gaits used)
-    domains: dict        # gait -> speed domain, m/s (gaits used)
-    lowest_speed_mps: float
-    walk_into_run: bool = False   # gait "run": below the running domain the legs walk (`_walk_into_run`)
-
-
 def plan_speed_grid(model, speeds_needed, *, population="adult", gait="auto", height_cm=None,
                     leg_length_m=None, model_set="refit", method="template", templates=None,
                     extrapolate=False, intervals=(), uses_arm=True) -> SpeedPlan:
@@ -257,24 +252,24 @@ def plan_speed_grid(model, speeds_needed, *, population="adult", gait="auto", he
     InputValueError, SpeedDomainError
         Unknown options; speeds outside the domains (`GaitModel.params`' very errors).
     """
-    request = _request(model, population, gait, model_set, height_cm, leg_length_m, extrapolate, method)
+    request = resolve_request(model, population, gait, model_set, height_cm, leg_length_m, extrapolate, method)
     if templates is not None and not isinstance(templates, TemplateLibrary):
         raise InputValueError(f"templates {plain(templates)} is not a TemplateLibrary; give one "
                               "(e.g. load_templates(model)) or None for the coefficient file's")
     speeds_needed = np.asarray(speeds_needed, dtype=float).ravel()
     intervals = list(intervals)
     v_max = max([float(speeds_needed.max()) if speeds_needed.size else 0.0] + [max(i) for i in intervals])
-    lowest_moving = _lowest_moving_speed(speeds_needed, intervals)
-    request = _walk_into_run(model, request, v_max, lowest_moving)
-    _check_extrapolation(request, v_max)
-    _check_explicit_gait_floor(model, request, lowest_moving)
-    transition = _transition_band(model, request)
-    marks = _marks(request, transition)
+    lowest_moving = lowest_moving_speed(speeds_needed, intervals)
+    request = walk_into_run(model, request, v_max, lowest_moving)
+    check_extrapolation(request, v_max)
+    check_explicit_gait_floor(model, request, lowest_moving)
+    transition = transition_band(model, request)
+    marks = rule_marks(request, transition)
     grid = _plan_grid(speeds_needed, intervals, marks)
-    _check_call(model, request, grid, v_max, _used_parameters(model, request, uses_arm))
+    check_call(model, request, grid, v_max, used_parameters(model, request, uses_arm))
     if templates is None:
         templates = load_templates(model)
-    ranges = {g: _evaluated_range(request, g, transition, lowest_moving) for g in request.used}
+    ranges = {g: evaluated_range(request, g, transition, lowest_moving) for g in request.used}
     tables = {g: _gait_plan(model, request, g, grid, templates, ranges[g]) for g in request.used}
     run_weight, amplitude, order, pct, deg, own = _blend_gaits(tables, request, grid, transition)
     stride, own_stride = _stride_frequency(model, request, tables, grid, run_weight)
@@ -291,169 +286,8 @@ def lowest_speed_mps(model, *, population="adult", gait="auto", height_cm=None, 
 
     Takes `plan_speed_grid`'s options (``PlanRequest.grid_options()``); checks them as it does.
     """
-    return _request(model, population, gait, model_set, height_cm, leg_length_m, extrapolate, method).lowest_speed_mps
-
-
-def _request(model, population, gait, model_set, height_cm, leg_length_m, extrapolate, method) -> _Request:
-    """Check the options; the gaits used, their leg lengths and domains, and ``v_lo``."""
-    if method not in METHODS:
-        raise InputValueError(f"method {method!r} is not known; choose one of {', '.join(METHODS)}")
-    model.check_options(population=population, gait=gait, model_set=model_set)
-    available = model.gaits(population=population, model=model_set)
-    if not available:
-        raise InputValueError(f"model set {model_set!r} has no {population} model")
-    if gait != "auto" and gait not in available:
-        raise InputValueError(
-            f"model set {model_set!r} has no {population} {gait} model; it has {', '.join(available)}"
-        )
-    used = available if gait == "auto" else (gait,)
-    legs = {g: model.leg_length_m(population=population, model=model_set, gait=g,
-                                  height_cm=height_cm, leg_length_m=leg_length_m) for g in available}
-    domains = {g: model.speed_domain_mps(population=population, gait=g, model=model_set, leg_length_m=legs[g])
-               for g in available}
-    # The standing blend applies below the bottom of the auto gait set (the walking domain),
-    # whichever gait is asked for; an explicit gait is not faded in below its own domain.
-    v_lo = domains[available[0]][0]
-    return _Request(population, gait, model_set, height_cm, leg_length_m, bool(extrapolate), method, used,
-                    {g: legs[g] for g in used}, {g: domains[g] for g in used}, v_lo)
-
-
-#: What an explicit ``gait="run"`` does below the running domain (`_walk_into_run`); the plan's notes say it.
-WALK_INTO_RUN_RULE = (
-    "gait run: below the running model's lowest speed ({run_lo:.4g} m/s for this size; no running was measured "
-    "slower) the legs walk, and blend into running over {lo:.4g}-{run_lo:.4g} m/s (the width of the walk -> run "
-    "band), so that a start from standing (or a stop) walks its first (last) steps; at and above {run_lo:.4g} m/s "
-    "the legs run"
-)
-
-
-def _walk_into_run(model, request: _Request, v_max: float, lowest_moving: float | None) -> _Request:
-    """An explicit run that reaches the running domain walks below it (gaitdata's choice; `WALK_INTO_RUN_RULE`).
-
-    A start from standing passes every speed below the running domain, where no running was
-    measured: rather than extrapolating the running fits there (which `_check_explicit_gait_floor`
-    refuses below the domain's bottom / 1.5, as `GaitModel.params` does, ``extrapolate=True`` or
-    not), the plan walks and blends into running over a band of the auto band's width ending at
-    the bottom of the running domain. A profile that never reaches the running domain is refused
-    as before (there is no run to plan), and so is anything when walking is not available. With
-    ``extrapolate=True`` a profile whose moving speeds all lie within the domain's bottom / 1.5 runs
-    throughout (extrapolated below the domain, as `GaitModel.params` does).
-    """
-    if request.gait != "run":
-        return request
-    available = model.gaits(population=request.population, model=request.model_set)
-    run_lo = request.domains["run"][0]
-    if request.extrapolate and lowest_moving is not None and lowest_moving >= run_lo / MAX_EXTRAPOLATION:
-        return request
-    if "walk" not in available or v_max < run_lo:
-        return request
-    walk_leg = model.leg_length_m(population=request.population, model=request.model_set, gait="walk",
-                                  height_cm=request.height_cm, leg_length_m=request.leg_length_m)
-    walk_domain = model.speed_domain_mps(population=request.population, gait="walk", model=request.model_set,
-                                         leg_length_m=walk_leg)
-    return dataclasses.replace(request, used=("walk", "run"), legs={"walk": walk_leg, **request.legs},
-                               domains={"walk": walk_domain, **request.domains}, walk_into_run=True)
-
-
-def _check_extrapolation(request: _Request, v_max: float) -> None:
-    """Refuse, even when extrapolating, speeds beyond `MAX_EXTRAPOLATION` times the fastest gait's domain."""
-    if not request.extrapolate:
-        return
-    top = max(hi for _, hi in request.domains.values())
-    if not v_max <= MAX_EXTRAPOLATION * top:
-        fastest = max(request.domains, key=lambda g: request.domains[g][1])
-        raise InputValueError(
-            f"speed {v_max:.6g} m/s is beyond {MAX_EXTRAPOLATION:g} times the top of the {request.model_set} "
-            f"{request.population} {fastest} model's domain ({top:.6g} m/s): gaitdata does not extrapolate "
-            f"that far; give at most {MAX_EXTRAPOLATION * top:.6g} m/s"
-        )
-
-
-def _lowest_moving_speed(speeds_needed: np.ndarray, intervals: list) -> float | None:
-    """The lowest speed > 0 the samples reach, m/s (0.0: every speed just above 0; None: they never move)."""
-    candidates = [float(v) for v in speeds_needed if v > 0]
-    for a, b in intervals:
-        lo, hi = min(a, b), max(a, b)
-        if hi > 0:
-            candidates.append(lo)  # lo == 0: from (or to) standing, every speed in between
-    return min(candidates) if candidates else None
-
-
-def _check_explicit_gait_floor(model, request: _Request, lowest_moving: float | None) -> None:
-    """Refuse, for an explicit gait whose domain starts above ``v_lo`` (running), any speed between 0 and its domain.
-
-    What `GaitModel.params` refuses at that speed (below the domain; with ``extrapolate``, below the
-    domain's bottom / 1.5 or where an extrapolated value breaks a physical relation) the planner refuses
-    too: a runner's cycle faded toward standing at 0.5 m/s is no motion a person makes. Standing (speed 0)
-    is allowed; a profile that starts from or stops to standing passes through every speed below the
-    domain, so it is refused with that reason.
-    """
-    gait = request.gait
-    if request.walk_into_run:  # a run that reaches its domain walks below it: nothing below is run
-        return
-    if gait == "auto" or lowest_moving is None or request.domains[gait][0] <= request.lowest_speed_mps:
-        return
-    lo, hi = request.domains[gait]
-    if lowest_moving == 0.0:
-        bottom = lo / MAX_EXTRAPOLATION if request.extrapolate else lo
-        raise SpeedDomainError(
-            f"a start from or stop to standing passes through every speed below {bottom:.6g} m/s, outside the "
-            f"{request.model_set} {request.population} {gait} model's domain {lo:.6g}-{hi:.6g} m/s"
-            f"{' and beyond what gaitdata extrapolates' if request.extrapolate else ''}: an explicit gait='{gait}' "
-            "does not start or stop; use gait='auto' (it walks below the running domain, then runs), or a profile "
-            "that stays in the domain"
-        )
-    if lowest_moving < lo * (1 - 1e-12):
-        model.params(lowest_moving, population=request.population, gait=gait, model=request.model_set,
-                     height_cm=request.height_cm, leg_length_m=request.leg_length_m, extrapolate=request.extrapolate)
-
-
-def _evaluated_range(request: _Request, gait: str, transition, lowest_moving: float | None) -> tuple[float, float]:
-    """``(floor, ceiling)``, m/s: the speeds a gait is evaluated at; below and above it its values are held.
-
-    Without extrapolation, its domain. With it: an explicit gait from the lowest speed reached (if below
-    its domain; never below its bottom / 1.5, `_check_explicit_gait_floor`) to any speed (the planner
-    refuses beyond 1.5 x the top); for ``gait="auto"`` walking keeps its domain (standing below it,
-    running above), and running reaches down into the walk -> run band only where its domain starts
-    above the band (a gap between the two models, e.g. yi2013), up to any speed.
-    """
-    lo, hi = request.domains[gait]
-    if not request.extrapolate or (request.walk_into_run and gait == "walk"):
-        return lo, hi
-    if request.walk_into_run:  # running from its own domain up; walking below it
-        return lo, math.inf
-    if request.gait != "auto":
-        floor = lo if lowest_moving is None or lowest_moving <= 0 else min(lo, lowest_moving)
-        return floor, math.inf
-    if gait == "walk" and len(request.used) == 2:
-        return lo, hi
-    start = transition[0] if transition is not None else lo
-    return max(lo / MAX_EXTRAPOLATION, min(lo, start)), math.inf
-
-
-def _transition_band(model, request: _Request) -> tuple[float, float] | None:
-    """The walk -> run blend band (m/s); None for one gait.
-
-    ``gait="auto"``: `GaitModel.transition_band_mps` (ending at the top of walking); an explicit run
-    that walks below the running domain (`_walk_into_run`): the same width, ending at the bottom
-    of the running domain.
-    """
-    if len(request.used) != 2:
-        return None
-    if request.walk_into_run:
-        run_lo = request.domains["run"][0]
-        width = TRANSITION_BAND_HAT * math.sqrt(G_MPS2 * request.legs["walk"])
-        return (max(run_lo - width, request.domains["walk"][0]), run_lo)
-    return model.transition_band_mps(population=request.population, model_set=request.model_set,
-                                     leg_length_m=request.legs["walk"])
-
-
-def _marks(request: _Request, transition) -> list:
-    """Speeds where a rule changes, m/s: ``v_lo`` first, the band's ends, the gaits' domain ends and floors."""
-    marks = [request.lowest_speed_mps] + ([] if transition is None else list(transition))
-    for lo, hi in request.domains.values():
-        marks += [lo, hi]
-    return sorted(set(marks), key=lambda v: (v != request.lowest_speed_mps, v))
+    request = resolve_request(model, population, gait, model_set, height_cm, leg_length_m, extrapolate, method)
+    return request.lowest_speed_mps
 
 
 def _plan_grid(speeds_needed: np.ndarray, intervals: list, marks: list) -> np.ndarray:
@@ -465,62 +299,11 @@ def _plan_grid(speeds_needed: np.ndarray, intervals: list, marks: list) -> np.nd
     return speed_grid(intervals, distinct, marks[0], marks)
 
 
-def _check_call(model, request: _Request, grid: np.ndarray, v_max: float, used: frozenset) -> None:
-    """Raise exactly params' errors (and its ExtrapolationWarnings, about the parameters ``used``) for what is asked.
-
-    Including, with an explicit gait, the speeds between ``v_lo`` and that gait's own domain.
-    """
-    v_lo = request.lowest_speed_mps
-    if v_max < v_lo:
-        return
-    asked = np.concatenate([[v_max], grid[grid >= v_lo]])
-    options = dict(population=request.population, model=request.model_set, height_cm=request.height_cm,
-                   leg_length_m=request.leg_length_m, extrapolate=request.extrapolate, blend=False, warn_for=used)
-    if request.walk_into_run:  # walking below the running domain, running in it
-        run_lo = request.domains["run"][0]
-        model.params(asked[asked >= run_lo], gait="run", **options)
-        below = asked[asked < run_lo]
-        if below.size:
-            model.params(below, gait="walk", **options)
-        return
-    model.params(asked, gait=request.gait, **options)
-
-
-def _used_parameters(model, request: _Request, uses_arm: bool) -> frozenset:
-    """The parameters the setpoints are made of (whose warnings concern them).
-
-    The step frequency, every extremum's % cycle and angle (or the ranges a model set gives instead of
-    angles), and the arm swing's when the measured arm is used.
-    """
-    names = {"step_frequency_steps_per_s"}
-    for gait in request.used:
-        given = set(_quiet_params(model, request, gait, request.domains[gait][0]))
-        for joint, extrema in JOINT_EXTREMA.items():
-            names |= {f"{n}_pct" for n in extrema}
-            angles = {f"{n}_deg" for n in extrema}
-            ranges = {"hip_range_deg"} if joint == "hip" else {"knee_stance_range_deg", "knee_swing_range_deg"}
-            names |= angles if angles <= given else ranges
-        if uses_arm:
-            names |= set(ARM_PARAMETERS) & given
-    return frozenset(names)
-
-
-def _quiet_params(model, request: _Request, gait: str, speeds):
-    """`GaitModel.params` of one gait at its leg length, extrapolating without a warning.
-
-    The check call has already raised or warned for what the plan asks for.
-    """
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        return model.params(speeds, population=request.population, gait=gait, model=request.model_set,
-                            height_cm=None, leg_length_m=request.legs[gait], extrapolate=True)
-
-
-def _gait_plan(model, request: _Request, gait: str, grid: np.ndarray, templates: TemplateLibrary,
+def _gait_plan(model, request: GridRequest, gait: str, grid: np.ndarray, templates: TemplateLibrary,
                 evaluated: tuple[float, float]) -> GaitPlan:
     """One gait's control points, step frequency and template coordinate on the grid.
 
-    ``evaluated`` is ``(floor, ceiling)`` of `_evaluated_range`: below ``floor`` the gait holds
+    ``evaluated`` is ``(floor, ceiling)`` of `evaluated_range`: below ``floor`` the gait holds
     its values there (the standing rule for walking; the running side of the walk -> run band;
     an explicit running gait, whose moving speeds below it were refused), above ``ceiling`` too
     (walking of a walk -> run plan continued by `_top_bridge`).
@@ -528,7 +311,7 @@ def _gait_plan(model, request: _Request, gait: str, grid: np.ndarray, templates:
     lo, hi = request.domains[gait]
     floor, ceiling = evaluated
     at = np.minimum(np.maximum(grid, floor), ceiling)
-    params = _quiet_params(model, request, gait, at)
+    params = quiet_params(model, request, gait, at)
     speed_hat = at / math.sqrt(G_MPS2 * request.legs[gait])
     chain = templates.chain(gait) if request.method == "template" else None
     # Range-only hips (yi2013 walking): split as the measured thigh curves split it.
@@ -559,7 +342,7 @@ def _gait_plan(model, request: _Request, gait: str, grid: np.ndarray, templates:
                       deg, step_frequency, coordinate, ceiling, arm)
 
 
-def _bridge(model, request: _Request, gait: str, grid: np.ndarray, at: np.ndarray, floor: float,
+def _bridge(model, request: GridRequest, gait: str, grid: np.ndarray, at: np.ndarray, floor: float,
             share_chain: ShapeChain) -> Bridge | None:
     """The bridge below ``floor`` (None if no node is held).
 
@@ -570,7 +353,7 @@ def _bridge(model, request: _Request, gait: str, grid: np.ndarray, at: np.ndarra
         return None
     step = 1e-4 * floor
     edge_speeds = np.array([floor, floor + step])
-    edge = _quiet_params(model, request, gait, edge_speeds)
+    edge = quiet_params(model, request, gait, edge_speeds)
     edge_share = share_chain.hip_flexion_share(edge_speeds / math.sqrt(G_MPS2 * request.legs[gait]))
     if gait == request.used[0] and floor > request.lowest_speed_mps:
         factor = np.zeros(int(held.sum()))
@@ -579,7 +362,7 @@ def _bridge(model, request: _Request, gait: str, grid: np.ndarray, at: np.ndarra
     return Bridge(held, factor, edge, edge_share, step)
 
 
-def _top_bridge(model, request: _Request, gait: str, grid: np.ndarray, hi: float,
+def _top_bridge(model, request: GridRequest, gait: str, grid: np.ndarray, hi: float,
                 share_chain: ShapeChain) -> Bridge | None:
     """Walking (of a walk -> run plan) continued above its domain with its slope there (None if not needed).
 
@@ -596,13 +379,13 @@ def _top_bridge(model, request: _Request, gait: str, grid: np.ndarray, hi: float
         return None
     step = 1e-4 * hi
     edge_speeds = np.array([hi, hi - step])
-    edge = _quiet_params(model, request, gait, edge_speeds)
+    edge = quiet_params(model, request, gait, edge_speeds)
     edge_share = share_chain.hip_flexion_share(edge_speeds / math.sqrt(G_MPS2 * request.legs[gait]))
     tau = TOP_CONTINUATION_FRACTION * hi
     return Bridge(held, tau * -np.expm1(-(grid[held] - hi) / tau), edge, edge_share, -step)
 
 
-def _blend_gaits(tables: dict, request: _Request, grid: np.ndarray, transition):
+def _blend_gaits(tables: dict, request: GridRequest, grid: np.ndarray, transition):
     """Walk/run weight, standing amplitude, and the blended control points in cyclic order.
 
     Returns
@@ -653,7 +436,7 @@ def _blend_gaits(tables: dict, request: _Request, grid: np.ndarray, transition):
     return run_weight, amplitude, order, pct, deg, (own_pct, own_deg, raw)
 
 
-def _stride_frequency(model, request: _Request, tables: dict, grid: np.ndarray,
+def _stride_frequency(model, request: GridRequest, tables: dict, grid: np.ndarray,
                       run_weight: np.ndarray) -> tuple[np.ndarray, dict]:
     """Stride frequency (Hz) on the grid: half the blended step frequency, ``f(v_lo) v / v_lo`` below.
 
@@ -661,7 +444,7 @@ def _stride_frequency(model, request: _Request, tables: dict, grid: np.ndarray,
     """
     used, v_lo = request.used, request.lowest_speed_mps
     first = tables[used[0]]
-    at_lo = _quiet_params(model, request, used[0], max(v_lo, first.floor_mps))
+    at_lo = quiet_params(model, request, used[0], max(v_lo, first.floor_mps))
     stride_lo = 0.5 * float(at_lo["step_frequency_steps_per_s"])
 
     def with_standing(step):
@@ -678,7 +461,7 @@ def _stride_frequency(model, request: _Request, tables: dict, grid: np.ndarray,
     return with_standing(step), own
 
 
-def _plan_info(request: _Request, transition, templates: TemplateLibrary) -> dict:
+def _plan_info(request: GridRequest, transition, templates: TemplateLibrary) -> dict:
     """What a plan reports of itself (``Trajectory.plan``, before the samples add theirs)."""
     return {
         "model_set": request.model_set,

@@ -16,7 +16,7 @@ SRC = Path(__file__).resolve().parents[3] / "src" / "gaitdata"
 #: The modules `import gaitdata` and `GaitModel.load()` need (the model, the file's checks, their tables).
 FACE_MODULES = {"gaitdata", "gaitdata._version", "gaitdata.errors", "gaitdata.model", "gaitdata.results",
                 "gaitdata.document", "gaitdata._structure", "gaitdata._checks", "gaitdata.parameters",
-                "gaitdata.scaling"}
+                "gaitdata.scaling", "gaitdata.extrapolation"}
 
 
 def _modules_after(code: str) -> set[str]:
