@@ -34,6 +34,7 @@ gaitdata chooses here, and every preset's notes say so:
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import json
 import math
@@ -43,9 +44,11 @@ from pathlib import Path
 import numpy as np
 
 from . import document as _document
+from ._checks import check_positive
 from .errors import CoefficientFileError, InputValueError
 from .parameters import KMH_PER_MPS
 from .scaling import G_MPS2, trapezoid
+from .trajectory.body import body_height_m
 from .trajectory.differences import derivatives
 from .trajectory.evaluate import plan_trajectory
 from .trajectory.motors import motor_requirements
@@ -148,6 +151,9 @@ class Preset:
         What a user must be told (sources, choices, caveats).
     record : dict
         The data file's row (values with their ``sources``).
+    leg_length_m : float or None
+        A leg length given instead of the height (`resized`), m; the plan scales by it, and
+        `height_m` is the height the model's rule gives it. None: the height decides.
     """
 
     name: str
@@ -169,6 +175,7 @@ class Preset:
     protocol_gait_word: str
     notes: tuple
     record: dict = field(repr=False, compare=False)
+    leg_length_m: float | None = None
 
     @property
     def speed_kmh(self) -> float:
@@ -213,12 +220,87 @@ class Preset:
         return PlanRequest.of(PlanRequest.of(request, **self.plan_options(gait=gait, model=model)), **options)
 
     def plan_options(self, *, gait: str | None = None, model=None) -> dict:
-        """`plan_request`'s preset fields as keywords: population, height, gait, shoulder rule and factor."""
+        """`plan_request`'s preset fields as keywords: population, body size, gait, shoulder rule and factor."""
         if gait is None and model is not None:
             gait = preset_gait(model, self)
-        return {"population": self.target_class, "height_cm": self.height_m * 100.0, "gait": gait or "auto",
-                "shoulder_factor": self.shoulder_factor,
-                "shoulder": "paper" if self.shoulder_factor == 0 else "data"}
+        return dict(self.size_options(), population=self.target_class, gait=gait or "auto",
+                    shoulder_factor=self.shoulder_factor, shoulder="paper" if self.shoulder_factor == 0 else "data")
+
+    def size_options(self) -> dict:
+        """The body size the preset plans: ``height_cm`` and ``leg_length_m`` (one of them None)."""
+        if self.leg_length_m is not None:
+            return {"height_cm": None, "leg_length_m": self.leg_length_m}
+        return {"height_cm": self.height_m * 100.0, "leg_length_m": None}
+
+    def resized(self, model, *, height_cm: float | None = None, leg_length_m: float | None = None) -> Preset:
+        """The preset for another body: a height (cm), or a leg length (m); the notes say so.
+
+        With a leg length the plan scales by it and `height_m` (the OSI skeleton's, the notes') is
+        the height the model's leg-length rule gives it (`height_for_leg_length_m`, labelled derived).
+        The population stays the preset's. Neither given: the preset itself.
+
+        Raises
+        ------
+        InputValueError
+            Both given, or a size the model does not take (its message).
+        """
+        if height_cm is None and leg_length_m is None:
+            return self
+        if height_cm is not None and leg_length_m is not None:
+            raise InputValueError("give either height_cm or leg_length_m, not both")
+        height_m, how = body_height_m(model, population=self.target_class, height_cm=height_cm,
+                                      leg_length_m=leg_length_m)
+        given = f"{how} (--height-cm)" if height_cm is not None else f"{how} (--leg-length-m)"
+        source = (f"{given}: the run's choice instead of the preset's {self.height_m:g} m "
+                  f"(the preset's target: {self.height_source}); population {self.target_class} as the preset's")
+        return dataclasses.replace(self, height_m=height_m, height_source=source, leg_length_m=leg_length_m,
+                                   notes=_renoted(self.notes, self.height_source, source))
+
+    def with_length(self, *, steady_m: float | None = None, duration_s: float | None = None) -> Preset:
+        """The preset with another steady part: ``steady_m`` m at the speed, or a whole run of ``duration_s`` s.
+
+        ``duration_s`` is the whole run (first sample to last): the steady part is what the
+        preset's standing, start and stop leave of it (a stationary preset stands it all). The
+        start, the stop and the standing before and after stay the preset's; the notes say what
+        changed. Neither given: the preset itself.
+
+        Raises
+        ------
+        InputValueError
+            Both given; ``steady_m`` for the stationary preset (it has no speed to hold); a duration
+            not longer than the preset's standing, start and stop; a value not > 0.
+        """
+        if steady_m is None and duration_s is None:
+            return self
+        if steady_m is not None and duration_s is not None:
+            raise InputValueError("give either --steady-m (the steady part, m) or --duration (the whole run, s), "
+                                  "not both")
+        if steady_m is not None:
+            steady_m = check_positive(steady_m, "--steady-m", "m")
+            if not self.moving:
+                raise InputValueError(f"--steady-m {steady_m:g}: preset {self.name} stands (no speed to hold); "
+                                      "give --duration S for its standing time")
+            steady_s = steady_m / self.speed_mps
+            rule = (f"{steady_m:g} m at the speed ({steady_s:.3g} s): --steady-m, the run's choice instead of the "
+                    f"preset's {self.steady_s:.3g} s")
+        else:
+            duration_s = check_positive(duration_s, "--duration", "s")
+            fixed = self.duration_s - self.steady_s
+            steady_s = duration_s - fixed
+            if steady_s <= 0:
+                raise InputValueError(f"--duration {duration_s:g} s: preset {self.name}'s standing, start and stop "
+                                      f"take {fixed:.4g} s; give more, or --steady-m D")
+            rule = (f"{steady_s:.4g} s (--duration {duration_s:g} s for the whole run, less {fixed:.4g} s of "
+                    f"standing, start and stop): the run's choice instead of the preset's {self.steady_s:.3g} s")
+        return dataclasses.replace(self, steady_s=steady_s, steady_rule=rule,
+                                   notes=_renoted(self.notes, self.steady_rule, rule))
+
+
+def _renoted(notes: tuple, old: str, new: str) -> tuple:
+    """``notes`` with the text ``old`` replaced by ``new`` where a note says it; else with ``new`` added."""
+    if not any(old in note for note in notes):
+        return tuple(notes) + (new,)
+    return tuple(note.replace(old, new) for note in notes)
 
 
 def presets(path=None) -> list[Preset]:
@@ -317,7 +399,7 @@ def _preset(row: dict, rows: list) -> Preset:
 
 def froude_number(model, preset: Preset) -> tuple[float, float]:
     """(Froude number v^2 / (g L), leg length L in m) of the preset's target at its speed (L by the model's rule)."""
-    leg = model.leg_length_m(population=preset.target_class, gait="walk", height_cm=preset.height_m * 100.0)
+    leg = model.leg_length_m(population=preset.target_class, gait="walk", **preset.size_options())
     return preset.speed_mps ** 2 / (G_MPS2 * leg), leg
 
 
@@ -363,7 +445,7 @@ def _explicit_run_note(model, preset: Preset) -> str:
     """What an explicit run of a walking preset does: a labelled choice, or refused below the running data."""
     if "run" not in model.gaits(population=preset.target_class):
         return "; there is no running model for this target"
-    leg = model.leg_length_m(population=preset.target_class, gait="run", height_cm=preset.height_m * 100.0)
+    leg = model.leg_length_m(population=preset.target_class, gait="run", **preset.size_options())
     run_lo, _ = model.speed_domain_mps(population=preset.target_class, gait="run", leg_length_m=leg)
     if preset.speed_mps < run_lo:
         return (f"; an explicit run (gait='run', --gait run) is refused: the running data start at {run_lo:.2f} m/s "
@@ -382,7 +464,7 @@ def steady_parameters(model, preset: Preset, *, gait: str | None = None):
         return None
     options = preset.plan_options(gait=gait, model=model)
     return model.params(preset.speed_mps, population=options["population"], height_cm=options["height_cm"],
-                        gait=options["gait"])
+                        leg_length_m=options["leg_length_m"], gait=options["gait"])
 
 
 @dataclass

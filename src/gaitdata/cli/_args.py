@@ -8,8 +8,9 @@ from pathlib import Path
 from .._checks import check_positive, to_number
 from ..parameters import GAIT_CHOICES, KMH_PER_MPS, POPULATIONS
 
-__all__ = ["add_speed", "add_body_size", "add_shoulder_rule", "speed_from_args", "number", "real_number",
-           "load_model", "plan_request"]
+__all__ = ["add_speed", "add_body_size", "add_size", "add_coefficient_file", "add_extrapolate", "add_run_length",
+           "add_shoulder_rule", "speed_from_args", "number", "real_number", "load_model", "plan_request",
+           "body_size", "run_length"]
 
 #: `PlanRequest` fields that every command with `add_body_size` has, and those some commands add
 #: (taken when the command has them and they were given).
@@ -29,21 +30,68 @@ def add_speed(parser: argparse.ArgumentParser, *, required: bool = True, standin
 def add_body_size(parser: argparse.ArgumentParser) -> None:
     """Add population, body size, gait, model set, coefficient file and ``--extrapolate``."""
     parser.add_argument("--population", choices=POPULATIONS, default="adult")
-    size = parser.add_mutually_exclusive_group()
-    size.add_argument("--height-cm", type=real_number, metavar="H",
-                      help="body height in cm (scales by dynamic similarity)")
-    size.add_argument("--leg-length-m", type=real_number, metavar="L", help="leg length in m")
+    add_size(parser)
     parser.add_argument("--gait", choices=GAIT_CHOICES, default="auto")
     parser.add_argument("--model-set", "--model", dest="model_set", choices=("refit", "yi2013"), default="refit",
                         help="refit (default: this package's fits) or yi2013 (the paper as published); "
                              "--model is the old spelling")
+    add_coefficient_file(parser)
+    add_extrapolate(parser)
+
+
+def add_size(parser: argparse.ArgumentParser, *, instead: str = "") -> None:
+    """Add ``--height-cm H`` | ``--leg-length-m L`` (one or the other); ``instead`` ends their help."""
+    size = parser.add_mutually_exclusive_group()
+    size.add_argument("--height-cm", type=real_number, metavar="H",
+                      help="body height in cm (scales by dynamic similarity)" + instead)
+    size.add_argument("--leg-length-m", type=real_number, metavar="L", help="leg length in m" + instead)
+
+
+def add_coefficient_file(parser: argparse.ArgumentParser) -> None:
+    """Add ``--coefficients PATH`` and ``--allow-unreleased-values`` (what `load_model` reads)."""
     parser.add_argument("--coefficients", type=Path, metavar="PATH",
                         help="coefficient JSON to read (default: the packaged file)")
     parser.add_argument("--allow-unreleased-values", action="store_true",
                         help="read a coefficient file whose values are not those of a known release "
                              "(a local refit); every output then says so")
+
+
+def add_extrapolate(parser: argparse.ArgumentParser) -> None:
+    """Add ``--extrapolate``."""
     parser.add_argument("--extrapolate", action="store_true",
                         help="evaluate outside the data's speed domain, with a warning")
+
+
+def add_run_length(parser: argparse.ArgumentParser, *, steady: bool = False) -> None:
+    """Add ``--duration S`` (the whole run, s); with ``steady``, or ``--steady-m D`` (the steady part, m).
+
+    Without ``steady`` the duration is the length of what is planned (a profile's default: its
+    last time). With it (a scenario: standing, start, steady part, stop, standing), ``--duration``
+    is the whole run and the steady part is what is left of it, ``--steady-m`` the steady part's
+    distance at the speed; the two exclude each other.
+    """
+    if not steady:
+        parser.add_argument("--duration", metavar="S", help="length in s (default for a profile: its last time)")
+        return
+    length = parser.add_mutually_exclusive_group()
+    length.add_argument("--steady-m", metavar="D",
+                        help="the steady part: D m at the speed (instead of the preset's; standing, start and stop "
+                             "stay the preset's)")
+    length.add_argument("--duration", metavar="S",
+                        help="the whole run: S s from the first sample to the last; the steady part (the standing "
+                             "time of a stationary preset) is what the preset's standing, start and stop leave")
+
+
+def body_size(args) -> dict:
+    """``height_cm`` and ``leg_length_m`` as given (None where not), for `add_size`'s options."""
+    return {"height_cm": getattr(args, "height_cm", None), "leg_length_m": getattr(args, "leg_length_m", None)}
+
+
+def run_length(args) -> dict:
+    """``steady_m`` and ``duration_s`` checked (> 0; None where not given), for `add_run_length`'s options."""
+    steady, duration = getattr(args, "steady_m", None), getattr(args, "duration", None)
+    return {"steady_m": None if steady is None else number(steady, "--steady-m", "m"),
+            "duration_s": None if duration is None else number(duration, "--duration", "s")}
 
 
 def add_shoulder_rule(parser: argparse.ArgumentParser, *, default: str | None = "data", extra: str = "") -> None:

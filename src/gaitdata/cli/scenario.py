@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import re
 import sys
@@ -11,11 +12,36 @@ from pathlib import Path
 
 from ..errors import InputValueError
 from ..parameters import GAIT_CHOICES
-from ..scenarios import ScenarioRun, check_run, gait_note, get_preset, preset_gait, presets, steady_parameters
+from ..scenarios import (
+    ScenarioRun,
+    check_run,
+    gait_note,
+    get_preset,
+    preset_gait,
+    presets,
+    run_preset,
+    steady_parameters,
+)
 from ..trajectory.output import check_csv_path
-from ._args import load_model, number
+from ._args import (
+    add_coefficient_file,
+    add_extrapolate,
+    add_run_length,
+    add_size,
+    body_size,
+    load_model,
+    number,
+    run_length,
+)
 from ._motion import Motion, add_motion_options
-from ._output import refuse_overwriting_inputs
+from ._output import (
+    add_output_options,
+    output_options,
+    output_suffix,
+    refuse_overwriting_inputs,
+    setpoint_outputs,
+    write_output,
+)
 from ._warnings import flush, say
 
 __all__ = ["add_command"]
@@ -36,16 +62,16 @@ def add_command(subparsers) -> None:
     show = sub.add_parser("show", help="one preset: its numbers, sources and notes")
     show.add_argument("name", metavar="NAME", help="preset id, protocol code or alias (e.g. CPNC)")
     show.set_defaults(func=_show)
-    run = sub.add_parser("run", help="plan a preset's setpoints (CSV)")
+    run = sub.add_parser("run", help="plan a preset's setpoints (CSV, npz or an OSI trace)")
     run.add_argument("name", metavar="NAME", help="preset id, protocol code or alias (e.g. euroncap-cpna, CPFA)")
     run.add_argument("--rate", metavar="HZ", default="1000", help="setpoint rate in Hz (default 1000)")
     run.add_argument("--out", metavar="FILE.csv", type=Path, help="write here (atomically); default: stdout")
     run.add_argument("--gait", choices=GAIT_CHOICES[1:],
                      help="an explicit gait instead of the model's (labelled in the notes)")
-    run.add_argument("--extrapolate", action="store_true", help="allow speeds outside the gait's data domain")
-    run.add_argument("--coefficients", type=Path, metavar="PATH", help="coefficient JSON to read")
-    run.add_argument("--allow-unreleased-values", action="store_true",
-                     help="read a coefficient file whose values are not those of a known release")
+    add_size(run, instead=" instead of the preset's target (the notes say so; the population stays the preset's)")
+    add_run_length(run, steady=True)
+    add_extrapolate(run)
+    add_coefficient_file(run)
     run.add_argument("--check", action="store_true", help="print the acceptance checks of the run (JSON) to stderr")
     run.add_argument("--osi-trace", metavar="FILE.osi", type=Path,
                      help="also write the run as an ASAM OSI binary trace of GroundTruth messages (the pedestrian "
@@ -53,6 +79,7 @@ def add_command(subparsers) -> None:
     run.add_argument("--osi-rate", metavar="HZ",
                      help="with --osi-trace: messages per second (must divide --rate; default every sample)")
     add_motion_options(run, start_stop=False)
+    add_output_options(run)
     run.set_defaults(func=_run)
     _add_from_xosc(sub)
     _add_check(sub)
@@ -85,9 +112,7 @@ def _add_check(sub) -> None:
     check.add_argument("--json", action="store_true", help="print the verdict as JSON")
     check.add_argument("--out", metavar="FILE.json", type=Path, help="write the verdict (JSON)")
     check.add_argument("--html", metavar="FILE.html", type=Path, help="write the verdict page with its figure")
-    check.add_argument("--coefficients", type=Path, metavar="PATH", help="coefficient JSON to read")
-    check.add_argument("--allow-unreleased-values", action="store_true",
-                       help="read a coefficient file whose values are not those of a known release")
+    add_coefficient_file(check)
     check.set_defaults(func=_check)
 
 
@@ -151,11 +176,11 @@ def _add_from_xosc(sub) -> None:
     xosc.add_argument("file", metavar="FILE.xosc", type=Path, help="the OpenSCENARIO file")
     xosc.add_argument("--json", action="store_true", help="print the runs as JSON")
     xosc.add_argument("--out", metavar="DIR", type=Path,
-                      help="plan every run as a preset is planned and write its setpoints to DIR/<run>.csv")
+                      help="plan every run as a preset is planned and write its setpoints to DIR/<run>.csv "
+                           "(.npz, .osi, .mcap with --format)")
     xosc.add_argument("--rate", metavar="HZ", default="1000", help="setpoint rate for --out, Hz (default 1000)")
-    xosc.add_argument("--coefficients", type=Path, metavar="PATH", help="coefficient JSON to read")
-    xosc.add_argument("--allow-unreleased-values", action="store_true",
-                      help="read a coefficient file whose values are not those of a known release")
+    add_coefficient_file(xosc)
+    add_output_options(xosc)
     xosc.set_defaults(func=_from_xosc)
 
 
@@ -165,14 +190,20 @@ def _from_xosc(args) -> int:
     rate = number(args.rate, "rate", "Hz")
     if args.out is not None and not args.out.is_dir():
         raise InputValueError(f"--out {args.out}: give an existing directory")
+    given = [f"--{name.replace('_', '-')}" for name in _OUTPUT_FIELDS if getattr(args, name, None)]
+    if args.out is None and given:
+        raise InputValueError(f"{', '.join(given)} shape{'s' * (len(given) == 1)} the files --out DIR writes; "
+                              "give --out DIR")
+    written = None if args.out is None else output_options(args, to_file=True)
     runs = read_xosc(args.file)
     model = load_model(args)
-    rows = []
+    rows, planned = [], []
     for run in runs:
         preset = xosc_preset(run, model)
+        planned.append(preset)
         rows.append(dict(run.to_json(), population=preset.target_class))
     if args.out is not None:
-        _write_runs(model, runs, args.out, rate)
+        _write_runs(args, model, planned, written, rate)
     if args.json:
         print(json.dumps(rows, indent=2))
         return 0
@@ -191,19 +222,24 @@ def _from_xosc(args) -> int:
     return 0
 
 
-def _write_runs(model, runs, out: Path, rate: float) -> None:
-    from ..openscenario import plan_xosc_run
+#: The output options (`add_output_options`), by their argument names.
+_OUTPUT_FIELDS = ("format", "units", "derivatives", "joint_map", "osi_bones", "metadata")
 
-    for run in runs:
+
+def _write_runs(args, model, planned, written, rate: float) -> None:
+    """Plan every run (a `Preset` each) and write it to ``--out DIR/<run>.<suffix>`` with the output options."""
+    outputs = [(run.name, args.out / (re.sub(r"[^A-Za-z0-9_.-]+", "-", run.name) + output_suffix(args)))
+               for run in planned]
+    refuse_overwriting_inputs(args, [pair for _, path in outputs for pair in setpoint_outputs(args, out=path)])
+    for preset, (name, path) in zip(planned, outputs):
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
-            planned = plan_xosc_run(model, run, rate_hz=rate)
+            trajectory = run_preset(model, preset, rate_hz=rate).trajectory
         for line in dict.fromkeys(str(w.message) for w in caught):
-            say(f"{run.name}: {line}")
+            say(f"{name}: {line}")
         flush()
-        path = out / (re.sub(r"[^A-Za-z0-9_.-]+", "-", run.name) + ".csv")
-        planned.trajectory.to_csv(path)
-        print(f"wrote {path}: {len(planned.trajectory)} samples at {rate:g} Hz", file=sys.stderr)
+        write_output(args, trajectory, written, out=path, height_m=preset.height_m)
+        print(f"wrote {path}: {len(trajectory)} samples at {rate:g} Hz", file=sys.stderr)
 
 
 def _list(args) -> int:
@@ -258,7 +294,7 @@ def _print_steady(params) -> None:
 
 
 def _run(args) -> int:
-    preset = get_preset(args.name)
+    preset = get_preset(args.name).with_length(**run_length(args))
     rate = number(args.rate, "rate", "Hz")
     motion = Motion.from_args(args)
     out = None if args.out is None else check_csv_path(args.out, label="--out")
@@ -266,10 +302,12 @@ def _run(args) -> int:
     osi_rate = None if args.osi_rate is None else number(args.osi_rate, "osi-rate", "Hz")
     if osi_rate is not None and osi is None:
         raise InputValueError("--osi-rate needs --osi-trace FILE.osi")
-    refuse_overwriting_inputs(args, [("--out", out), ("--osi-trace", osi)])
+    refuse_overwriting_inputs(args, setpoint_outputs(args) + [("--osi-trace", osi)])
     if out is not None and osi is not None and out.resolve() == osi.resolve():
         raise InputValueError(f"--out and --osi-trace name one file ({out}); give two paths")
+    written = output_options(args)
     model = load_model(args)
+    preset = preset.resized(model, **body_size(args))
     start = time.perf_counter()
     profile, phases = preset.profile()
     request = preset.plan_request(gait=args.gait, model=model, extrapolate=args.extrapolate)
@@ -286,10 +324,11 @@ def _run(args) -> int:
     elapsed = time.perf_counter() - start
     if osi is not None:
         _write_osi(osi, trajectory, preset, osi_rate)
+    # the preset's notes (what it fixes, what gaitdata or this run chose) go into the metadata too
+    written = dataclasses.replace(written, options=dict(written.options, scenario_notes=notes))
+    write_output(args, trajectory, written, height_m=preset.height_m)
     if out is None:
-        trajectory.to_csv(sys.stdout)
         return 0
-    trajectory.to_csv(out)
     print(f"wrote {args.out}: {len(trajectory)} samples at {rate:g} Hz, preset {preset.name}, "
           f"{preset.target_class} {preset.height_m:g} m, {preset.speed_kmh:g} km/h, "
           f"{'/'.join(trajectory.plan['gaits_used']) or 'standing'} (planned in {elapsed:.2f} s)")

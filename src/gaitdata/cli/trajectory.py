@@ -16,9 +16,16 @@ from ..trajectory import (
     read_speed_profile,
 )
 from ..trajectory.output import check_csv_path
-from ._args import add_body_size, add_shoulder_rule, load_model, number, plan_request
+from ._args import add_body_size, add_run_length, add_shoulder_rule, load_model, number, plan_request
 from ._motion import Motion, add_motion_options
-from ._output import add_output_options, output_options, refuse_overwriting_inputs, setpoint_outputs, write_output
+from ._output import (
+    add_output_options,
+    output_options,
+    refuse_overwriting_inputs,
+    setpoint_outputs,
+    write_output,
+    writes_a_trace,
+)
 from ._warnings import flush, say
 
 __all__ = ["add_command"]
@@ -36,7 +43,7 @@ def add_command(subparsers) -> None:
     speed.add_argument("--speed-kmh", metavar="K", help="constant speed in km/h")
     speed.add_argument("--speed-profile", metavar="FILE.csv", type=Path,
                        help="CSV with columns time_s and speed_mps (or speed_kmh), smooth between rows")
-    p.add_argument("--duration", metavar="S", help="length in s (default for a profile: its last time)")
+    add_run_length(p)
     p.add_argument("--rate", metavar="HZ", required=True, help="setpoint rate in Hz")
     add_body_size(p)
     p.add_argument("--shoulder-factor", metavar="F", default="1.0",
@@ -71,14 +78,17 @@ def run(args) -> int:
     written = output_options(args)
     model = load_model(args)
     start = time.perf_counter()
-    trajectory = motion.plan(model, profile, rate, duration_s=duration, stream=True,
-                             request=plan_request(args, shoulder_factor=factor))
+    request = plan_request(args, shoulder_factor=factor)
+    # a trace needs the whole run (the skeleton's rates); setpoints are planned block by block as written
+    trajectory = motion.plan(model, profile, rate, duration_s=duration, stream=not writes_a_trace(args),
+                             request=request)
     for line in motion.warnings:
         say(line)
     flush()  # the plan is made: its warnings come before the output
-    write_output(args, trajectory, written)  # planned block by block as it is written
+    body = []
+    write_output(args, trajectory, written, height_m=lambda: _skeleton_height(model, request, body))
     info = trajectory.plan
-    for note in info["notes"] + motion.notes:  # always, wherever the output goes
+    for note in info["notes"] + motion.notes + body:  # always, wherever the output goes
         print(f"gaitdata: note: {note}", file=sys.stderr)
     elapsed = time.perf_counter() - start
     if out is None:
@@ -90,3 +100,12 @@ def run(args) -> int:
           f"{'/'.join(used) or 'standing'}, leg length " + ", ".join(f"{v:.3f}" for v in legs)
           + f" m (planned and written in {elapsed:.2f} s)")
     return 0
+
+
+def _skeleton_height(model, request, notes: list) -> float:
+    """The OSI skeleton's height, m (`body_height_m`); a note says where it comes from."""
+    from ..trajectory.body import body_height_m
+
+    height, how = body_height_m(model, request)
+    notes.append(f"OSI trace: the pedestrian's height {how}; its bones by the stated segment proportions")
+    return height

@@ -1,9 +1,13 @@
 """ASAM OSI traces of a planned run: ``GroundTruth`` messages holding the pedestrian and its skeleton.
 
-`write_osi_trace` writes the OSI binary trace format (each serialized message preceded by its
-length as a little-endian uint32) with the ASAM OSI Python bindings (``osi-python``, ``import
-osi3``; the optional extra ``osi``). One ``GroundTruth`` per written sample: ``version`` (the
-bindings' interface version), ``timestamp``, and one ``MovingObject`` of ``TYPE_PEDESTRIAN``:
+`write_osi_trace` writes the OSI binary trace format (``.osi``: each serialized message preceded
+by its length as a little-endian uint32) with the ASAM OSI Python bindings (``osi-python``,
+``import osi3``; the optional extra ``osi``), or an MCAP file (``.mcap``: one channel
+``GroundTruth`` of protobuf messages with its schema, and the ``net.asam.osi.trace`` file
+metadata OSI's trace-file specification asks for) through ASAM's ``asam-osi-utilities``
+(``import osi_utilities``, `MultiTraceWriter`; the optional extra ``mcap``). One ``GroundTruth``
+per written sample: ``version`` (the bindings' interface version), ``timestamp``, and one
+``MovingObject`` of ``TYPE_PEDESTRIAN``:
 
 - ``base``: ``dimension.height`` (the target height; length and width when given), ``position``
   (the bounding-box centre: the start point plus the distance walked along the heading, at half
@@ -33,13 +37,14 @@ from pathlib import Path
 
 import numpy as np
 
-from .._atomic import atomic_open
+from .._atomic import atomic_open, describe_os_error
 from .._checks import check_positive
 from .._optional import require
-from ..errors import InputValueError
+from ..errors import InputValueError, OutputError
 from .skeleton import BONE_TYPES, skeleton_poses
 
-__all__ = ["OSI_UPSTREAM", "write_osi_trace", "read_osi_trace"]
+__all__ = ["OSI_UPSTREAM", "TRACE_FORMATS", "MCAP_TOPIC", "trace_format", "require_trace_writer", "write_osi_trace",
+           "read_osi_trace", "read_mcap_trace"]
 
 #: Where upstream OSI's pedestrian skeleton was read.
 OSI_UPSTREAM = {
@@ -50,6 +55,27 @@ OSI_UPSTREAM = {
     "bindings": "osi-python (import osi3), pinned 3.8.0",
 }
 _OSI = dict(extra="osi", what="writing OSI traces", package="osi-python")
+_MCAP = dict(extra="mcap", what="writing OSI traces as MCAP", package="asam-osi-utilities")
+#: The trace files `write_osi_trace` writes: the OSI binary trace and MCAP.
+TRACE_FORMATS = ("osi", "mcap")
+#: The MCAP channel (topic) the messages go to.
+MCAP_TOPIC = "GroundTruth"
+
+
+def trace_format(path, fmt: str | None = None) -> str:
+    """``fmt`` checked, else ``"mcap"`` for a path ending in ``.mcap``, else ``"osi"``."""
+    if fmt is not None:
+        if fmt not in TRACE_FORMATS:
+            raise InputValueError(f"OSI trace format {fmt!r} is not one of {', '.join(TRACE_FORMATS)}")
+        return fmt
+    return "mcap" if Path(path).suffix.lower() == ".mcap" else "osi"
+
+
+def require_trace_writer(fmt: str) -> None:
+    """Import what writing ``fmt`` needs, or raise `OptionalDependencyError` naming the extra (before any plan)."""
+    _modules()
+    if trace_format("", fmt) == "mcap":
+        require("osi_utilities", **_MCAP)
 
 
 def _modules():
@@ -74,13 +100,13 @@ def _samples(time_s: np.ndarray, rate_hz: float | None) -> np.ndarray:
 
 def write_osi_trace(path, trajectory, *, height_m: float, object_id: int = 1, start_xy_m=(0.0, 0.0),
                     heading_rad: float = 0.0, length_m: float | None = None, width_m: float | None = None,
-                    rate_hz: float | None = None) -> Path:
-    """Write a planned run as an OSI binary trace of ``GroundTruth`` messages (see the module docstring).
+                    rate_hz: float | None = None, fmt: str | None = None) -> Path:
+    """Write a planned run as an OSI trace of ``GroundTruth`` messages (see the module docstring).
 
     Parameters
     ----------
     path : str or Path
-        The ``.osi`` file, written atomically.
+        The ``.osi`` or ``.mcap`` file, written atomically.
     trajectory : Trajectory
         The planned run (``time_s``, ``speed_mps`` and the angle columns).
     height_m : float
@@ -95,11 +121,30 @@ def write_osi_trace(path, trajectory, *, height_m: float, object_id: int = 1, st
         Bounding-box length and width, m (left unset when not given: no source here gives them).
     rate_hz : float, optional
         Write every k-th sample for this rate (it must divide the trajectory's); default every sample.
+    fmt : {"osi", "mcap"}, optional
+        The container (`TRACE_FORMATS`); default from the suffix (``.mcap``: MCAP, else the binary trace).
 
     Returns
     -------
     Path
     """
+    fmt = trace_format(path, fmt)
+    require_trace_writer(fmt)
+    messages = _messages(trajectory, height_m=height_m, object_id=object_id, start_xy_m=start_xy_m,
+                         heading_rad=heading_rad, length_m=length_m, width_m=width_m, rate_hz=rate_hz)
+    path = Path(path)
+    if fmt == "mcap":
+        return _write_mcap(path, messages)
+    with atomic_open(path, "wb") as handle:
+        for message in messages:
+            data = message.SerializeToString()
+            handle.write(struct.pack("<I", len(data)))
+            handle.write(data)
+    return path
+
+
+def _messages(trajectory, *, height_m, object_id, start_xy_m, heading_rad, length_m, width_m, rate_hz):
+    """The ``GroundTruth`` message of every written sample, in order (checked before the first)."""
     groundtruth, obj, version = _modules()
     height = check_positive(height_m, "height", "m")
     poses = skeleton_poses(trajectory, height_m=height)
@@ -111,9 +156,10 @@ def write_osi_trace(path, trajectory, *, height_m: float, object_id: int = 1, st
     direction = np.array([np.cos(heading_rad), np.sin(heading_rad)])
     interface = version.DESCRIPTOR.GetOptions().Extensions[version.current_interface_version]
     pedestrian = obj.MovingObject.TYPE_PEDESTRIAN
-    path = Path(path)
-    with atomic_open(path, "wb") as handle:
-        for k in _samples(time_s, rate_hz):
+    samples = _samples(time_s, rate_hz)
+
+    def generate():
+        for k in samples:
             message = groundtruth.GroundTruth()
             message.version.CopyFrom(interface)
             seconds = float(time_s[k])
@@ -125,9 +171,59 @@ def write_osi_trace(path, trajectory, *, height_m: float, object_id: int = 1, st
             _base(moving.base, height, length_m, width_m, start_xy_m, direction, heading_rad,
                   walked[k], speed[k], accel[k])
             _skeleton(moving.pedestrian_attributes, poses, k, height)
-            data = message.SerializeToString()
-            handle.write(struct.pack("<I", len(data)))
-            handle.write(data)
+            yield message
+    return generate()
+
+
+def _osi_version_text() -> str:
+    """The bindings' interface version as ``major.minor.patch``."""
+    _, _, version = _modules()
+    v = version.DESCRIPTOR.GetOptions().Extensions[version.current_interface_version]
+    return f"{v.version_major}.{v.version_minor}.{v.version_patch}"
+
+
+def _write_mcap(path: Path, messages) -> Path:
+    """Write the messages to one MCAP channel with `osi_utilities.MultiTraceWriter`, atomically.
+
+    The writer opens a path of its own: it writes a temporary ``.mcap`` beside the target, renamed
+    over it when complete (a failure leaves any previous file). The file metadata has no
+    ``creation_time``, so that the same run gives the same bytes.
+    """
+    import importlib.metadata
+    import os
+    import tempfile
+
+    import google.protobuf
+
+    utilities = require("osi_utilities", **_MCAP)
+    groundtruth, _, _ = _modules()
+    osi_version, protobuf_version = _osi_version_text(), google.protobuf.__version__
+    metadata = {"version": importlib.metadata.version(_MCAP["package"]),   # what the library writes by default
+                "min_osi_version": osi_version, "max_osi_version": osi_version,
+                "min_protobuf_version": protobuf_version, "max_protobuf_version": protobuf_version,
+                "description": "gaitdata: a planned pedestrian-target run, the pedestrian and its skeleton"}
+    folder = Path(tempfile.mkdtemp(prefix=f".{path.name}.", dir=path.parent))
+    temporary = folder / path.name if path.suffix.lower() == ".mcap" else folder / (path.name + ".mcap")
+    writer = utilities.MultiTraceWriter()
+    try:
+        if not writer.open(temporary, metadata=metadata):
+            raise OutputError(f"cannot write {path}: the MCAP writer could not open it")
+        try:
+            writer.add_channel(MCAP_TOPIC, groundtruth.GroundTruth, {
+                "net.asam.osi.trace.channel.osi_version": osi_version,
+                "net.asam.osi.trace.channel.protobuf_version": protobuf_version,
+                "net.asam.osi.trace.channel.description": "the pedestrian target (MovingObject with its skeleton)"})
+            for message in messages:
+                if not writer.write_message(message, MCAP_TOPIC):
+                    raise OutputError(f"cannot write {path}: the MCAP writer refused a message")
+        finally:
+            writer.close()
+        os.replace(temporary, path)
+    except OSError as exc:
+        raise OutputError(f"cannot write {path}: {describe_os_error(exc)}; the previous file is unchanged") from None
+    finally:
+        temporary.unlink(missing_ok=True)
+        folder.rmdir()
     return path
 
 
@@ -187,3 +283,19 @@ def read_osi_trace(path) -> list:
         out.append(message)
         at += size
     return out
+
+
+def read_mcap_trace(path, *, topic: str = MCAP_TOPIC) -> list:
+    """The ``GroundTruth`` messages of an MCAP trace's channel ``topic``, in order (the bindings' ``osi3trace``).
+
+    Raises
+    ------
+    OptionalDependencyError
+        osi-python is not installed.
+    """
+    _modules()
+    trace = require("osi3trace.osi_trace", **_OSI).OSITrace(str(path), "GroundTruth", topic=topic)
+    try:
+        return list(trace)
+    finally:
+        trace.close()
