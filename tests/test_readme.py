@@ -110,7 +110,7 @@ def test_readme_tour_commands_run(tmp_path):
 
 
 def test_the_tour_writes_an_osi_trace_and_checks_a_run():
-    """Issue 19: the tour shows an OSI trace being written and a run checked (`scenario check`, which exits 0 on PASS)."""
+    """Issue 19: the tour writes an OSI trace and checks a run (`scenario check`, which exits 0 on PASS)."""
     commands = _tour_commands()
     assert any("--osi-trace" in c or c.split()[-1].endswith((".osi", ".mcap")) for c in commands)
     assert any(c.startswith("gaitdata scenario check ") for c in commands)
