@@ -480,7 +480,8 @@ class ScenarioRun:
 
 
 def run_preset(model, name, *, rate_hz: float = 1000.0, gait: str | None = None, safe_stop_at_s: float | None = None,
-               request: PlanRequest | None = None, **options) -> ScenarioRun:
+               steady_m: float | None = None, duration_s: float | None = None, request: PlanRequest | None = None,
+               **options) -> ScenarioRun:
     """Plan a preset (by name or `Preset`) at ``rate_hz``.
 
     Parameters
@@ -491,10 +492,13 @@ def run_preset(model, name, *, rate_hz: float = 1000.0, gait: str | None = None,
         Setpoint rate, Hz.
     gait : {"walk", "run"}, optional
         An explicit gait instead of the preset's (`preset_gait`; labelled in the notes).
+    steady_m, duration_s : float, optional
+        The steady part's distance (m) or the whole run's length (s) instead of the preset's
+        (`Preset.with_length`).
     request, **options
         As `plan_trajectory` (e.g. ``extrapolate``, ``lead``, ``amplitude_factor`` from
         `fit_to_limits`); the preset sets population, height, gait and shoulder (`Preset.plan_request`),
-        keywords replace them.
+        keywords replace them; ``height_cm`` or ``leg_length_m`` resize the preset (`Preset.resized`).
     safe_stop_at_s : float, optional
         Command a safe stop (`safe_stop_at`) at this time instead of the preset's stop.
 
@@ -503,6 +507,8 @@ def run_preset(model, name, *, rate_hz: float = 1000.0, gait: str | None = None,
     ScenarioRun
     """
     preset = name if isinstance(name, Preset) else get_preset(name)
+    preset = preset.with_length(steady_m=steady_m, duration_s=duration_s).resized(
+        model, height_cm=options.pop("height_cm", None), leg_length_m=options.pop("leg_length_m", None))
     profile, phases = preset.profile()
     plan = preset.plan_request(gait=gait, model=model, request=request, **options)
     notes = list(preset.notes)

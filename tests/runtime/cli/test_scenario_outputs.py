@@ -151,6 +151,9 @@ def test_preset_length_and_size_in_the_library(model):
     assert model.leg_length_m(height_cm=resized.height_m * 100) == pytest.approx(0.8, abs=1e-6)
     with pytest.raises(sc.InputValueError, match="not both"):
         preset.with_length(steady_m=1.0, duration_s=9.0)
+    run = sc.run_preset(model, "CPNA", rate_hz=50, leg_length_m=0.8, duration_s=10.0)
+    assert run.trajectory.plan["leg_length_m"]["walk"] == pytest.approx(0.8) and len(run.trajectory) == 500
+    assert run.preset.height_m == resized.height_m
 
 
 def test_trajectory_writes_an_osi_trace(capsys, tmp_path, model):
