@@ -202,7 +202,10 @@ def _write_mcap(path: Path, messages) -> Path:
                 "min_osi_version": osi_version, "max_osi_version": osi_version,
                 "min_protobuf_version": protobuf_version, "max_protobuf_version": protobuf_version,
                 "description": "gaitdata: a planned pedestrian-target run, the pedestrian and its skeleton"}
-    folder = Path(tempfile.mkdtemp(prefix=f".{path.name}.", dir=path.parent))
+    try:
+        folder = Path(tempfile.mkdtemp(prefix=f".{path.name}.", dir=path.parent))
+    except OSError as exc:
+        raise OutputError(f"cannot write {path}: {describe_os_error(exc)}") from None
     temporary = folder / path.name if path.suffix.lower() == ".mcap" else folder / (path.name + ".mcap")
     writer = utilities.MultiTraceWriter()
     try:
