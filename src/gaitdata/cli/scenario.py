@@ -75,7 +75,7 @@ def add_command(subparsers) -> None:
     run.add_argument("--check", action="store_true", help="print the acceptance checks of the run (JSON) to stderr")
     run.add_argument("--osi-trace", metavar="FILE.osi", type=Path,
                      help="also write the run as an ASAM OSI binary trace of GroundTruth messages (the pedestrian "
-                          "and its skeleton; needs the 'osi' extra)")
+                          "and its skeleton; needs the 'osi' extra); a FILE.mcap as MCAP (the 'mcap' extra)")
     run.add_argument("--osi-rate", metavar="HZ",
                      help="with --osi-trace: messages per second (must divide --rate; default every sample)")
     add_motion_options(run, start_stop=False)
