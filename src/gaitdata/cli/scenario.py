@@ -11,6 +11,7 @@ import warnings
 from pathlib import Path
 
 from ..errors import InputValueError
+from ..exports.osi_trace import require_trace_writer, trace_format
 from ..parameters import GAIT_CHOICES
 from ..scenarios import (
     ScenarioRun,
@@ -305,6 +306,8 @@ def _run(args) -> int:
     refuse_overwriting_inputs(args, setpoint_outputs(args) + [("--osi-trace", osi)])
     if out is not None and osi is not None and out.resolve() == osi.resolve():
         raise InputValueError(f"--out and --osi-trace name one file ({out}); give two paths")
+    if osi is not None:
+        require_trace_writer(trace_format(osi))   # the extra's one line before anything is planned
     written = output_options(args)
     model = load_model(args)
     preset = preset.resized(model, **body_size(args))

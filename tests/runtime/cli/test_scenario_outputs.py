@@ -203,6 +203,10 @@ def test_trace_format_without_its_extra_is_one_line(capsys, tmp_path, monkeypatc
                           tmp_path / f"x.{fmt}")
     assert status == 1 and err.strip().count("\n") == 0 and f"pip install 'gaitdata[{extra}]'" in err
     assert not (tmp_path / f"x.{fmt}").exists()
+    status, _, err = _run(capsys, "scenario", "run", "CPNA", "--rate", "10", "--out", tmp_path / "x.csv",
+                          "--osi-trace", tmp_path / f"x.{fmt}")
+    assert status == 1 and err.strip().count("\n") == 0 and f"pip install 'gaitdata[{extra}]'" in err
+    assert list(tmp_path.iterdir()) == []   # refused before the plan: neither file
 
 
 def test_mcap_traces_read_back_with_osi3(capsys, tmp_path, cpna):
