@@ -25,6 +25,7 @@ LEVELS = {
     "gaitdata.model": "R2", "gaitdata.results": "R2",
     "gaitdata.trajectory": "R3",
     "gaitdata.controller": "R4", "gaitdata.exports": "R4", "gaitdata.scenarios": "R4",
+    "gaitdata.scenario_checks": "R4",
     "gaitdata.openscenario": "R4", "gaitdata.runcheck": "R4",
     "gaitdata.cli": "R5", "gaitdata.__main__": "R5",
     "gaitdata": "R6",

@@ -41,17 +41,14 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import numpy as np
-
 from . import document as _document
 from ._checks import check_positive
 from .errors import CoefficientFileError, InputValueError
 from .parameters import KMH_PER_MPS
-from .scaling import G_MPS2, trapezoid
+from .scaling import G_MPS2
+from .scenario_checks import check_run
 from .trajectory.body import body_height_m
-from .trajectory.differences import derivatives
 from .trajectory.evaluate import plan_trajectory
-from .trajectory.motors import motor_requirements
 from .trajectory.request import PlanRequest
 from .trajectory.scurves import motion_profile
 from .trajectory.sizing import SIZING_RATE_HZ, motor_sizing
@@ -524,63 +521,6 @@ def run_preset(model, name, *, rate_hz: float = 1000.0, gait: str | None = None,
         trajectory = plan_trajectory(model, profile, rate_hz, duration_s=phases["duration_s"], request=plan)
     notes += list(trajectory.notes) + list(trajectory.plan.get("motion_notes", []))
     return ScenarioRun(preset, trajectory, profile, phases, notes, stop)
-
-
-def _check_reach_and_steady(run: ScenarioRun, speed: np.ndarray, time_s: np.ndarray, out: dict) -> None:
-    """``reach_distance_m`` and ``max_speed_error_kmh``, with their limits.
-
-    None where a safe stop came first: the speed never reached, or no steady sample before the stop.
-    """
-    preset = run.preset
-    moving = np.flatnonzero(speed > 0)
-    at_speed = np.flatnonzero(np.isclose(speed, preset.speed_mps, rtol=0, atol=1e-9))
-    out["reach_distance_m"] = None
-    if moving.size and at_speed.size:
-        part = slice(max(int(moving[0]) - 1, 0), int(at_speed[0]) + 1)
-        out["reach_distance_m"] = float(trapezoid(speed[part], time_s[part]))
-    out["reach_limit_m"] = preset.acceleration_distance_m
-    begin, end = run.phases["steady_s"]
-    if run.stop is not None:
-        end = min(end, run.stop.begins_s)
-    steady = (time_s >= begin) & (time_s <= end)
-    out["max_speed_error_kmh"] = float(np.abs(speed[steady] - preset.speed_mps).max() * KMH_PER_MPS) \
-        if steady.any() else None
-    out["tolerance_kmh"] = preset.speed_tolerance_mps * KMH_PER_MPS
-
-
-def check_run(run: ScenarioRun) -> dict:
-    """The acceptance checks of a run, from its samples (independent of how they were planned).
-
-    Returns
-    -------
-    dict
-        ``reach_distance_m`` (travelled from the first move to the first sample at the speed, by
-        the trapezoid rule on the samples; None if a safe stop came before the speed was reached) and
-        ``reach_limit_m``; ``max_speed_error_kmh`` in the steady phase before any safe stop (None if
-        there is none) and ``tolerance_kmh``; ``still_when_standing`` (every joint at 0 deg wherever
-        the speed is 0); ``arms_still`` (every shoulder sample 0, when the preset keeps them still);
-        ``max_velocity_step_dps`` (largest change of a joint's velocity between two samples) beside
-        ``velocity_step_bound_dps`` (peak acceleration x sample time x 1.5: what a continuous velocity allows).
-    """
-    t = run.trajectory
-    speed, time_s = t.speed_mps, t.time_s
-    preset = run.preset
-    out = {}
-    if preset.moving:
-        _check_reach_and_steady(run, speed, time_s, out)
-    standing = speed == 0
-    angles = np.vstack([t.angles_deg[j] for j in t.angles_deg])
-    out["still_when_standing"] = bool((angles[:, standing] == 0).all())
-    out["arms_still"] = bool((t["shoulder_left_deg"] == 0).all() and (t["shoulder_right_deg"] == 0).all()) \
-        if preset.shoulder_factor == 0 else None
-    report = motor_requirements(t)
-    dt = float(time_s[1] - time_s[0])
-    steps = [float(np.abs(np.diff(derivatives(t[f"{j}_deg"], dt)[0])).max()) for j in t.angles_deg]
-    peak_accel = max(report.table["peak_accel_dps2"])
-    out["max_velocity_step_dps"] = max(steps)
-    out["velocity_step_bound_dps"] = 1.5 * peak_accel * dt
-    out["peak_accel_dps2"] = peak_accel
-    return out
 
 
 def scenario_report(model, name, *, rate_hz: float = 200.0, sizing_rate_hz: float = SIZING_RATE_HZ) -> dict:

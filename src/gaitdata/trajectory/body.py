@@ -62,8 +62,8 @@ def body_height_m(model, request: PlanRequest | None = None, /, **options) -> tu
                            height_cm=request.height_cm)   # checked as the planner checks it
         return request.height_cm / 100.0, f"{request.height_cm:g} cm as given"
     given = request.leg_length_m is not None
-    leg = request.leg_length_m if given else model.leg_length_m(population=request.population,
-                                                                model_set=request.model_set)
+    leg = float(request.leg_length_m if request.leg_length_m is not None
+                else model.leg_length_m(population=request.population, model_set=request.model_set))
     height = height_for_leg_length_m(model, leg, population=request.population, model_set=request.model_set)
     what = "the leg length given" if given else f"the model's reference {request.population} leg length"
     return height, (f"{height * 100:.4g} cm, derived: the height whose leg length by the model's rule is {what} "
