@@ -338,3 +338,23 @@ def test_a_changed_byte_is_read_or_refused_as_by_every_check(tmp_path, coefficie
     path.write_bytes(bytes(raw))
     for allow in (False, True):
         assert _outcome(coefficient_file.read, path, allow) == _outcome(_read_with_every_check, path, allow)
+
+def test_a_coefficient_file_over_the_readme_s_8_mb_is_refused_by_its_size(tmp_path):
+    """A (sparse) file of 8 MiB + 1 byte, the README's limit, is refused by its size before anything is read."""
+    from gaitdata.errors import CoefficientFileError
+
+    path = tmp_path / "big.json"
+    with open(path, "wb") as handle:
+        handle.truncate(8 * 1024 * 1024 + 1)
+    with pytest.raises(CoefficientFileError, match=r"is 8388609 bytes; at most 8388608 are read"):
+        coefficient_file.read(path)
+
+
+def test_an_integer_longer_than_400_digits_is_refused_before_it_is_parsed(tmp_path):
+    """A coefficient file holding a 401-digit integer is refused by its length, not left to overflow a float."""
+    from gaitdata.errors import CoefficientFileError
+
+    path = tmp_path / "long.json"
+    path.write_text('{"values_version": ' + "9" * 401 + "}")
+    with pytest.raises(CoefficientFileError, match="an integer of 401 digits is not a coefficient"):
+        coefficient_file.read(path)
