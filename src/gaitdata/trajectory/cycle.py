@@ -117,7 +117,8 @@ def cycle_angles(params: Mapping, cycle_pct, *, joint: str, method: str = "templ
     method : {"template", "smootherstep", "linear"}
         See the module docstring.
     chain : ShapeChain, optional
-        Templates for ``method="template"`` (default: the walking chain of `load_templates`).
+        Templates for ``method="template"`` (default: the walking chain of `load_templates` of the
+        packaged coefficient file, `gaitdata.GaitModel.load`).
     speed_hat : float
         Dimensionless speed v / sqrt(g L), where on the chain to take the shape (required for
         ``method="template"``).
@@ -133,7 +134,9 @@ def cycle_angles(params: Mapping, cycle_pct, *, joint: str, method: str = "templ
         raise InputValueError(f"method {method!r} is not known; choose one of {', '.join(METHODS)}")
     if method == "template":
         if chain is None:
-            chain = load_templates().chain("walk")
+            from ..model import GaitModel  # the packaged file's templates; imported here, as only this default needs it
+
+            chain = load_templates(GaitModel.load()).chain("walk")
         if speed_hat is None:
             raise InputValueError("method='template' needs speed_hat (dimensionless speed)")
     share = hip_flexion_share

@@ -34,6 +34,14 @@ def test_template_cycle_needs_a_speed(model):
     np.testing.assert_allclose(y, [25.0, -18.0, 25.0], atol=1e-9)
 
 
+def test_template_cycle_defaults_to_the_packaged_walking_chain(model):
+    """Without ``chain`` the template method uses the packaged file's walking chain (it raised a TypeError)."""
+    chain = tr.load_templates(model).chain("walk")
+    pct = np.linspace(0.0, 100.0, 41)
+    np.testing.assert_array_equal(tr.cycle_angles(PARAMS, pct, joint="hip", speed_hat=0.4),
+                                  tr.cycle_angles(PARAMS, pct, joint="hip", chain=chain, speed_hat=0.4))
+
+
 @pytest.mark.parametrize("speed, gait", [(1.2, "walk"), (3.0, "run")])
 def test_one_template_cycle_is_the_planner_s_cycle(model, speed, gait):
     """cycle_angles (templates, the planner's leg length) gives plan_cycle's hip and knee to rounding."""
