@@ -12,7 +12,8 @@ MAX_ACCEL_MPS2`` up, in steps of 25 %) for which
 2. **the limits hold**: every joint's velocity and acceleration during the stop (motor sizing at
    its own rate) within the given limits; by default, the stop never asks more of a motor than
    the run itself does (`safe_stop_at`: the run's own peaks, start and planned stop included) or,
-   for a state given alone (`plan_safe_stop`), than the steady gait at ``v0`` does (at the lowest
+   for a state given alone (`plan_safe_stop`), than the steady gait at ``v0`` does (at the stop's top
+   speed if still speeding up, `stop_top_mps`; at the lowest
    walking speed if ``v0`` is slower: below it the legs are already blending toward standing).
 
 At speed 0 every joint is at the standing pose (the planner's standing rule), so the stop ends
@@ -37,7 +38,8 @@ from .request import PlanRequest
 from .shapes import blend_weight
 from .sizing import SIZING_RATE_HZ, motor_sizing
 
-__all__ = ["SafeStop", "plan_safe_stop", "safe_stop_at", "stop_profile", "shortest_stop_s", "STAND_AFTER_S"]
+__all__ = ["SafeStop", "plan_safe_stop", "safe_stop_at", "stop_profile", "shortest_stop_s", "stop_top_mps",
+           "STAND_AFTER_S"]
 
 #: Standing after the stop, s.
 STAND_AFTER_S = 0.5
@@ -108,7 +110,8 @@ def plan_safe_stop(model, *, speed_mps, phase=0.0, acceleration_mps2=0.0, rate_h
     rate_hz : float
         Rate of the returned setpoints, Hz.
     max_velocity_dps, max_accel_dps2 : optional
-        Limits (`joint_limits` forms); default: the steady gait's peaks at ``speed_mps``.
+        Limits (`joint_limits` forms); default: the steady gait's peaks at ``speed_mps`` (at the
+        stop's top speed, `stop_top_mps`, if still speeding up).
     request, **options
         As `plan_trajectory` (population, gait, height_cm, shoulder_factor, ...).
 
@@ -132,7 +135,7 @@ def plan_safe_stop(model, *, speed_mps, phase=0.0, acceleration_mps2=0.0, rate_h
         trajectory = plan_trajectory(model, profile, rate_hz, request=request.replace(start_phase=phase0))
         return SafeStop(trajectory, profile, 0.0, 0.0, 0.0, {}, {}, True, "standing already: nothing to stop")
     plan = _stop_plan(model, v0, a0, request)
-    limits, source, asked = _limits(model, v0, max_velocity_dps, max_accel_dps2, request, plan)
+    limits, source, asked = _limits(model, v0, max_velocity_dps, max_accel_dps2, request, plan, a0=a0)
     length, swing, ok = _stop_length(model, v0, a0, phase0, limits, request, plan)
     ok = ok and asked
     profile = stop_profile(v0, a0, length)
@@ -239,8 +242,8 @@ def stop_profile(v0: float, a0: float, length: float) -> SpeedProfile:
     """
     if a0 > 0:
         tau = _easing_s(a0)
-        top = v0 + 0.5 * a0 * tau
-        return SpeedProfile([0.0, tau, length, length + STAND_AFTER_S], [v0, top, 0.0, 0.0], [a0, 0.0, 0.0, 0.0])
+        return SpeedProfile([0.0, tau, length, length + STAND_AFTER_S], [v0, stop_top_mps(v0, a0), 0.0, 0.0],
+                            [a0, 0.0, 0.0, 0.0])
     return SpeedProfile([0.0, length, length + STAND_AFTER_S], [v0, 0.0, 0.0], [a0, 0.0, 0.0])
 
 
@@ -253,8 +256,12 @@ def shortest_stop_s(v0: float, a0: float = 0.0) -> float:
     ``v0`` alone the stop of a run still speeding up broke the bound: 10.19 m/s^2).
     """
     easing = _easing_s(a0) if a0 > 0 else 0.0
-    top = v0 + 0.5 * a0 * easing
-    return max(1.5 * top / MAX_ACCEL_MPS2 * (1.0 + 1e-9), _MIN_STOP_S) + easing
+    return max(1.5 * stop_top_mps(v0, a0) / MAX_ACCEL_MPS2 * (1.0 + 1e-9), _MIN_STOP_S) + easing
+
+
+def stop_top_mps(v0: float, a0: float = 0.0) -> float:
+    """The highest speed of a stop from (v0 m/s, a0 m/s^2), m/s: ``v0``, or if rising the top ``v0 + a0 tau / 2``."""
+    return v0 + 0.5 * a0 * _easing_s(a0) if a0 > 0 else v0
 
 
 def _easing_s(a0: float) -> float:
@@ -285,24 +292,29 @@ def _joined(profile: SpeedProfile, t_s: float, v0: float, a0: float, length: flo
 def _stop_plan(model, v0: float, a0: float, request: PlanRequest):
     """The one speed grid of a stop from (v0, a0): every speed from 0 to its top, and the steady speed.
 
-    The top is ``v0`` or, still speeding up, the top of the easing (`stop_profile`); the steady gait
-    whose peaks bound the stop is taken at ``v0``, or at the lowest walking speed if slower (`_limits`).
+    The top is ``v0`` or, still speeding up, the top of the easing (`stop_top_mps`); the steady gait
+    whose peaks bound the stop by default is taken at the top, or at the lowest walking speed if
+    slower (`_limits`).
     """
-    top = v0 + 0.5 * a0 * _easing_s(a0) if a0 > 0 else v0
-    steady = max(v0, lowest_speed_mps(model, **request.grid_options()))
+    top = stop_top_mps(v0, a0)
+    steady = max(top, lowest_speed_mps(model, **request.grid_options()))
     return speed_plan_for(model, [v0, top, steady], request=request)
 
 
 def _limits(model, v0: float, max_velocity_dps, max_accel_dps2, request: PlanRequest,
-            plan) -> tuple[dict, str, bool]:
+            plan, *, a0: float = 0.0) -> tuple[dict, str, bool]:
     """The limits the stop is fitted to, where they come from, and whether they are the ones asked for.
 
     Given limits that the gait at the command already exceeds cannot be met by any stop from
-    there: the stop is then fitted to the steady gait's peaks, and the source says why.
+    there: the stop is then fitted to the steady gait's peaks, and the source says why. By default
+    the steady gait is taken at the stop's top speed (`stop_top_mps`): a stop from a rising speed
+    first levels off above ``v0``, and the gait at ``v0`` asks less than that (no stop met it: the
+    search ran to 60 s and said NOT met).
     """
-    speed = max(v0, plan.lowest_speed_mps)
+    given = max_velocity_dps is not None or max_accel_dps2 is not None
+    speed = max(v0 if given else stop_top_mps(v0, a0), plan.lowest_speed_mps)
     cycle = 2.0 / max(stride_frequency_hz(model, speed, speed_plan=plan), 0.2)
-    if max_velocity_dps is not None or max_accel_dps2 is not None:
+    if given:
         steady = motor_sizing(model, speed, duration_s=cycle, max_velocity_dps=max_velocity_dps,
                               max_accel_dps2=max_accel_dps2, request=request, speed_plan=plan)
         if steady.ok:

@@ -102,6 +102,17 @@ def test_a_stop_from_a_gently_rising_speed_is_planned_over_the_speeds_it_reaches
     assert stop.trajectory.speed_mps.max() == pytest.approx(top, abs=1e-4) and top > v0 + 0.01
 
 
+def test_a_stop_from_a_rising_speed_meets_its_default_limits_quickly(model):
+    """From (1.2 m/s, +1 m/s^2) with default limits the stop fits the gait at its top speed and is met within 2 s."""
+    # the default limits were the gait's peaks at v0, which the levelling-off above v0 exceeds: the
+    # search ran to its 60 s end (50.8 s, NOT met; found by the mutation check)
+    from gaitdata.trajectory.stop import stop_top_mps
+
+    stop = tr.plan_safe_stop(model, speed_mps=1.2, acceleration_mps2=1.0, phase=0.3, rate_hz=200)
+    assert stop.ok and stop.stop_time_s < 2.0
+    assert f"peaks at {stop_top_mps(1.2, 1.0):.3g} m/s" in stop.limits["source"] and stop_top_mps(1.2, 1.0) > 1.2
+
+
 def test_a_stop_during_a_run_starts_from_the_run_s_phase_at_the_command(model):
     """safe_stop_at 1.6 s into a run at 1.39 m/s finds the swing of the run's phase there, not of t = 0."""
     limits = {"max_velocity_dps": 2000, "max_accel_dps2": 1e5}
