@@ -35,6 +35,8 @@ __all__ = ["SHOULDER_RULES", "SHOULDER_RULE_TEXT", "check_shoulder", "arm_values
            "ArmSwing"]
 
 SHOULDER_RULES = ("data", "paper")
+#: Where a plan keeps its arm centre tables once made (`ArmSwing._centre_tables`).
+_CENTRES_ATTRIBUTE = "_arm_centre_tables"
 #: What each rule makes of the shoulders (the plan records it as ``shoulder_rule``).
 SHOULDER_RULE_TEXT = {
     "data": ("measured arm swing of the coefficient file: shoulder_left = a(v) shoulder_offset_deg + "
@@ -170,6 +172,19 @@ class ArmSwing:
         """
         if "centre" in next(iter(self._tables.values())):
             return
+        # The centres depend on the plan alone (not on the factor or the samples), and one cycle mean
+        # per grid node is most of an evaluation's cost: a table build evaluates one plan a dozen
+        # times (its refinement rounds), so they are made once per plan and kept on it.
+        made = vars(self.plan).get(_CENTRES_ATTRIBUTE)
+        if made is None:
+            made = self._make_centre_tables()
+            vars(self.plan)[_CENTRES_ATTRIBUTE] = made
+        own, self._defect = made
+        for gait, table in own.items():
+            self._tables[gait]["centre"] = table
+
+    def _make_centre_tables(self) -> tuple[dict, Interpolant | float | None]:
+        """Each gait's centre table (gait -> interpolant) and the two-gait ``defect`` (None for one gait)."""
         plan = self.plan
         nodes = [self._constant_index(i) for i in range(plan.grid_mps.size)]
 
@@ -178,12 +193,12 @@ class ArmSwing:
             return values["shoulder_offset_deg"] + values["shoulder_gain_ratio"] * means
 
         own = {gait: centre(values, gait) for gait, values in self._values.items()}
-        for gait, values in own.items():
-            self._tables[gait]["centre"] = _table(values, plan.grid_mps, plan.break_nodes)
+        defect = None
         if None not in own:
             w = plan.run_weight
-            defect = centre(plan.arm, None) - ((1.0 - w) * own["walk"] + w * own["run"])
-            self._defect = _table(defect, plan.grid_mps, plan.break_nodes)
+            defect = _table(centre(plan.arm, None) - ((1.0 - w) * own["walk"] + w * own["run"]),
+                            plan.grid_mps, plan.break_nodes)
+        return {gait: _table(values, plan.grid_mps, plan.break_nodes) for gait, values in own.items()}, defect
 
     # -- the shoulders -------------------------------------------------------------------------
     def finish(self, values: dict, left: np.ndarray, right: np.ndarray) -> None:
