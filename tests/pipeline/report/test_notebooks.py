@@ -276,10 +276,11 @@ def test_a_successful_run_replaces_the_build_and_only_keeps_the_rest(tmp_path):
                             export=False, validation=False, warm_modules=(), echo=lambda line: None)
     assert (final / "tables" / "ok.csv").exists() and not (final / "tables" / "previous.csv").exists()
     assert (final / "index.html").exists() and (final / "html" / "bad.html").exists()
-    # --only: runs the one notebook, keeps the other's outputs from the previous build.
+    # --only: runs the one notebook, keeps the other's outputs from the previous build. (Without the HTML
+    # report, whose pages build lookup tables and plan every preset: the first run checked that it is written.)
     (final / "tables" / "ok.csv").write_text("a\n2\n")
     result = reproduce.run_notebooks(["bad"], build_dir=final, notebooks_dir=tmp_path / "nbs",
-                                     catalogue=catalogue, export=False, validation=False, warm_modules=(),
+                                     catalogue=catalogue, export=False, html_report=False, warm_modules=(),
                                      echo=lambda line: None)
     assert list(result.seconds) == ["bad.ipynb"]
     assert (final / "tables" / "ok.csv").read_text() == "a\n2\n"
