@@ -30,26 +30,31 @@ def _same_up_to_last_digits(fresh, committed, where="") -> list[str]:
     return [] if fresh == committed else [f"{where}: {fresh!r} != {committed!r}"]
 
 
-def test_committed_file_equals_a_fresh_export(tmp_path, coefficients_path):
+@pytest.fixture(scope="module")
+def fresh_export(tmp_path_factory):
+    """One `gaitdata export` of data/raw today, with its schema beside it (a build takes tens of seconds)."""
+    return export.export(tmp_path_factory.mktemp("fresh") / "gaitdata-coefficients.json")
+
+
+def test_committed_file_equals_a_fresh_export(fresh_export, coefficients_path):
     """data/fitted holds what `gaitdata export` writes from data/raw today.
 
     Every text and structure is equal and every number equal to 1e-9 relative: the last of the ten
     significant digits may differ on another CPU (BLAS kernels), so the bytes are compared by
     `test_two_exports_are_byte_identical` on one machine, not across machines.
     """
-    out = export.export(tmp_path / "fresh.json")
-    fresh = json.loads(out.read_text(encoding="utf-8"))
+    fresh = json.loads(fresh_export.read_text(encoding="utf-8"))
     committed = json.loads(coefficients_path.read_text(encoding="utf-8"))
     fresh.pop("content_sha256"), committed.pop("content_sha256")
     assert _same_up_to_last_digits(fresh, committed) == []
-    assert (tmp_path / "gaitdata-coefficients.schema.json").read_bytes() == (
+    assert (fresh_export.parent / "gaitdata-coefficients.schema.json").read_bytes() == (
         coefficients_path.parent / "gaitdata-coefficients.schema.json"
     ).read_bytes()
 
 
-def test_two_exports_are_byte_identical(tmp_path):
-    """Determinism: the same inputs give the same bytes."""
-    a = export.export(tmp_path / "a" / "c.json").read_bytes()
+def test_two_exports_are_byte_identical(fresh_export, tmp_path):
+    """Determinism: the same inputs give the same bytes (a second export beside the module's first)."""
+    a = fresh_export.read_bytes()
     b = export.export(tmp_path / "b" / "c.json").read_bytes()
     assert a == b
 

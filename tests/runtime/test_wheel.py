@@ -1,10 +1,14 @@
 """The built wheel carries the coefficient JSON; the library works from it alone, on the lock's and the oldest numpy.
 
 The wheel is built once per test run (`run_once`, shared by the xdist workers), and so is each venv.
+On the oldest numpy run the runtime tests of tests/runtime/oldest_numpy.json: together they execute
+every runtime line that the in-process runtime tests execute (scripts/oldest_numpy_selection.py chose
+them; checked here on every run).
 """
 
 from __future__ import annotations
 
+import collections
 import json
 import re
 import subprocess
@@ -18,8 +22,12 @@ import pytest
 REPO = Path(__file__).resolve().parents[2]
 LOCK = REPO / "requirements.lock"
 #: What the venv gets besides the wheel (pinned by the lock): the test runner, nothing of the pipeline;
-#: ruckig, the controller limiter's reference in the tests.
-TEST_TOOLS = ("pytest", "hypothesis", "pytest-xdist", "ruckig")
+#: ruckig, the controller limiter's reference in the tests; coverage, which says what the oldest numpy's run executed.
+TEST_TOOLS = ("pytest", "hypothesis", "pytest-xdist", "ruckig", "coverage")
+#: The runtime tests the oldest numpy runs, and the runtime lines no in-process test executes.
+SELECTION = REPO / "tests" / "runtime" / "oldest_numpy.json"
+#: coverage.py's settings of that run: the installed runtime package (gaitdata without the pipeline).
+COVERAGE_RC = "[run]\nsource_pkgs = gaitdata\nomit = */gaitdata/pipeline/*\ndata_file = {data}\n"
 
 
 def oldest_numpy() -> str:
@@ -120,9 +128,10 @@ def _check_venv(python: Path, which: str) -> None:
     assert version.startswith(wanted.split("==")[1].rstrip("*")), (version, wanted)
 
 
-#: What the wheel's run on the oldest numpy leaves out: the tests that start a process (the C
+#: What the wheel's run on the oldest numpy never runs: the tests that start a process (the C
 #: compiler and the programs it builds, ``python -m gaitdata``, a shell; the ``spawns_process``
-#: marker, set by tests/conftest.py), and these files.
+#: marker, set by tests/conftest.py), and these files (scripts/oldest_numpy_selection.py chooses
+#: among the rest).
 OLDEST_NUMPY_LEAVES_OUT = (
     "tests/runtime/test_wheel.py",
     # MDF4 logs need asammdf, which needs pandas: the full suite runs this one
@@ -130,35 +139,110 @@ OLDEST_NUMPY_LEAVES_OUT = (
 )
 
 
+def _runtime_module(path: str) -> str | None:
+    """``gaitdata/x/y.py`` of an installed file, None outside the runtime (the pipeline, other packages)."""
+    parts = Path(path).parts
+    if "gaitdata" not in parts:
+        return None
+    rel = parts[len(parts) - 1 - parts[::-1].index("gaitdata"):]
+    return None if len(rel) > 1 and rel[1] == "pipeline" else "/".join(rel)
+
+
+def lines_not_executed(data_file: Path) -> dict[str, collections.Counter]:
+    """Per runtime module of a coverage measurement, the texts of its executable lines that did not run."""
+    import coverage
+
+    cov = coverage.Coverage(data_file=str(data_file), config_file=False)
+    cov.load()
+    missing = {}
+    for path in cov.get_data().measured_files():
+        module = _runtime_module(path)
+        if module is None:
+            continue
+        lines = Path(path).read_text(encoding="utf-8").splitlines()
+        _, _, _, absent, _ = cov.analysis2(path)
+        if absent:
+            missing[module] = collections.Counter(lines[n - 1].strip() for n in absent)
+    return missing
+
+
+def unexplained_lines(missing: dict[str, collections.Counter], listed: dict[str, list[str]]) -> dict[str, list[str]]:
+    """Lines (module -> texts) that did not run and that the selection does not list as run by no test."""
+    out = {}
+    for module, counts in sorted(missing.items()):
+        extra = counts - collections.Counter(listed.get(module, ()))
+        if extra:
+            out[module] = sorted(extra.elements())
+    return out
+
+
+def oldest_numpy_run(python: Path, directory: Path) -> tuple[subprocess.CompletedProcess, Path]:
+    """The chosen runtime tests and the layer test on the venv's numpy, serially, under coverage."""
+    selection = json.loads(SELECTION.read_text(encoding="utf-8"))
+    rc, data = directory / "coveragerc", directory / "oldest-numpy.coverage"
+    rc.write_text(COVERAGE_RC.format(data=data), encoding="utf-8")
+    env = {"PATH": f"{python.parent}:/usr/bin:/bin", "HOME": str(directory)}
+    # -n 0: the outer run's workers use the cores already
+    run = subprocess.run(
+        [str(python), "-m", "coverage", "run", f"--rcfile={rc}", "-m", "pytest", "-q", "-p", "no:cacheprovider",
+         "-n", "0", *selection["tests"], "tests/test_layers.py"],
+        cwd=REPO, capture_output=True, text=True, timeout=1800, env=env,
+    )
+    return run, data
+
+
 @pytest.mark.xdist_group("wheel-oldest-numpy")  # the longest test: a worker of its own from the start
 def test_runtime_tests_pass_from_the_wheel_alone(run_once, wheel, tmp_path):
-    """`pip install` of the wheel (numpy and the light extras) in a clean venv runs every in-process runtime test.
+    """`pip install` of the wheel (numpy and the light extras) in a clean venv runs the runtime's every line.
 
-    The venv gets the wheel, pytest, hypothesis, pytest-xdist and ruckig and nothing else (so pandas,
-    scipy and jsonschema are absent), with the oldest numpy pyproject.toml claims. There, against the
-    installed package, run the layer test and every runtime test that works in-process: the model,
-    the planner, the motion services, the controller, the exports (the C sources as text, the
-    tables, OSI), the scenarios, OpenSCENARIO and the run checks -- all the code numpy runs. Left out
-    (`OLDEST_NUMPY_LEAVES_OUT`, and the ``spawns_process`` tests) is what numpy does not change: the
-    C compiler and the generated programs' runs (sanitizers included), the command line's start-up
-    and exit codes in fresh processes, shell redirections; the outer run runs those on the lock's
-    numpy, and the installed command plans once here on the oldest (below).
+    The venv gets the wheel, pytest, hypothesis, pytest-xdist, ruckig and coverage and nothing else
+    (so pandas, scipy and jsonschema are absent), with the oldest numpy pyproject.toml claims. There,
+    against the installed package, run the layer test and the runtime tests of tests/runtime/
+    oldest_numpy.json: together they execute every runtime line that any in-process runtime test
+    executes (the model, the planner, the motion services, the controller, the exports, the scenarios,
+    OpenSCENARIO, the run checks), each under its test's assertions -- what numpy's version can
+    change is what those lines' numpy calls do. The run is measured: a runtime line that did not run
+    there and that the file does not list as executed by no in-process test fails this test (new code
+    without a chosen test: run scripts/oldest_numpy_selection.py). The other runtime tests, the
+    ``spawns_process`` ones (the C compiler, fresh processes, shells) and `OLDEST_NUMPY_LEAVES_OUT`
+    run on the lock's numpy in the outer run; the installed command plans once here on the oldest.
     """
     python = _venv(run_once, wheel, "oldest")
     _check_venv(python, "oldest")
-    deselected = [argument for name in OLDEST_NUMPY_LEAVES_OUT for argument in ("--deselect", name)]
-    env = {"PATH": f"{python.parent}:/usr/bin:/bin", "HOME": str(tmp_path)}
-    run = subprocess.run(
-        [str(python), "-m", "pytest", "-q", "-p", "no:cacheprovider", "tests/runtime", "tests/test_layers.py",
-         "-m", "not spawns_process", *deselected],
-        cwd=REPO, capture_output=True, text=True, timeout=1800, env=env,
-    )
+    run, data = oldest_numpy_run(python, tmp_path)
     assert run.returncode == 0, run.stdout[-4000:] + run.stderr[-2000:]
+    listed = json.loads(SELECTION.read_text(encoding="utf-8"))["lines_no_test_executes"]
+    unexplained = unexplained_lines(lines_not_executed(data), listed)
+    assert not unexplained, ("runtime lines the chosen tests did not run on the oldest numpy; rerun "
+                             f"scripts/oldest_numpy_selection.py and commit {SELECTION.name}: {unexplained}")
+    env = {"PATH": f"{python.parent}:/usr/bin:/bin", "HOME": str(tmp_path)}
     out = tmp_path / "walk.csv"
     planned = subprocess.run([str(python.with_name("gaitdata")), "trajectory", "--speed-kmh", "5", "--duration", "1",
                               "--rate", "100", "--out", str(out)], capture_output=True, text=True, cwd=tmp_path,
                              env=env, timeout=300)
     assert planned.returncode == 0 and out.read_text().count("\n") >= 100, planned.stderr
+
+
+def test_the_oldest_numpy_selection_check_finds_a_line_no_chosen_test_runs(tmp_path):
+    """A line missed by the chosen tests fails unless listed; listed ones count by text, as often as listed."""
+    missing = {"gaitdata/a.py": collections.Counter({"x = 1": 2, "return y": 1}),
+               "gaitdata/b.py": collections.Counter()}
+    assert unexplained_lines(missing, {"gaitdata/a.py": ["x = 1", "x = 1", "return y"]}) == {}
+    assert unexplained_lines(missing, {"gaitdata/a.py": ["x = 1", "return y"]}) == {"gaitdata/a.py": ["x = 1"]}
+    assert unexplained_lines(missing, {}) == {"gaitdata/a.py": ["return y", "x = 1", "x = 1"]}
+    assert _runtime_module("/v/site-packages/gaitdata/trajectory/arm.py") == "gaitdata/trajectory/arm.py"
+    assert _runtime_module("/v/site-packages/gaitdata/pipeline/export.py") is None
+    assert _runtime_module("/v/site-packages/numpy/core.py") is None
+
+
+def test_the_oldest_numpy_selection_is_of_in_process_runtime_tests():
+    """Every chosen test is a runtime test outside `OLDEST_NUMPY_LEAVES_OUT`, named once (the layer test runs whole)."""
+    tests = json.loads(SELECTION.read_text(encoding="utf-8"))["tests"]
+    assert tests and len(set(tests)) == len(tests)
+    for test in tests:
+        path = test.split("::", 1)[0]
+        assert path.startswith("tests/runtime/") and path not in OLDEST_NUMPY_LEAVES_OUT
+        assert (REPO / path).is_file(), test
 
 
 def test_the_oldest_numpy_leaves_out_only_the_tests_that_start_a_process(process_rule, tmp_path):
