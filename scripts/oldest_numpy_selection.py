@@ -13,7 +13,10 @@ with a greedy weighted set cover (most new lines per second first, then every ch
 others make redundant dropped again) the cheapest set of runtime tests whose lines together are all
 of them (tests/test_layers.py, a static walk, runs there whole). It writes the chosen tests and, per
 module, the text of each executable line that no in-process runtime test executes (by text, so that
-the check survives edits elsewhere in the file).
+the check survives edits elsewhere in the file). It keeps the file's ``lines_only_outside_the_wheel``:
+lines that run in the checkout only, where pandas, jsonschema and the pipeline are installed
+(``to_frame``, ``validate``'s schema check, the pipeline's commands, the checkout's data/fitted path),
+which the outer run executes on the lock's numpy.
 
 tests/runtime/test_wheel.py runs the chosen tests on the oldest numpy under coverage and fails when a
 runtime line is neither executed there nor listed here: new runtime code without a chosen test, or a
@@ -140,6 +143,11 @@ def never_executed(executed: dict[str, set], source_root: Path) -> dict[str, lis
     return out
 
 
+def _previous() -> dict:
+    """The committed file (empty when there is none)."""
+    return json.loads(OUT.read_text(encoding="utf-8")) if OUT.is_file() else {}
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--data", type=Path, help="a directory holding runtime.coverage and runtime.xml already")
@@ -166,6 +174,8 @@ def main(argv: list[str] | None = None) -> int:
                      "lines_executed": len(wanted)},
         "tests": chosen,
         "lines_no_test_executes": never_executed(executed, REPO / "src" / "gaitdata"),
+        # kept from the file: what the wheel's venv cannot run (tests/runtime/test_wheel.py says when one is missing)
+        "lines_only_outside_the_wheel": _previous().get("lines_only_outside_the_wheel", {}),
     }
     OUT.write_text(json.dumps(document, indent=1, sort_keys=True) + "\n", encoding="utf-8")
     print(f"{len(chosen)} of {len(costs)} tests ({document['measured']['seconds_chosen']} of "

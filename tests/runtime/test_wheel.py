@@ -76,8 +76,8 @@ def _venv(run_once, wheel: Path, which: str) -> Path:
         numpy = [NUMPY[which]] if NUMPY[which] else []
         install = subprocess.run(
             [str(python), "-m", "pip", "install", "-q", "--disable-pip-version-check",
-             # the runtime's light optional extras (defusedxml; the OSI bindings): no pandas, scipy or jsonschema
-             "-c", str(_constraints(directory, NUMPY[which])), f"{wheel}[xosc,osi]", *numpy, *TEST_TOOLS],
+             # the runtime's light optional extras (defusedxml, OSI, MCAP): no pandas, scipy or jsonschema
+             "-c", str(_constraints(directory, NUMPY[which])), f"{wheel}[xosc,osi,mcap]", *numpy, *TEST_TOOLS],
             capture_output=True, text=True, timeout=900,
         )
         assert install.returncode == 0, install.stderr[-3000:]
@@ -202,8 +202,9 @@ def test_runtime_tests_pass_from_the_wheel_alone(run_once, wheel, tmp_path):
     executes (the model, the planner, the motion services, the controller, the exports, the scenarios,
     OpenSCENARIO, the run checks), each under its test's assertions -- what numpy's version can
     change is what those lines' numpy calls do. The run is measured: a runtime line that did not run
-    there and that the file does not list as executed by no in-process test fails this test (new code
-    without a chosen test: run scripts/oldest_numpy_selection.py). The other runtime tests, the
+    there and that the file does not list (as executed by no in-process test, or as needing what this
+    venv lacks: pandas for ``to_frame``, jsonschema, the pipeline, the checkout) fails this test (new
+    code without a chosen test: run scripts/oldest_numpy_selection.py). The other runtime tests, the
     ``spawns_process`` ones (the C compiler, fresh processes, shells) and `OLDEST_NUMPY_LEAVES_OUT`
     run on the lock's numpy in the outer run; the installed command plans once here on the oldest.
     """
@@ -211,10 +212,14 @@ def test_runtime_tests_pass_from_the_wheel_alone(run_once, wheel, tmp_path):
     _check_venv(python, "oldest")
     run, data = oldest_numpy_run(python, tmp_path)
     assert run.returncode == 0, run.stdout[-4000:] + run.stderr[-2000:]
-    listed = json.loads(SELECTION.read_text(encoding="utf-8"))["lines_no_test_executes"]
-    unexplained = unexplained_lines(lines_not_executed(data), listed)
-    assert not unexplained, ("runtime lines the chosen tests did not run on the oldest numpy; rerun "
-                             f"scripts/oldest_numpy_selection.py and commit {SELECTION.name}: {unexplained}")
+    selection = json.loads(SELECTION.read_text(encoding="utf-8"))
+    listed = {module: selection["lines_no_test_executes"].get(module, []) + lines
+              for module, lines in selection["lines_only_outside_the_wheel"].items()}
+    unexplained = unexplained_lines(lines_not_executed(data), {**selection["lines_no_test_executes"], **listed})
+    assert not unexplained, (
+        "runtime lines the chosen tests did not run on the oldest numpy: rerun scripts/oldest_numpy_selection.py "
+        f"and commit {SELECTION.name} (a line that needs pandas, jsonschema, the pipeline or the checkout goes "
+        f"into its lines_only_outside_the_wheel): {unexplained}")
     env = {"PATH": f"{python.parent}:/usr/bin:/bin", "HOME": str(tmp_path)}
     out = tmp_path / "walk.csv"
     planned = subprocess.run([str(python.with_name("gaitdata")), "trajectory", "--speed-kmh", "5", "--duration", "1",
