@@ -16,7 +16,7 @@ from ..exports import TABLE_FORMATS, write_table
 from ..exports.table import stride_path
 from ..trajectory import METHODS, check_shoulder_factor
 from ..trajectory.output import check_csv_path
-from ._args import add_body_size, add_shoulder_rule, load_model, number
+from ._args import add_body_size, add_shoulder_rule, load_model, number, plan_request
 from ._output import recorded_options, refuse_overwriting_inputs
 from ._warnings import flush
 
@@ -80,10 +80,8 @@ def run(args) -> int:
     default_tolerance = COMPACT_TOLERANCE_DEG if kind == "compact" else TOLERANCE_DEG
     tolerance = default_tolerance if args.tolerance_deg is None else number(args.tolerance_deg, "--tolerance-deg",
                                                                             "deg")
-    options = dict(population=args.population, gait=args.gait, height_cm=args.height_cm,
-                   leg_length_m=args.leg_length_m, model_set=args.model_set, extrapolate=args.extrapolate,
-                   method=args.method, shoulder_factor=factor, shoulder=args.shoulder, max_speed_mps=top,
-                   tolerance_deg=tolerance)
+    # the plan's options as every command gives them (`plan_request`); the table's own beside them
+    options = dict(request=plan_request(args, shoulder_factor=factor), max_speed_mps=top, tolerance_deg=tolerance)
     if kind == "compact":
         model = load_model(args)
         table = build_compact_table(model, **options)

@@ -51,9 +51,10 @@ from ..trajectory.arm import SHOULDER_RULE_TEXT, fallback_note
 from ..trajectory.control_points import STANDING_POSE_DEG
 from ..trajectory.hermite import centred_slopes, cubic_coefficients
 from ..trajectory.output import JOINTS
+from ..trajectory.request import PlanRequest
 from ..trajectory.shapes import blend_weight
 from ..trajectory.writer import coefficients_record
-from .table import TABLE_JOINTS, gait_top_speed_mps
+from .table import TABLE_FIELDS, TABLE_JOINTS, gait_top_speed_mps, table_request
 
 __all__ = ["CompactTable", "CompactReader", "build_compact_table", "compact_error_deg", "stride_slopes", "HARMONICS",
            "COMPACT_TOLERANCE_DEG", "CODE_MAX"]
@@ -185,7 +186,8 @@ class CompactReader:
 
     ``top_speed_mps``, ``angles(speed_mps, phase)`` (six deg, `JOINTS` order),
     ``stride_frequency_hz(speed_mps)``, ``stride_length_m(speed_mps)`` and
-    ``envelope_deg(speed_mps)`` at a speed in ``[0, top]`` (not checked: the controller has).
+    ``envelope_deg(speed_mps)`` and ``motion(speed_mps, phase)`` at a speed in ``[0, top]`` (not
+    checked: the controller has).
     Per interval the coefficients' cubics in speed are precomputed (float64, from the stored
     codes), so a read is one cubic per coefficient and two short Fourier sums per joint.
     """
@@ -248,6 +250,45 @@ class CompactReader:
             out = [stand + gain * (value - stand) for value, stand in zip(out, self._stand)]
         return out
 
+    def motion(self, speed_mps: float, phase: float) -> tuple[list, list, list, list, list, list]:
+        """The setpoints and their partial derivatives at a speed in [0, top] and right-leg phase (cycles).
+
+        Six lists in `JOINTS` order (as `TableReader.motion`): the angle (deg), d/d phase (deg per
+        cycle), d^2/d phase^2, d/d speed (deg per m/s), d^2/(d phase d speed), d^2/d speed^2: the
+        Fourier series and the cubics in speed differentiated, the standing amplitude by the product
+        rule below ``v_lo``. Nothing more is stored than for `angles`.
+        """
+        i, s = self._locate(speed_mps)
+        inverse = self._inverse[i]
+        speed_basis = np.array(((1.0, s, s * s, s * s * s), (0.0, inverse, 2.0 * s * inverse, 3.0 * s * s * inverse),
+                                (0.0, 0.0, 2.0 * inverse * inverse, 6.0 * s * inverse * inverse)))
+        values = (speed_basis @ self._power[i]).reshape((3, *self._shape))     # value, d/dv, d2/dv2
+        turn = 2.0 * math.pi * self._k
+        angle = turn * (phase - math.floor(phase))
+        cos, sin = np.cos(angle), np.sin(angle)
+        basis = np.zeros((self._shape[1], 6))       # right, left; d/d phase right, left; d2/d phase2 right, left
+        basis[0, :2] = 1.0
+        orders = ((cos, sin), (-turn * sin, turn * cos), (-turn * turn * cos, -turn * turn * sin))
+        for column, (c, n) in enumerate(orders):
+            basis[1::2, 2 * column], basis[2::2, 2 * column] = c, n
+            basis[1::2, 2 * column + 1], basis[2::2, 2 * column + 1] = c * self._odd, n * self._odd
+        series = values @ basis                     # (3 speed orders, 3 joints, 6)
+        order = ((0, 1), (0, 0), (1, 1), (1, 0), (2, 1), (2, 0))   # JOINTS order: (joint, right 0 / left 1)
+        pick = lambda m, d: [float(series[m, j, 2 * d + side]) for j, side in order]   # noqa: E731
+        out = [pick(0, 0), pick(0, 1), pick(0, 2), pick(1, 0), pick(1, 1), pick(2, 0)]
+        if speed_mps < self._lowest:
+            x, lowest = speed_mps / self._lowest, self._lowest
+            gain = x * x * x * (x * (6.0 * x - 15.0) + 10.0)
+            gain1 = 30.0 * x * x * (x - 1.0) * (x - 1.0) / lowest
+            gain2 = 60.0 * x * (x - 1.0) * (2.0 * x - 1.0) / (lowest * lowest)
+            value, d_phase, d_phase2, d_speed, d_cross, d_speed2 = out
+            shape = [v - stand for v, stand in zip(value, self._stand)]
+            out = [[stand + gain * h for h, stand in zip(shape, self._stand)], [gain * v for v in d_phase],
+                   [gain * v for v in d_phase2], [gain1 * h + gain * v for h, v in zip(shape, d_speed)],
+                   [gain1 * p + gain * v for p, v in zip(d_phase, d_cross)],
+                   [gain2 * h + 2.0 * gain1 * v + gain * w for h, v, w in zip(shape, d_speed, d_speed2)]]
+        return tuple(out)
+
     def stride_frequency_hz(self, speed_mps: float) -> float:
         """Stride frequency (Hz) at a speed in [0, top]: ``f(v_lo) v / v_lo`` below ``v_lo``, else the cubic."""
         if speed_mps < self._lowest:
@@ -271,18 +312,19 @@ class CompactReader:
                 [high[0], high[0], high[1], high[1], high[2], high[2]])
 
 
-def build_compact_table(model, *, population: str = "adult", gait: str = "auto", height_cm=None,
-                        leg_length_m=None, model_set: str = "refit", extrapolate: bool = False,
-                        method: str = "template", shoulder_factor=1.0, max_speed_mps=None, shoulder: str = "data",
-                        harmonics: dict | None = None,
-                        tolerance_deg: float = COMPACT_TOLERANCE_DEG) -> CompactTable:
+def build_compact_table(model, *, request: PlanRequest | None = None, max_speed_mps=None,
+                        harmonics: dict | None = None, tolerance_deg: float = COMPACT_TOLERANCE_DEG,
+                        **options) -> CompactTable:
     """Fit the planner with harmonics in phase and cubics in speed for one population and body size.
 
     Parameters
     ----------
     model : GaitModel
-    population, gait, height_cm, leg_length_m, model_set, extrapolate, method, shoulder_factor, shoulder
-        As `build_table` (and `plan_trajectory`).
+    request : PlanRequest, optional
+        The plan's options, as `build_table` (its `TABLE_FIELDS`).
+    **options
+        `PlanRequest`'s fields as keywords, replacing the request's (the keywords of before work
+        unchanged).
     max_speed_mps : float, optional
         Top of the table, m/s (default as `build_table`).
     harmonics : dict, optional
@@ -301,9 +343,11 @@ def build_compact_table(model, *, population: str = "adult", gait: str = "auto",
     InputValueError, SpeedDomainError
         Bad options; a top speed the planner refuses.
     """
-    options = dict(population=population, gait=gait, height_cm=height_cm, leg_length_m=leg_length_m,
-                   model_set=model_set, extrapolate=extrapolate, method=method)
-    factor = check_shoulder_factor(shoulder_factor)
+    request = table_request(request, options, what="a compact table")
+    options = {name: getattr(request, name) for name in TABLE_FIELDS[:7]}
+    height_cm, leg_length_m, extrapolate = request.height_cm, request.leg_length_m, request.extrapolate
+    shoulder = request.shoulder
+    factor = check_shoulder_factor(request.shoulder_factor)
     tolerance = check_positive(tolerance_deg, "tolerance", "deg")
     orders = _harmonics(harmonics)
     top = (gait_top_speed_mps(model, options) if max_speed_mps is None

@@ -119,6 +119,8 @@ class MotorLimiter:
         self.output = [0.0] * len(JOINTS)
         self.velocity = [0.0] * len(JOINTS)
         self.previous_targets = list(self.output)
+        #: Per joint, whether a limit acted at the last step.
+        self.acted = [False] * len(JOINTS)
         self._unbounded_low, self._unbounded_high = [-_INF] * len(JOINTS), [_INF] * len(JOINTS)
 
     @classmethod
@@ -147,15 +149,15 @@ class MotorLimiter:
             return list(self.output), False
         lows = lows or self._unbounded_low
         highs = highs or self._unbounded_high
-        new, speeds, limited = [], [], False
+        new, speeds, flags = [], [], []
         for y, u, target, before, v_max, a_max, lo, hi in zip(self.output, self.velocity, targets,
                                                             self.previous_targets, self._v, self._a, lows, highs):
             y, u, acted = follow(y, u, target, (target - before) / dt, v_max, a_max, dt, lo, hi)
             new.append(y)
             speeds.append(u)
-            limited = limited or acted
-        self.previous_targets, self.output, self.velocity = targets, new, speeds
-        return new, limited
+            flags.append(acted)
+        self.previous_targets, self.output, self.velocity, self.acted = targets, new, speeds, flags
+        return new, any(flags)
 
 
 def joint_limits(value, name: str, unit: str) -> list | None:

@@ -43,6 +43,20 @@ line by line; every constant is named once below, with its unit):
    ``"stand"`` drives each joint to standing with the follower, at the gentlest acceleration
    (within the emergency limits) that gets there within ``stand_time_s``. Last, every setpoint is
    kept inside `JOINT_RANGE_DEG` (a joint held at an end of its range stops there: `_keep_in_range`).
+8. **Feed-forward** (`Setpoints.velocity_dps`, `Setpoints.accel_dps2`). The rates of this tick:
+   the phase's ``p' = dphase / dt`` (step 5's advance) and the shape speed's
+   ``v' = (v_shape - v_shape_previous) / dt``, and their change ``p'' = (p' - p'_previous) / dt``,
+   ``v'' = (v' - v'_previous) / dt``. With the table's partials at ``(v_shape, fraction)``
+   (``motion``: ``A_p``, ``A_pp``, ``A_v``, ``A_pv``, ``A_vv``) the targets move at
+   ``A_p p' + A_v v'`` and accelerate at ``A_pp p'^2 + 2 A_pv p' v' + A_vv v'^2 + A_p p'' + A_v v''``
+   (the chain rule: the derivatives in phase at the phase now, so the cycle's curvature has no lag;
+   the rates are a tick's, which change slowly). A joint a motor limit moved: the follower's
+   velocity ``u`` and ``(u - u_previous) / dt`` (``u_previous`` its velocity a tick before); in an
+   emergency stop the same of the hold or the stand (which start from the feed-forward velocity);
+   a joint held at an end of its range, and every joint standing (shape speed 0 at the standing
+   pose): 0. (The rates are backward differences, so the acceleration shows a step of the
+   shape speed's slope, at a stop's detection or a start's easing, one tick late, as the setpoints'
+   own second difference does; on a noisy sensor it carries the noise the setpoints carry.)
 
 Delays: the tracker follows a speed ramp, an S-curve's middle and a steady speed without lag;
 where the jerk changes, its speed error dies out with time constant ``1 / omega`` (`delay_s`,
@@ -65,6 +79,7 @@ from ..trajectory.output import JOINTS
 from ..trajectory.profiles import MAX_ACCEL_MPS2
 from ..trajectory.request import PlanRequest
 from ..trajectory.stop import shortest_stop_s, stop_profile
+from .feedforward import target_motion
 from .limits import MotorLimiter, follow, joint_limits
 from .standstill import StandstillDetector, StandstillThresholds
 from .table import PHASE_POINTS, TOLERANCE_DEG, LookupTable, build_table
@@ -134,6 +149,19 @@ class Setpoints(NamedTuple):
         An emergency stop (or a fault's hold) is in force.
     fault : bool
         A fault input was seen since the last `GaitController.reset` (the legs hold).
+    hip_left_velocity_dps, ..., shoulder_right_velocity_dps : float
+        Feed-forward: each setpoint's velocity, deg/s (`JOINTS` order; the names of
+        ``gaitdata trajectory --derivatives``): the derivative of the motion the setpoints make, that
+        of the limited motion where a motor limit, an emergency stop or the joint's range acted, 0
+        standing.
+    hip_left_accel_dps2, ..., shoulder_right_accel_dps2 : float
+        Feed-forward: each setpoint's acceleration, deg/s^2 (the same).
+
+    Notes
+    -----
+    The feed-forward fields come last with defaults (0), so a `Setpoints` built or unpacked by
+    position as before keeps working; `Setpoints.velocity_dps` and `Setpoints.accel_dps2` give them
+    as tuples in `JOINTS` order. How they are computed: `gaitdata.controller.loop` step 8.
     """
 
     time_s: float
@@ -152,6 +180,33 @@ class Setpoints(NamedTuple):
     standing: bool = False
     emergency: bool = False
     fault: bool = False
+    hip_left_velocity_dps: float = 0.0
+    hip_right_velocity_dps: float = 0.0
+    knee_left_velocity_dps: float = 0.0
+    knee_right_velocity_dps: float = 0.0
+    shoulder_left_velocity_dps: float = 0.0
+    shoulder_right_velocity_dps: float = 0.0
+    hip_left_accel_dps2: float = 0.0
+    hip_right_accel_dps2: float = 0.0
+    knee_left_accel_dps2: float = 0.0
+    knee_right_accel_dps2: float = 0.0
+    shoulder_left_accel_dps2: float = 0.0
+    shoulder_right_accel_dps2: float = 0.0
+
+    @property
+    def angles_deg(self) -> tuple:
+        """The six setpoints, deg, `JOINTS` order."""
+        return self[3:9]
+
+    @property
+    def velocity_dps(self) -> tuple:
+        """The six feed-forward velocities, deg/s, `JOINTS` order."""
+        return self[16:22]
+
+    @property
+    def accel_dps2(self) -> tuple:
+        """The six feed-forward accelerations, deg/s^2, `JOINTS` order."""
+        return self[22:28]
 
 
 class GaitController:
@@ -211,7 +266,7 @@ class GaitController:
         if table is None:
             if model is None:
                 raise InputValueError("GaitController needs a GaitModel (or a LookupTable as table=)")
-            table = build_table(model, **_table_options(request), max_speed_mps=max_speed_mps,
+            table = build_table(model, request=request.replace(start_phase=0.0), max_speed_mps=max_speed_mps,
                                 phase_points=phase_points, tolerance_deg=tolerance_deg)
         self.table = table
         #: The `PlanRequest` the controller was built with (when ``table=`` was given, its own options are the table's).
@@ -326,7 +381,15 @@ class GaitController:
         self._detector.reset(moving=speed > 0.0)
         self._output = self._reader.angles(speed, self._fraction)
         self._velocity = [0.0] * len(JOINTS)
-        self._previous_output, self._previous_dt = self._output, 0.0
+        # feed-forward (step 8): the carrier moving steadily at `speed` (the limiter starts at rest)
+        self._phase_rate = self._reader.stride_frequency_hz(speed) if speed > 0.0 else 0.0
+        self._shape_rate = 0.0
+        if self._limiter is None and speed > 0.0:
+            self._ff_velocity, self._ff_accel = target_motion(self._reader.motion(speed, self._fraction),
+                                                               self._phase_rate, 0.0, 0.0, 0.0)
+        else:
+            self._ff_velocity, self._ff_accel = [0.0] * len(JOINTS), [0.0] * len(JOINTS)
+        self._previous_dt = 0.0
         self._decay_dt, self._decay = -1.0, 1.0
         if self._limiter is not None:
             self._limiter.reset(self._output)
@@ -407,8 +470,8 @@ class GaitController:
         """
         if mode not in ("hold", "stand"):
             raise InputValueError(f"emergency stop mode {mode!r} must be 'hold' or 'stand'")
-        if self._emergency is None and self._previous_dt > 0.0:     # the setpoints' velocities now, deg/s
-            self._velocity = [(b - a) / self._previous_dt for a, b in zip(self._previous_output, self._output)]
+        if self._emergency is None:     # the setpoints' velocities now (the feed-forward), deg/s
+            self._velocity = list(self._ff_velocity)
         if mode == "hold":
             self._emergency_time = max(abs(u) / a for u, a in zip(self._velocity, self._emergency_accel))
         else:
@@ -426,7 +489,7 @@ class GaitController:
 
     # -- one tick ------------------------------------------------------------------------------
     def update(self, dt_s: float, speed_mps: float | None = None, distance_m: float | None = None) -> Setpoints:
-        """Advance one control tick and return its setpoints (the module docstring's steps 1-7).
+        """Advance one control tick and return its setpoints (the module docstring's steps 1-8).
 
         Parameters
         ----------
@@ -483,21 +546,19 @@ class GaitController:
                 if tracker is not None:
                     tracker.reset(self._carrier, 0.0)
         shape, gained = self._advance(dt, estimate, tracked)
-        inverse = 1.0 / self._reader.stride_length_m(shape)
-        self._fraction += gained * 0.5 * (inverse + self._inverse_length)
-        self._legs_walked += gained
-        self._inverse_length = inverse
-        if self._fraction >= 1.0:
-            whole = math.floor(self._fraction)
-            self._whole += int(whole)
-            self._fraction -= whole
+        advance = self._walk(shape, gained)
+        motion = self._reader.motion(shape, self._fraction)
+        self._ff_velocity, self._ff_accel = self._target_rates(motion, dt, shape, advance)
         self._shape = shape
         self._time += dt
-        targets = self._reader.angles(shape, self._fraction)
+        targets = motion[0]
         limited = False
         if self._limiter is not None:
             lows, highs = self._reader.envelope_deg(shape)
+            previous = self._limiter.velocity
             targets, limited = self._limiter.step(targets, dt, lows, highs)
+            if limited:
+                self._limited_motion(previous, dt)
         self._finish(targets, dt, shape)
         self._last = self._setpoints(measured, limited, clipped)
         return self._last
@@ -533,11 +594,41 @@ class GaitController:
             gained = min(gained, 0.5 * (before + after) * dt)
         return shape, gained
 
+    def _walk(self, shape: float, gained: float) -> float:
+        """Step 5's phase: advance it by the legs' distance gained (m) over the stride length; the advance, cycles."""
+        inverse = 1.0 / self._reader.stride_length_m(shape)
+        advance = gained * 0.5 * (inverse + self._inverse_length)
+        self._fraction += advance
+        self._legs_walked += gained
+        self._inverse_length = inverse
+        if self._fraction >= 1.0:
+            whole = math.floor(self._fraction)
+            self._whole += int(whole)
+            self._fraction -= whole
+        return advance
+
+    def _target_rates(self, motion: tuple, dt: float, shape: float, advance: float) -> tuple[list, list]:
+        """Step 8: the targets' velocities and accelerations from this tick's rates (and keep the rates)."""
+        phase_rate, shape_rate = advance / dt, (shape - self._shape) / dt
+        phase_accel, shape_accel = (phase_rate - self._phase_rate) / dt, (shape_rate - self._shape_rate) / dt
+        self._phase_rate, self._shape_rate = phase_rate, shape_rate
+        return target_motion(motion, phase_rate, shape_rate, phase_accel, shape_accel)
+
+    def _limited_motion(self, previous: list, dt: float) -> None:
+        """Step 8: a limited joint's feed-forward is the follower's motion (its velocity changes by at most A dt)."""
+        for k, acted in enumerate(self._limiter.acted):
+            if acted:
+                u = self._limiter.velocity[k]
+                self._ff_velocity[k], self._ff_accel[k] = u, (u - previous[k]) / dt
+
     def _finish(self, out: list, dt: float, shape: float) -> None:
         """Keep the setpoints and their velocities; say whether the legs stand (and how late the limits made it)."""
-        self._previous_output, self._previous_dt = self._output, dt    # velocities only when an emergency asks
+        self._previous_dt = dt
         if not _INNER_LOW <= min(out) or not max(out) <= _INNER_HIGH:
-            _keep_in_range(out, self._limiter.velocity if self._limiter is not None else None)
+            for k in _keep_in_range(out, self._limiter.velocity if self._limiter is not None else None):
+                self._ff_velocity[k] = self._ff_accel[k] = 0.0      # held at the end of its range
+        if shape == 0.0 and out == self._standing_pose:
+            self._ff_velocity, self._ff_accel = [0.0] * len(JOINTS), [0.0] * len(JOINTS)
         self._output = out
         targets_stand = shape == 0.0 and (self._stopping or self._waiting or not self._detector.moving)
         if targets_stand and self._targets_stood_at is None:
@@ -569,9 +660,10 @@ class GaitController:
 
     def _emergency_tick(self, dt: float) -> Setpoints:
         """One tick of the emergency stop in force (step 7); the input is ignored."""
-        out, velocity = [], []
+        out, velocity, accel = [], [], []
         hold = self._emergency == "hold"
         for k, (y, u) in enumerate(zip(self._output, self._velocity)):
+            before = u
             if hold:
                 step = self._emergency_accel[k] * dt
                 u = 0.0 if abs(u) <= step else u - math.copysign(step, u)
@@ -581,8 +673,12 @@ class GaitController:
                 y, u, _ = follow(y, u, rest, 0.0, self._emergency_velocity[k], self._stand_accel[k], dt, -_INF, _INF)
             out.append(y)
             velocity.append(u)
-        _keep_in_range(out, velocity)     # a hold braking gently from a fast swing would leave a joint's range
+            accel.append((u - before) / dt)
+        # a hold braking gently from a fast swing would leave a joint's range
+        for k in _keep_in_range(out, velocity):
+            accel[k] = 0.0
         self._output, self._velocity = out, velocity
+        self._ff_velocity, self._ff_accel = list(velocity), accel
         self._time += dt
         self._shape = 0.0
         self._standing = out == self._standing_pose
@@ -598,10 +694,11 @@ class GaitController:
         return self._last
 
     def _setpoints(self, measured: float, limited: bool, clipped: bool) -> Setpoints:
-        out = self._output
+        out, u, a = self._output, self._ff_velocity, self._ff_accel
         return _new_setpoints(Setpoints, (self._time, self._whole + self._fraction, self._shape, out[0], out[1],
                                           out[2], out[3], out[4], out[5], measured, limited, clipped, self._stopping,
-                                          self._standing, self._emergency is not None, self._fault))
+                                          self._standing, self._emergency is not None, self._fault, u[0], u[1], u[2],
+                                          u[3], u[4], u[5], a[0], a[1], a[2], a[3], a[4], a[5]))
 
     # -- the input ---------------------------------------------------------------------------
     def _measured_or_none(self, dt: float, speed_mps, distance_m, *, check_only: bool = False):
@@ -696,19 +793,25 @@ class GaitController:
         return self._reader.stride_frequency_hz(min(max(_finite(speed_mps, "speed", "m/s"), 0.0), self._top))
 
 
-def _keep_in_range(out: list, velocity: list | None) -> None:
+def _keep_in_range(out: list, velocity: list | None) -> list:
     """Clamp each setpoint (deg, in place) to its joint's `JOINT_RANGE_DEG`; a joint held at an end stops (velocity 0).
+
+    Returns the indices of the joints clamped.
 
     The limiter keeps every setpoint inside the gait's envelope; what can still leave the range is
     an emergency hold braking at a low acceleration from a fast swing. The C controller does the same
     (``gd_keep_in_range``) at the same two places: after the targets and limits, and each emergency tick.
     """
+    clamped = []
     for k, (low, high) in enumerate(_RANGES):
         y = out[k]
         if y < low or y > high:
             out[k] = low if y < low else high
+            clamped.append(k)
             if velocity is not None:
                 velocity[k] = 0.0
+    return clamped
+
 
 
 def _smoothstep(x: float) -> float:
@@ -795,11 +898,6 @@ def _stand_accel(error: float, toward: float, v_max: float, a_max: float, target
     return high, _time_to_stand(distance, toward, high, v_max)
 
 
-#: The `PlanRequest` fields a `LookupTable` is built from (`build_table`'s keywords).
-_TABLE_FIELDS = ("population", "gait", "height_cm", "leg_length_m", "model_set", "extrapolate", "method",
-                 "shoulder_factor", "shoulder")
-
-
 def _controller_request(request, options: dict) -> PlanRequest:
     """The controller's `PlanRequest`; refuse what a controller that follows the carrier cannot do."""
     request = PlanRequest.of(request, **options)
@@ -810,7 +908,3 @@ def _controller_request(request, options: dict) -> PlanRequest:
         raise InputValueError(f"GaitController takes no {', '.join(unsupported)} (it follows the carrier from its "
                               "start phase, with the planner's cadence and amplitude and the file's templates)")
     return request
-
-
-def _table_options(request: PlanRequest) -> dict:
-    return {name: getattr(request, name) for name in _TABLE_FIELDS}

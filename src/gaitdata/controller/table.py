@@ -32,10 +32,11 @@ from .._checks import check_positive
 from ..errors import InputValueError
 from ..trajectory import PlanEvaluator, check_shoulder_factor, plan_angles, plan_speed_grid
 from ..trajectory.arm import SHOULDER_RULE_TEXT, fallback_note
+from ..trajectory.request import PlanRequest
 from ..trajectory.writer import coefficients_record
 
-__all__ = ["LookupTable", "TableReader", "build_table", "PHASE_POINTS", "TOLERANCE_DEG", "MIN_TOLERANCE_DEG",
-           "MAX_TABLE_CELLS", "LEG_JOINTS", "TABLE_JOINTS"]
+__all__ = ["LookupTable", "TableReader", "build_table", "table_request", "PHASE_POINTS", "TOLERANCE_DEG",
+           "MIN_TOLERANCE_DEG", "MAX_TABLE_CELLS", "LEG_JOINTS", "TABLE_JOINTS", "TABLE_FIELDS"]
 
 #: Phase nodes per gait cycle (cubic Hermite between them: about 0.001 deg from the planner).
 PHASE_POINTS = 128
@@ -52,6 +53,9 @@ MAX_TABLE_CELLS = 1 << 19
 LEG_JOINTS = ("hip", "knee")
 #: Joints whose curves the table holds (right side; the left side is half a cycle later).
 TABLE_JOINTS = (*LEG_JOINTS, "shoulder")
+#: The `PlanRequest` fields a table is built from (the rest shape samples in time, which a table has not).
+TABLE_FIELDS = ("population", "gait", "height_cm", "leg_length_m", "model_set", "extrapolate", "method",
+                "shoulder_factor", "shoulder")
 #: Phase step (cycles) of the central difference that gives the slopes in phase.
 _SLOPE_STEP_CYCLES = 1e-6
 #: Intervals between two kinks before refinement (below v_lo, the walk -> run band, elsewhere per m/s).
@@ -112,19 +116,37 @@ class LookupTable:
         return cached
 
 
-def build_table(model, *, population: str = "adult", gait: str = "auto", height_cm=None, leg_length_m=None,
-                model_set: str = "refit", extrapolate: bool = False, method: str = "template",
-                shoulder_factor=1.0, max_speed_mps=None, phase_points: int = PHASE_POINTS,
-                tolerance_deg: float = TOLERANCE_DEG, shoulder: str = "data") -> LookupTable:
+def table_request(request: PlanRequest | None, options: dict, *, what: str = "a table") -> PlanRequest:
+    """The `PlanRequest` a table is built from: ``request`` with the keyword ``options`` replacing its fields.
+
+    Refuses (one line) a field a table cannot hold: a start phase, lead leg, cadence or amplitude
+    factor or template library (a table samples the model's own gait over one cycle at every speed).
+    """
+    request = PlanRequest.of(request, **options)
+    defaults = PlanRequest()
+    unused = [name for name in ("start_phase", "lead", "cadence_factor", "amplitude_factor", "templates")
+              if getattr(request, name) != getattr(defaults, name)]
+    if unused:
+        raise InputValueError(f"{what} takes no {', '.join(unused)} (it samples the model's own gait, with the "
+                              f"coefficient file's templates, over a whole cycle at every speed); give only "
+                              f"{', '.join(TABLE_FIELDS)}")
+    return request
+
+
+def build_table(model, *, request: PlanRequest | None = None, max_speed_mps=None, phase_points: int = PHASE_POINTS,
+                tolerance_deg: float = TOLERANCE_DEG, **options) -> LookupTable:
     """Sample the planner on a speed x phase grid for one population, body size and model set.
 
     Parameters
     ----------
     model : GaitModel
-    population, gait, height_cm, leg_length_m, model_set, extrapolate, method
-        As `plan_trajectory`.
-    shoulder_factor, shoulder
-        As `plan_trajectory` (the shoulder rule, ``"data"`` or ``"paper"``, and its factor).
+    request : PlanRequest, optional
+        The plan's options (`TABLE_FIELDS`: population, gait, height_cm, leg_length_m, model_set,
+        extrapolate, method, shoulder_factor, shoulder; as `plan_trajectory`), as the other
+        commands take them.
+    **options
+        `PlanRequest`'s fields as keywords (``population="child"``, ...), replacing the request's
+        (the keywords of before: ``build_table(model, population="child")`` works unchanged).
     max_speed_mps : float, optional
         Top of the table, m/s. Default: the top of the speeds the gaits cover without a gap from 0.
     phase_points : int
@@ -141,10 +163,14 @@ def build_table(model, *, population: str = "adult", gait: str = "auto", height_
     ------
     InputValueError, SpeedDomainError
         Bad options; a top speed the planner refuses (the very errors of `plan_trajectory`).
+    TypeError
+        A keyword that is no `PlanRequest` field (as before).
     """
-    options = dict(population=population, gait=gait, height_cm=height_cm, leg_length_m=leg_length_m,
-                   model_set=model_set, extrapolate=extrapolate, method=method)
-    factor = check_shoulder_factor(shoulder_factor)
+    request = table_request(request, options)
+    options = {name: getattr(request, name) for name in TABLE_FIELDS[:7]}
+    height_cm, leg_length_m, extrapolate = request.height_cm, request.leg_length_m, request.extrapolate
+    shoulder = request.shoulder
+    factor = check_shoulder_factor(request.shoulder_factor)
     points = _phase_points(phase_points)
     tolerance = check_positive(tolerance_deg, "tolerance", "deg")
     if tolerance < MIN_TOLERANCE_DEG:
@@ -269,7 +295,7 @@ def _sample(plan, speeds: np.ndarray, phases: np.ndarray, shoulders: dict) -> di
 class TableReader:
     """Plain-float reads of a `LookupTable`, one per control tick (what `GaitController` calls).
 
-    The controller reads a table only through these four members, so that any table with a
+    The controller reads a table only through these members, so that any table with a
     ``reader()`` giving them (the compact harmonic table of the C export too) drives it:
 
     - ``top_speed_mps``: the highest speed covered, m/s;
@@ -280,7 +306,9 @@ class TableReader:
       (at 0 its limit, the slope of ``v`` over ``f`` on the first grid interval);
     - ``envelope_deg(speed_mps)``: the lowest and highest setpoint over a whole cycle (two lists
       of six, deg, `JOINTS` order) at a speed in ``[0, top]``, never narrower than the table's
-      own curves there.
+      own curves there;
+    - ``motion(speed_mps, phase)``: the setpoints and their derivatives in phase and speed (the
+      controller's feed-forward, `GaitController`).
 
     Interpolation: cubic Hermite in phase (the table's values and slopes), linear in speed;
     stride frequency linear on the planner's grid. The envelope is linear in speed between the
@@ -309,6 +337,8 @@ class TableReader:
                     dy = y[k] - y[j]
                     coefficients += (y[j], m[j], 3 * dy - 2 * m[j] - m[k], m[j] + m[k] - 2 * dy)
         self._coefficients = coefficients
+        # the same cubics as 4-tuples (one index each), for `motion`: (node, joint, phase interval)
+        self._cubics = [tuple(coefficients[k:k + 4]) for k in range(0, len(coefficients), 4)]
         self._node_stride = 4 * points * len(TABLE_JOINTS)
         self._half_cycle = 0.5 * points
         self._knee_offset = 4 * points   # the knee's coefficients follow the hip's at each speed node
@@ -400,6 +430,86 @@ class TableReader:
         o += up
         shoulder_right = a + w * (c[o] + t * (c[o + 1] + t * (c[o + 2] + t * c[o + 3])) - a)
         return [hip_left, hip_right, knee_left, knee_right, shoulder_left, shoulder_right]
+
+
+    def motion(self, speed_mps: float, phase: float) -> tuple[list, list, list, list, list, list]:
+        """The setpoints and their partial derivatives at a speed in [0, top] and right-leg phase (cycles).
+
+        Returns six lists in `JOINTS` order: the angle (deg), d/d phase (deg per cycle), d^2/d phase^2
+        (deg per cycle^2), d/d speed (deg per m/s), d^2/(d phase d speed) (deg per cycle per m/s) and
+        d^2/d speed^2 (deg per (m/s)^2). The same cubics as `angles` (the angle
+        is `angles`' to rounding), differentiated: what the controller's feed-forward needs. Linear
+        in speed, the table's curvature in speed is the step of the speed slope to the nearer
+        neighbouring interval over the distance between the intervals' middles.
+        """
+        nodes = self._nodes
+        i = bisect_right(nodes, speed_mps) - 1
+        if i > self._last_node:
+            i = self._last_node
+        inverse = self._inverse[i]
+        w = (speed_mps - nodes[i]) * inverse
+        points = self._points
+        right = (phase - math.floor(phase)) * points
+        j = int(right)
+        if j >= points:
+            j, right = points - 1, float(points)
+        t = right - j
+        left = right + self._half_cycle
+        if left >= points:
+            left -= points
+        jl = int(left)
+        tl = left - jl
+        square = 2.0 * points * points    # d^2/dt^2 of the cubic is 2 (c2 + 3 c3 t)
+        extra, sign, curvature_scale, other_inverse = self._neighbour(i, w)
+        cubics, up = self._cubics, self._node_stride // 4
+        cells = ((jl, tl, tl * tl), (j, t, t * t))     # JOINTS order: the left side first
+        base, shift = i * up, (extra - i) * up
+        angle, slope, curvature, by_speed, slope_by_speed, by_speed2 = [], [], [], [], [], []
+        for offset in (0, points, 2 * points):
+            for cell, x, xx in cells:
+                o = base + offset + cell
+                c0, c1, c2, c3 = cubics[o]
+                a = c0 + x * (c1 + x * (c2 + x * c3))      # as `angles` (the same rounding)
+                da = c1 + 2.0 * c2 * x + 3.0 * c3 * xx
+                dda = c2 + 3.0 * c3 * x
+                c0, c1, c2, c3 = cubics[o + up]
+                b = c0 + x * (c1 + x * (c2 + x * c3))
+                db = c1 + 2.0 * c2 * x + 3.0 * c3 * xx
+                ddb = c2 + 3.0 * c3 * x
+                angle.append(a + w * (b - a))
+                slope.append((da + w * (db - da)) * points)
+                curvature.append((dda + w * (ddb - dda)) * square)
+                here = (b - a) * inverse
+                by_speed.append(here)
+                slope_by_speed.append((db - da) * points * inverse)
+                if sign:
+                    c0, c1, c2, c3 = cubics[o + shift]
+                    e = c0 + x * (c1 + x * (c2 + x * c3))
+                    there = ((e - b) if sign > 0.0 else (a - e)) * other_inverse
+                    by_speed2.append((there - here) * curvature_scale)
+                else:
+                    by_speed2.append(0.0)
+        return angle, slope, curvature, by_speed, slope_by_speed, by_speed2
+
+
+    def _neighbour(self, i: int, w: float) -> tuple[int, float, float, float]:
+        """For `motion`'s d^2/d speed^2: the nearer neighbouring interval of interval i at fraction w.
+
+        Linear in speed, the table's curvature in speed sits in the slopes' steps at the nodes
+        (dense where it is large): the step to the neighbour over the distance between the two
+        intervals' middles. The neighbour shares a node with interval i; returns its other node
+        ``extra``, the side (+1 above, -1 below, 0 none), 1 / that distance (signed) and the
+        neighbour's 1 / width.
+        """
+        nodes = self._nodes
+        if w >= 0.5 and i < self._last_node:
+            extra, sign, other = i + 2, 1.0, i + 1
+        elif w < 0.5 and i > 0:
+            extra, sign, other = i - 1, -1.0, i - 1
+        else:
+            return i, 0.0, 0.0, 0.0
+        scale = sign / (0.5 * (nodes[max(i, other) + 1] - nodes[min(i, other)]))
+        return extra, sign, scale, self._inverse[other]
 
 
 def _node_extrema(cubics: np.ndarray) -> tuple[list, list]:

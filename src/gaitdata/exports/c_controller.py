@@ -78,6 +78,8 @@ typedef struct {
     gd_real angles_deg[GD_JOINTS];  /* setpoints, deg, GD_HIP_LEFT .. GD_SHOULDER_RIGHT */
     gd_real measured_speed_mps;     /* the measured speed clipped to [0, top] */
     int limited, clipped, stopping, standing, emergency, fault;
+    gd_real velocity_dps[GD_JOINTS];  /* feed-forward: each setpoint's velocity, deg/s (0 standing) ... */
+    gd_real accel_dps2[GD_JOINTS];    /* ... and acceleration, deg/s^2 (the limited motion where a limit acted) */
 } gd_setpoints;
 
 typedef struct {                    /* the whole state; the caller owns it (no heap) */
@@ -88,9 +90,9 @@ typedef struct {                    /* the whole state; the caller owns it (no h
     gd_real previous_speed, previous_distance, previous_increment;
     gd_real shape, inverse_length, since_start, settle_from, since_stop;
     gd_real stop_t[4], stop_v[4], stop_a0, stop_elapsed, emergency_time, limit_delay, stood_at;
-    gd_real fraction, fraction_error, last_measured;
+    gd_real fraction, fraction_error, last_measured, phase_rate, shape_rate;
     gd_real output[GD_JOINTS], velocity[GD_JOINTS], limiter_velocity[GD_JOINTS], previous_target[GD_JOINTS];
-    gd_real stand_accel[GD_JOINTS], previous_output[GD_JOINTS];
+    gd_real stand_accel[GD_JOINTS], accel[GD_JOINTS];   /* velocity, accel: the feed-forward (and an emergency's) */
     long long whole;
     int moving, clean, has_distance, mode, stop_nodes, stopping, emergency, fault, standing, limiter;
     int has_stood_at, last_limited, last_clipped, waiting;
@@ -311,7 +313,11 @@ static void gd_fill(const gd_controller *c, gd_real measured, int limited, int c
     out->phase_cycles = c->whole;
     out->phase_fraction = c->fraction;
     out->speed_mps = c->shape;
-    for (k = 0; k < GD_JOINTS; ++k) out->angles_deg[k] = c->output[k];
+    for (k = 0; k < GD_JOINTS; ++k) {
+        out->angles_deg[k] = c->output[k];
+        out->velocity_dps[k] = c->velocity[k];
+        out->accel_dps2[k] = c->accel[k];
+    }
     out->measured_speed_mps = measured;
     out->limited = limited;
     out->clipped = clipped;
@@ -339,8 +345,21 @@ static void gd_keep_in_range(gd_controller *c) {
         gd_real low = (gd_real)gd_joint_low_deg[k], high = (gd_real)gd_joint_high_deg[k];
         if (c->output[k] < low || c->output[k] > high) {
             c->output[k] = c->output[k] < low ? low : high;
-            c->velocity[k] = c->limiter_velocity[k] = GD_R(0.0);
+            c->velocity[k] = c->limiter_velocity[k] = c->accel[k] = GD_R(0.0);
         }
+    }
+}
+
+/* Step 8: the targets' velocity and acceleration by the chain rule from the table's partials and the rates of the
+   phase (cycles/s, cycles/s^2) and of the shape speed (m/s^2, m/s^3). */
+static void gd_target_motion(gd_controller *c, gd_real motion[GD_MOTION_TERMS][GD_JOINTS], gd_real phase_rate,
+                             gd_real shape_rate, gd_real phase_accel, gd_real shape_accel) {
+    gd_real p2 = phase_rate * phase_rate, pv = GD_R(2.0) * phase_rate * shape_rate, v2 = shape_rate * shape_rate;
+    int k;
+    for (k = 0; k < GD_JOINTS; ++k) {
+        c->velocity[k] = motion[GD_D_PHASE][k] * phase_rate + motion[GD_D_SPEED][k] * shape_rate;
+        c->accel[k] = motion[GD_D_PHASE2][k] * p2 + motion[GD_D_PHASE_SPEED][k] * pv + motion[GD_D_SPEED2][k] * v2
+                    + motion[GD_D_PHASE][k] * phase_accel + motion[GD_D_SPEED][k] * shape_accel;
     }
 }
 
@@ -417,8 +436,16 @@ int gd_reset(gd_controller *c, gd_real speed_mps, gd_real phase) {
     c->previous_dt = GD_R(0.0);
     gd_table_angles(speed, c->fraction, c->output);
     for (k = 0; k < GD_JOINTS; ++k) {
-        c->velocity[k] = c->limiter_velocity[k] = c->stand_accel[k] = GD_R(0.0);
-        c->previous_target[k] = c->previous_output[k] = c->output[k];
+        c->velocity[k] = c->accel[k] = c->limiter_velocity[k] = c->stand_accel[k] = GD_R(0.0);
+        c->previous_target[k] = c->output[k];
+    }
+    /* the feed-forward of a carrier moving steadily at the speed (the limiter starts at rest) */
+    c->phase_rate = speed > GD_R(0.0) ? gd_table_stride_frequency_hz(speed) : GD_R(0.0);
+    c->shape_rate = GD_R(0.0);
+    if (!c->limiter && speed > GD_R(0.0)) {
+        gd_real motion[GD_MOTION_TERMS][GD_JOINTS];
+        gd_table_motion(speed, c->fraction, motion);
+        gd_target_motion(c, motion, c->phase_rate, GD_R(0.0), GD_R(0.0), GD_R(0.0));
     }
     c->standing = speed == GD_R(0.0) && gd_at_standing_pose(c);
     gd_remember(c, speed, 0, 0, 0);
@@ -503,9 +530,7 @@ gd_real gd_emergency_stop(gd_controller *c, int mode, gd_real stand_time_s) {
     int k;
     gd_real longest = GD_R(0.0);
     if (mode != GD_STAND) mode = GD_HOLD;
-    if (c->emergency == 0 && c->previous_dt > GD_R(0.0)) {      /* the setpoints' velocities now, deg/s */
-        for (k = 0; k < GD_JOINTS; ++k) c->velocity[k] = (c->output[k] - c->previous_output[k]) / c->previous_dt;
-    }
+    /* the joints' velocities now: the feed-forward's (c->velocity) */
     if (mode == GD_HOLD) {
         for (k = 0; k < GD_JOINTS; ++k)
             longest = gd_max(longest, GD_FABS(c->velocity[k]) / c->config.emergency_accel_dps2[k]);
@@ -528,7 +553,7 @@ gd_real gd_emergency_stop(gd_controller *c, int mode, gd_real stand_time_s) {
 static void gd_emergency_tick(gd_controller *c, gd_real dt, gd_setpoints *out) {
     int k;
     for (k = 0; k < GD_JOINTS; ++k) {
-        gd_real y = c->output[k], u = c->velocity[k];
+        gd_real y = c->output[k], u = c->velocity[k], before = u;
         if (c->emergency == GD_HOLD) {
             gd_real step = c->config.emergency_accel_dps2[k] * dt;
             u = GD_FABS(u) <= step ? GD_R(0.0) : u - gd_copysign(step, u);
@@ -539,6 +564,7 @@ static void gd_emergency_tick(gd_controller *c, gd_real dt, gd_setpoints *out) {
         }
         c->output[k] = y;
         c->velocity[k] = u;
+        c->accel[k] = (u - before) / dt;
     }
     gd_keep_in_range(c);
     c->time += dt;
@@ -641,12 +667,12 @@ static gd_real gd_advance(gd_controller *c, gd_real dt, gd_real estimate, gd_rea
 /* Keep the setpoints and their velocities; whether the legs stand (and how late the limits made it). */
 static void gd_finish(gd_controller *c, const gd_real *targets, gd_real dt, gd_real shape) {
     int k, was = c->standing, targets_stand;
-    for (k = 0; k < GD_JOINTS; ++k) {     /* velocities only when an emergency stop asks */
-        c->previous_output[k] = c->output[k];
-        c->output[k] = targets[k];
-    }
+    for (k = 0; k < GD_JOINTS; ++k) c->output[k] = targets[k];
     c->previous_dt = dt;
     gd_keep_in_range(c);
+    if (shape == GD_R(0.0) && gd_at_standing_pose(c)) {     /* standing: no motion */
+        for (k = 0; k < GD_JOINTS; ++k) c->velocity[k] = c->accel[k] = GD_R(0.0);
+    }
     targets_stand = shape == GD_R(0.0) && (c->stopping || c->waiting || !c->moving);
     if (targets_stand && !c->has_stood_at) {
         c->has_stood_at = 1;
@@ -660,7 +686,8 @@ static void gd_finish(gd_controller *c, const gd_real *targets, gd_real dt, gd_r
 
 static int gd_tick(gd_controller *c, gd_real dt, int kind, gd_real value, gd_setpoints *out) {
     gd_reading r;
-    gd_real tracked, estimate, shape, gained, inverse, targets[GD_JOINTS];
+    gd_real tracked, estimate, shape, gained, inverse, advance, phase_rate, shape_rate, targets[GD_JOINTS];
+    gd_real motion[GD_MOTION_TERMS][GD_JOINTS];
     int limited = 0, k;
     if (dt >= GD_R(0.0) && dt < GD_MIN_DT_S) {      /* a zero (or sub-microsecond) tick reads them again */
         gd_setpoints_now(c, out);
@@ -715,8 +742,9 @@ static int gd_tick(gd_controller *c, gd_real dt, int kind, gd_real value, gd_set
     }
     shape = gd_advance(c, dt, estimate, tracked, &gained);     /* steps 5 and 6 */
     inverse = GD_R(1.0) / gd_table_stride_length_m(shape);
+    advance = gained * GD_R(0.5) * (inverse + c->inverse_length);
     {   /* compensated (Kahan) sum: a float build keeps the fraction to an ulp over any run */
-        gd_real step = gained * GD_R(0.5) * (inverse + c->inverse_length) - c->fraction_error;
+        gd_real step = advance - c->fraction_error;
         gd_real sum = c->fraction + step;
         c->fraction_error = (sum - c->fraction) - step;
         c->fraction = sum;
@@ -728,16 +756,27 @@ static int gd_tick(gd_controller *c, gd_real dt, int kind, gd_real value, gd_set
         c->whole += (long long)whole;
         c->fraction -= whole;
     }
+    phase_rate = advance / dt;                          /* step 8's rates */
+    shape_rate = (shape - c->shape) / dt;
     c->shape = shape;
     c->time += dt;
-    gd_table_angles(shape, c->fraction, targets);       /* step 7 */
+    gd_table_motion(shape, c->fraction, motion);        /* step 7 */
+    gd_target_motion(c, motion, phase_rate, shape_rate, (phase_rate - c->phase_rate) / dt,
+                     (shape_rate - c->shape_rate) / dt);
+    c->phase_rate = phase_rate;
+    c->shape_rate = shape_rate;
+    for (k = 0; k < GD_JOINTS; ++k) targets[k] = motion[GD_ANGLE][k];
     if (c->limiter) {
         gd_real lows[GD_JOINTS], highs[GD_JOINTS];
         gd_table_envelope(shape, lows, highs);
         for (k = 0; k < GD_JOINTS; ++k) {
             gd_real y = c->output[k], u = c->limiter_velocity[k], target = targets[k];
-            limited |= gd_follow(&y, &u, target, (target - c->previous_target[k]) / dt, c->config.max_velocity_dps[k],
-                                 c->config.max_accel_dps2[k], dt, lows[k], highs[k]);
+            if (gd_follow(&y, &u, target, (target - c->previous_target[k]) / dt, c->config.max_velocity_dps[k],
+                          c->config.max_accel_dps2[k], dt, lows[k], highs[k])) {
+                limited = 1;      /* a limited joint's feed-forward: the follower's motion */
+                c->accel[k] = (u - c->limiter_velocity[k]) / dt;
+                c->velocity[k] = u;
+            }
             c->limiter_velocity[k] = u;
             c->previous_target[k] = target;
             targets[k] = y;

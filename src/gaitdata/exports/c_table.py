@@ -25,7 +25,7 @@ __all__ = ["table_header", "table_source", "c_files", "describe", "TABLE_FUNCTIO
            "REAL_MACROS_C"]
 
 #: The entry points the ``.h`` declares (every one takes any input).
-TABLE_FUNCTIONS = ("gd_table_top_speed_mps", "gd_table_angles", "gd_table_stride_frequency_hz",
+TABLE_FUNCTIONS = ("gd_table_top_speed_mps", "gd_table_angles", "gd_table_motion", "gd_table_stride_frequency_hz",
                    "gd_table_stride_length_m", "gd_table_envelope", "gd_angles_deg", "gd_stride_frequency_hz")
 
 #: The arithmetic type, chosen at compile time (the header part).
@@ -97,6 +97,17 @@ extern const float gd_envelope_high_deg[(GD_SPEED_NODES - 1) * 3];
    infinite -> 0 (only its fraction is used). */
 gd_real gd_table_top_speed_mps(void);                      /* m/s */
 void gd_table_angles(gd_real speed_mps, gd_real phase, gd_real out_deg[GD_JOINTS]);
+/* The angles and their partial derivatives (the feed-forward's chain rule): out[GD_ANGLE] deg,
+   [GD_D_PHASE] deg/cycle, [GD_D_PHASE2] deg/cycle^2, [GD_D_SPEED] deg/(m/s), [GD_D_PHASE_SPEED]
+   deg/(cycle m/s), [GD_D_SPEED2] deg/(m/s)^2; each GD_JOINTS in joint order. */
+#define GD_MOTION_TERMS 6
+#define GD_ANGLE 0
+#define GD_D_PHASE 1
+#define GD_D_PHASE2 2
+#define GD_D_SPEED 3
+#define GD_D_PHASE_SPEED 4
+#define GD_D_SPEED2 5
+void gd_table_motion(gd_real speed_mps, gd_real phase, gd_real out[GD_MOTION_TERMS][GD_JOINTS]);
 gd_real gd_table_stride_frequency_hz(gd_real speed_mps);   /* Hz */
 gd_real gd_table_stride_length_m(gd_real speed_mps);       /* m; v_lo / f(v_lo) below v_lo */
 void gd_table_envelope(gd_real speed_mps, gd_real low_deg[GD_JOINTS], gd_real high_deg[GD_JOINTS]);
@@ -153,21 +164,28 @@ static gd_real gd_node_slope(const gd_real *w, int i, int n, int corner) {
     return (left * h_right + right * h_left) / (h_left + h_right);
 }
 
-/* The cubic Hermite in speed on [i, i + 1] at fraction s, from the window w (corner: see gd_node_slope). */
-static gd_real gd_cubic(const gd_real *w, int i, gd_real s, int corner) {
+/* The cubic Hermite in speed on [i, i + 1] at fraction s, from the window w (corner: see gd_node_slope): its
+   value, and its first and second derivative per m/s (out[0..2]); the value is returned. */
+static gd_real gd_cubic_terms(const gd_real *w, int i, gd_real s, int corner, gd_real out[3]) {
     gd_real h = gd_width(i), y0 = w[2], d = w[3] - w[2];
     gd_real m0 = gd_node_slope(w, i, i, corner) * h, m1 = gd_node_slope(w, i, i + 1, corner) * h;
-    return y0 + s * (m0 + s * ((GD_R(3.0) * d - GD_R(2.0) * m0 - m1) + s * (m0 + m1 - GD_R(2.0) * d)));
+    gd_real a = GD_R(3.0) * d - GD_R(2.0) * m0 - m1, b = m0 + m1 - GD_R(2.0) * d;
+    out[0] = y0 + s * (m0 + s * (a + s * b));
+    out[1] = (m0 + s * (GD_R(2.0) * a + GD_R(3.0) * s * b)) / h;
+    out[2] = (GD_R(2.0) * a + GD_R(6.0) * s * b) / (h * h);
+    return out[0];
 }
 
-/* The cubic is linear in the window's values: its weights on the six nodes around [i, i + 1] at s, found
-   once per read (the cubic of each unit window), serve every coefficient. */
-static void gd_weights(int i, gd_real s, gd_real weight[6]) {
-    gd_real unit[6];
+/* The cubic is linear in the window's values: its weights on the six nodes around [i, i + 1] at s (and those of
+   its first and second derivative in speed, per m/s), found once per read (the cubic of each unit window), serve
+   every coefficient. */
+static void gd_weights(int i, gd_real s, gd_real weight[3][6]) {
+    gd_real unit[6], terms[3];
     int k, m;
     for (k = 0; k < 6; ++k) {
         for (m = 0; m < 6; ++m) unit[m] = m == k ? GD_R(1.0) : GD_R(0.0);
-        weight[k] = gd_cubic(unit, i, s, -1);
+        gd_cubic_terms(unit, i, s, -1, terms);
+        for (m = 0; m < 3; ++m) weight[m][k] = terms[m];
     }
 }
 
@@ -182,27 +200,72 @@ static gd_real gd_coefficient(const int16_t *code, const float *scale, int width
     return sum * (gd_real)scale[column];
 }
 
-/* One joint's Fourier series: right side at the phase, left side half a cycle later ((-1)^k). */
-static void gd_series(const int16_t *code, const float *scale, int harmonics, int i, const gd_real *weight,
-                      const gd_real *cs, const gd_real *sn, gd_real *left, gd_real *right) {
-    int width = 2 * harmonics + 1, k;
-    gd_real r = gd_coefficient(code, scale, width, 0, i, weight), l = r;
-    for (k = 1; k <= harmonics; ++k) {
-        gd_real t = gd_coefficient(code, scale, width, 2 * k - 1, i, weight) * cs[k]
-                  + gd_coefficient(code, scale, width, 2 * k, i, weight) * sn[k];
-        r += t;
-        l += (k & 1) ? -t : t;
+/* One joint's Fourier series and its derivatives: right side at the phase (out[term][right]), left side half a
+   cycle later ((-1)^k, out[term][right - 1]). Each coefficient is found once per derivative order in speed m
+   (weight[m]); its terms in phase follow: d/d phase of a cos + b sin (2 pi k phase) is 2 pi k (b cos - a sin),
+   d^2/d phase^2 is -(2 pi k)^2 (a cos + b sin). The terms of order m in speed start at GD_MOTION_TERMS index
+   m (7 - m) / 2 (0, 3, 5: angle, d/d speed, d^2/d speed^2), 3 - m of them (0, 1, 2 in phase). */
+static void gd_series(const int16_t *code, const float *scale, int harmonics, int i, gd_real weight[3][6],
+                      const gd_real *amplitude, const gd_real *cs, const gd_real *sn, int right,
+                      gd_real out[GD_MOTION_TERMS][GD_JOINTS]) {
+    int width = 2 * harmonics + 1, k, m, j;
+    gd_real stand = (gd_real)gd_stand_deg[right / 2], r[GD_MOTION_TERMS], l[GD_MOTION_TERMS];
+    for (j = 0; j < GD_MOTION_TERMS; ++j) r[j] = GD_R(0.0);
+    for (m = 0; m < 3; ++m) {      /* the mean, and the standing pose's share: stand (1 - a) and its derivatives */
+        r[m * (7 - m) / 2] = gd_coefficient(code, scale, width, 0, i, weight[m])
+                           + stand * ((m == 0 ? GD_R(1.0) : GD_R(0.0)) - amplitude[m]);
     }
-    *left = l;
-    *right = r;
+    for (j = 0; j < GD_MOTION_TERMS; ++j) l[j] = r[j];
+    for (k = 1; k <= harmonics; ++k) {
+        gd_real turn = GD_TWO_PI * (gd_real)k;
+        for (m = 0; m < 3; ++m) {
+            gd_real a = gd_coefficient(code, scale, width, 2 * k - 1, i, weight[m]);
+            gd_real b = gd_coefficient(code, scale, width, 2 * k, i, weight[m]);
+            gd_real t[3];
+            t[0] = a * cs[k] + b * sn[k];
+            t[1] = turn * (b * cs[k] - a * sn[k]);
+            t[2] = -turn * turn * t[0];
+            for (j = 0; j < 3 - m; ++j) {
+                r[m * (7 - m) / 2 + j] += t[j];
+                l[m * (7 - m) / 2 + j] += (k & 1) ? -t[j] : t[j];
+            }
+        }
+    }
+    for (j = 0; j < GD_MOTION_TERMS; ++j) {
+        out[j][right - 1] = l[j];
+        out[j][right] = r[j];
+    }
 }
 
 gd_real gd_table_top_speed_mps(void) { return (gd_real)gd_speed_mps[GD_SPEED_NODES - 1]; }
 
 void gd_table_angles(gd_real speed_mps, gd_real phase, gd_real out_deg[GD_JOINTS]) {
-    gd_real v = gd_clip_speed(speed_mps), s, weight[6], cs[GD_MAX_HARMONIC + 1], sn[GD_MAX_HARMONIC + 1];
+    gd_real motion[GD_MOTION_TERMS][GD_JOINTS];
+    int k;
+    gd_table_motion(speed_mps, phase, motion);
+    for (k = 0; k < GD_JOINTS; ++k) out_deg[k] = motion[GD_ANGLE][k];
+}
+
+void gd_table_motion(gd_real speed_mps, gd_real phase, gd_real out[GD_MOTION_TERMS][GD_JOINTS]) {
+    gd_real v = gd_clip_speed(speed_mps), s, weight[3][6], cs[GD_MAX_HARMONIC + 1], sn[GD_MAX_HARMONIC + 1];
+    gd_real amplitude[3] = {GD_R(1.0), GD_R(0.0), GD_R(0.0)};
     int i = gd_locate(v, &s), k;
     gd_weights(i, s, weight);
+    if (v < (gd_real)gd_lowest_mps) {
+        /* below v_lo the angle is stand + a (series - stand), a = 6x^5 - 15x^4 + 10x^3, x = v / v_lo: a and its
+           derivatives in speed go into the coefficients' weights (the product rule), the stand's share into
+           gd_series */
+        gd_real lowest = (gd_real)gd_lowest_mps, x = v / lowest;
+        amplitude[0] = x * x * x * (x * (GD_R(6.0) * x - GD_R(15.0)) + GD_R(10.0));
+        amplitude[1] = GD_R(30.0) * x * x * (x - GD_R(1.0)) * (x - GD_R(1.0)) / lowest;
+        amplitude[2] = GD_R(60.0) * x * (x - GD_R(1.0)) * (GD_R(2.0) * x - GD_R(1.0)) / (lowest * lowest);
+        for (k = 0; k < 6; ++k) {
+            gd_real w0 = weight[0][k], w1 = weight[1][k];
+            weight[2][k] = amplitude[2] * w0 + GD_R(2.0) * amplitude[1] * w1 + amplitude[0] * weight[2][k];
+            weight[1][k] = amplitude[1] * w0 + amplitude[0] * w1;
+            weight[0][k] = amplitude[0] * w0;
+        }
+    }
     if (!isfinite(phase)) phase = GD_R(0.0);
     phase -= GD_FLOOR(phase);
     cs[0] = GD_R(1.0);
@@ -213,21 +276,13 @@ void gd_table_angles(gd_real speed_mps, gd_real phase, gd_real out_deg[GD_JOINTS
         cs[k] = cs[k - 1] * cs[1] - sn[k - 1] * sn[1];
         sn[k] = sn[k - 1] * cs[1] + cs[k - 1] * sn[1];
     }
-    gd_series(gd_hip_code, gd_hip_scale, @K_HIP@, i, weight, cs, sn, &out_deg[0], &out_deg[1]);
-    gd_series(gd_knee_code, gd_knee_scale, @K_KNEE@, i, weight, cs, sn, &out_deg[2], &out_deg[3]);
-    gd_series(gd_shoulder_code, gd_shoulder_scale, @K_SHOULDER@, i, weight, cs, sn, &out_deg[4], &out_deg[5]);
-    if (v < (gd_real)gd_lowest_mps) {   /* standing amplitude a = 6x^5 - 15x^4 + 10x^3, x = v / v_lo */
-        gd_real x = v / (gd_real)gd_lowest_mps;
-        gd_real a = x * x * x * (x * (GD_R(6.0) * x - GD_R(15.0)) + GD_R(10.0));
-        for (k = 0; k < GD_JOINTS; ++k) {
-            gd_real stand = (gd_real)gd_stand_deg[k / 2];
-            out_deg[k] = stand + a * (out_deg[k] - stand);
-        }
-    }
+    gd_series(gd_hip_code, gd_hip_scale, @K_HIP@, i, weight, amplitude, cs, sn, 1, out);
+    gd_series(gd_knee_code, gd_knee_scale, @K_KNEE@, i, weight, amplitude, cs, sn, 3, out);
+    gd_series(gd_shoulder_code, gd_shoulder_scale, @K_SHOULDER@, i, weight, amplitude, cs, sn, 5, out);
 }
 
 gd_real gd_table_stride_frequency_hz(gd_real speed_mps) {
-    gd_real v = gd_clip_speed(speed_mps), s, w[6];
+    gd_real v = gd_clip_speed(speed_mps), s, w[6], terms[3];
     int i, k;
     if (v < (gd_real)gd_lowest_mps) return (gd_real)gd_stride_hz[GD_LOWEST_NODE] * v / (gd_real)gd_lowest_mps;
     i = gd_locate(v, &s);
@@ -235,7 +290,7 @@ gd_real gd_table_stride_frequency_hz(gd_real speed_mps) {
         int node = i - 2 + k;
         w[k] = (node >= 0 && node < GD_SPEED_NODES) ? (gd_real)gd_stride_hz[node] : GD_R(0.0);
     }
-    return gd_cubic(w, i, s, GD_LOWEST_NODE);
+    return gd_cubic_terms(w, i, s, GD_LOWEST_NODE, terms);
 }
 
 gd_real gd_table_stride_length_m(gd_real speed_mps) {

@@ -27,6 +27,7 @@ import numpy as np
 from .._atomic import atomic_open, atomic_pair
 from .._version import __version__
 from ..controller.compact import CompactTable
+from ..controller.feedforward import FEED_FORWARD_RULE
 from ..controller.table import TABLE_JOINTS
 from ..trajectory.writer import PHASE_DEFINITION, format_rows, header_lines, json_ready
 
@@ -84,6 +85,9 @@ def compact_metadata(table: CompactTable, *, options: dict | None = None) -> dic
     """What made the compact table, how to read it, its error and size (JSON-ready; no arrays)."""
     body = {
         "rule": COMPACT_RULE,
+        "feed_forward": FEED_FORWARD_RULE + " The series and the cubics in speed differentiate exactly (d/d phase of "
+                        "a cos + b sin (2 pi k phase) is 2 pi k (b cos - a sin)); below v_lo by the product rule "
+                        "with the amplitude a.",
         "speed_nodes": int(table.speeds_mps.size), "lowest_speed_mps": float(table.lowest_speed_mps),
         "max_error_deg": table.info.get("max_error_deg"),
         "max_error_checked": "against the planner (plan_angles on the table's SpeedPlan), both sides, every joint, "

@@ -41,6 +41,7 @@ from .._checks import check_choice
 from .._version import __version__
 from ..controller import TABLE_JOINTS, GaitController, LookupTable
 from ..controller.compact import CompactTable
+from ..controller.feedforward import FEED_FORWARD_RULE
 from ..errors import InputValueError
 from ..trajectory import plan_angles
 from ..trajectory.writer import check_csv_path, format_rows, header_lines
@@ -158,6 +159,9 @@ def table_metadata(table: LookupTable, *, options: dict | None = None, error_deg
     """What made the table and how to read it (JSON-ready; no arrays; the layout of `export_metadata`)."""
     body = {
         "interpolation": INTERPOLATION,
+        "feed_forward": FEED_FORWARD_RULE + " Here dA/dphase is the cubic's (from the values and slopes), dA/dspeed "
+                        "the linear interpolation's (a step at each node: d2A/dspeed2 is the step to the nearer "
+                        "neighbouring interval over the distance between the intervals' middles).",
         "speed_nodes": int(table.speeds_mps.size), "phase_points": int(table.phase_points),
         "stride_nodes": int(table.stride_speeds_mps.size),
         "max_error_deg": None if error_deg is None else float(error_deg),

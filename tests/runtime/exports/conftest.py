@@ -106,7 +106,7 @@ def run_python(table, history) -> list:
             s = _TICKS[kind](controller, args)
             rows.append([0, s.time_s, controller.phase_cycles, controller.phase_fraction, s.speed_mps, *s[3:9],
                          s.measured_speed_mps, int(s.limited), int(s.clipped), int(s.stopping), int(s.standing),
-                         int(s.emergency), int(s.fault)])
+                         int(s.emergency), int(s.fault), *s.velocity_dps, *s.accel_dps2])
         else:
             _COMMANDS[kind](controller, args)
     return rows

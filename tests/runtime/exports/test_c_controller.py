@@ -20,6 +20,15 @@ DT = 1.0 / RATE_HZ
 #: Largest angle difference C - Python, deg (the issue's: float64 0.01, float32 0.05).
 TOLERANCE_DEG = {True: 0.01, False: 0.05}
 ANGLES = slice(5, 11)
+FLAGS = slice(12, 18)
+VELOCITY = slice(18, 24)
+ACCEL = slice(24, 30)
+#: Largest feed-forward difference C - Python, as a share of the history's peak (float64, float32): the float
+#: build's shape speed differenced over a tick (its rate) and over two (its change) carries float32 rounding, and
+#: where a follower (limits, an emergency stand) switches from accelerating to braking, float32 may switch a tick
+#: apart (its velocity then differs by up to A dt and its acceleration by up to A for that tick; measured: velocity
+#: 0.0022 of the peak, acceleration 0.021).
+FEED_FORWARD_SHARE = {True: {"velocity": 1e-6, "accel": 1e-4}, False: {"velocity": 5e-3, "accel": 5e-2}}
 FUZZ = Path(__file__).parent / "c" / "fuzz.c"
 SANITIZE = ("-fsanitize=address,undefined,float-cast-overflow", "-fno-sanitize-recover=all", "-fno-omit-frame-pointer",
             "-g")
@@ -167,9 +176,13 @@ def test_c_controller_follows_the_python_controller(cc, tables, programs, name, 
         phase = lambda rows: rows[:, 2] + rows[:, 3]   # noqa: E731
         assert np.abs(phase(c) - phase(python)).max() <= 1e-5        # cycles: the compensated sum keeps it
     if double:
-        np.testing.assert_array_equal(c[:, -6:], python[:, -6:])    # limited .. fault, every tick
+        np.testing.assert_array_equal(c[:, FLAGS], python[:, FLAGS])    # limited .. fault, every tick
         assert np.abs(c[:, 11] - python[:, 11]).max() <= 1e-9        # the measured speed
         assert np.abs(c[:, 4] - python[:, 4]).max() <= 1e-6          # the shape speed
+    for name, columns in (("velocity", VELOCITY), ("accel", ACCEL)):    # the feed-forward
+        scale = max(1.0, np.abs(python[:, columns]).max())
+        share = np.abs(c[:, columns] - python[:, columns]).max() / scale
+        assert share <= FEED_FORWARD_SHARE[double][name], (name, share, scale)
     low = min(lo for lo, _ in JOINT_RANGE_DEG.values())
     high = max(hi for _, hi in JOINT_RANGE_DEG.values())
     assert np.isfinite(c).all() and low <= c[:, ANGLES].min() and c[:, ANGLES].max() <= high

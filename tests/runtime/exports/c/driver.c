@@ -7,7 +7,7 @@
  *   s DT SPEED | d DT DISTANCE | n DT       one tick: speed, distance or no input; prints a row
  *   stop T | resume | hold | stand T | reset SPEED PHASE | size
  * A row: status time whole fraction shape angle0..angle5 measured limited clipped stopping standing
- * emergency fault.
+ * emergency fault velocity0..velocity5 accel0..accel5 (the feed-forward).
  */
 #include <math.h>
 #include <stdio.h>
@@ -22,8 +22,11 @@ static void row(int status, const gd_setpoints *s) {
     printf("%d %.17g %lld %.17g %.17g", status, (double)s->time_s, s->phase_cycles, (double)s->phase_fraction,
            (double)s->speed_mps);
     for (k = 0; k < GD_JOINTS; ++k) printf(" %.17g", (double)s->angles_deg[k]);
-    printf(" %.17g %d %d %d %d %d %d\n", (double)s->measured_speed_mps, s->limited, s->clipped, s->stopping,
+    printf(" %.17g %d %d %d %d %d %d", (double)s->measured_speed_mps, s->limited, s->clipped, s->stopping,
            s->standing, s->emergency, s->fault);
+    for (k = 0; k < GD_JOINTS; ++k) printf(" %.17g", (double)s->velocity_dps[k]);
+    for (k = 0; k < GD_JOINTS; ++k) printf(" %.17g", (double)s->accel_dps2[k]);
+    printf("\n");
 }
 
 int main(void) {

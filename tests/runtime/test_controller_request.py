@@ -1,0 +1,73 @@
+"""The controller's tables take a `PlanRequest` as the other commands do (issue 20's leftover); old keywords work."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+import gaitdata.cli.table as table_command
+from gaitdata.cli import main
+from gaitdata.controller import build_compact_table, build_table
+from gaitdata.errors import InputValueError
+from gaitdata.trajectory.request import PlanRequest
+
+CHILD = PlanRequest(population="child", height_cm=120.0, shoulder_factor=0.5)
+SMALL = {"phase_points": 32, "tolerance_deg": 0.05}
+
+
+def _same_lookup(a, b) -> bool:
+    return (np.array_equal(a.speeds_mps, b.speeds_mps) and a.info == b.info
+            and all(np.array_equal(a.angles_deg[j], b.angles_deg[j]) for j in a.angles_deg))
+
+
+def test_build_table_takes_a_request_or_its_keywords_alike(model):
+    """``build_table(request=r)`` is the table of the old keywords; a keyword replaces the request's field."""
+    by_request = build_table(model, request=CHILD, **SMALL)
+    by_keywords = build_table(model, population="child", height_cm=120.0, shoulder_factor=0.5, **SMALL)
+    assert _same_lookup(by_request, by_keywords) and by_request.info["population"] == "child"
+    adult = build_table(model, request=CHILD, population="adult", **SMALL)
+    assert adult.info["population"] == "adult" and adult.info["height_cm"] == 120.0 and adult.shoulder_factor == 0.5
+
+
+def test_build_compact_table_takes_a_request_or_its_keywords_alike(model):
+    """The compact table too: the same codes and nodes from a request as from its keywords."""
+    options = {"harmonics": {"hip": 4, "knee": 4, "shoulder": 4}, "tolerance_deg": 2.0}
+    by_request = build_compact_table(model, request=CHILD, **options)
+    by_keywords = build_compact_table(model, population="child", height_cm=120.0, shoulder_factor=0.5, **options)
+    assert np.array_equal(by_request.speeds_mps, by_keywords.speeds_mps)
+    assert all(np.array_equal(by_request.codes[j], by_keywords.codes[j]) for j in by_request.codes)
+    assert by_request.info == by_keywords.info
+
+
+@pytest.mark.parametrize("field, value", [("start_phase", 0.25), ("lead", "left"), ("cadence_factor", 0.5),
+                                          ("amplitude_factor", 0.5)])
+def test_a_table_refuses_what_it_cannot_hold(model, field, value):
+    """A start phase, lead leg, cadence or amplitude factor is refused in one line naming it; a non-field is a
+    TypeError as before.
+    """
+    with pytest.raises(InputValueError, match=field):
+        build_table(model, request=PlanRequest(**{field: value}), **SMALL)
+    with pytest.raises(TypeError, match="speed_mps"):
+        build_table(model, speed_mps=1.0)
+
+
+def test_the_table_command_hands_the_planner_a_request(model, tmp_path, monkeypatch):
+    """``gaitdata table`` builds its table from a `PlanRequest` (``plan_request``), as ``trajectory`` does."""
+    seen = []
+    real = table_command.build_table
+
+    def spy(model, **options):
+        seen.append(options)
+        return real(model, **options)
+
+    monkeypatch.setattr(table_command, "build_table", spy)
+    out = tmp_path / "child.json"
+    assert main(["table", "--out", str(out), "--population", "child", "--height-cm", "120",
+                 "--shoulder-factor", "0.5", "--phase-points", "32", "--tolerance-deg", "0.05"]) == 0
+    (options,) = seen
+    assert options["request"] == CHILD.replace(method="template")
+    assert set(options) == {"request", "max_speed_mps", "tolerance_deg", "phase_points"}
+    document = json.loads(out.read_text())
+    assert document["table"]["population"] == "child" and document["table"]["shoulder_factor"] == 0.5
