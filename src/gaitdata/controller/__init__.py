@@ -24,6 +24,7 @@ drives `GaitController(table=...)` as well.
 from __future__ import annotations
 
 from .compact import COMPACT_TOLERANCE_DEG, HARMONICS, CompactReader, CompactTable, build_compact_table
+from .drive import MotorSetpoints, motor_setpoints
 from .limits import MotorLimiter, braking_speed
 from .loop import (
                    DISTANCE_JUMP_M,
@@ -45,4 +46,5 @@ __all__ = ["GaitController", "Setpoints", "MotorLimiter", "LookupTable", "TableR
            "StandstillThresholds", "StandstillDetector", "CarrierTracker", "braking_speed", "SPEED_FILTER_HZ",
            "STANDSTILL_MPS", "MAX_DT_S", "SPEED_JUMP_MPS", "DISTANCE_JUMP_M", "START_BLEND_S", "SETTLE_S",
            "STAND_TIME_S", "PHASE_POINTS", "TOLERANCE_DEG", "LEG_JOINTS", "TABLE_JOINTS", "CompactTable",
-           "CompactReader", "build_compact_table", "HARMONICS", "COMPACT_TOLERANCE_DEG"]
+           "CompactReader", "build_compact_table", "HARMONICS", "COMPACT_TOLERANCE_DEG", "MotorSetpoints",
+           "motor_setpoints"]

@@ -42,7 +42,7 @@ line by line; every constant is named once below, with its unit):
    ``"hold"`` brakes each joint's velocity to 0 at the emergency acceleration limit (no overshoot),
    ``"stand"`` drives each joint to standing with the follower, at the gentlest acceleration
    (within the emergency limits) that gets there within ``stand_time_s``. Last, every setpoint is
-   kept inside `JOINT_RANGE_DEG` (a joint held at an end of its range stops there: `_keep_in_range`).
+   kept inside `JOINT_RANGE_DEG` (a joint held at an end of its range stops there: `keep_in_range`).
 8. **Feed-forward** (`Setpoints.velocity_dps`, `Setpoints.accel_dps2`). The rates of this tick:
    the phase's ``p' = dphase / dt`` (step 5's advance) and the shape speed's
    ``v' = (v_shape - v_shape_previous) / dt``, and their change ``p'' = (p' - p'_previous) / dt``,
@@ -70,17 +70,35 @@ change steeply with speed), and the start detector's evidence on a noisy sensor 
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
 
-from .._checks import check_positive, to_number
+from .._checks import check_positive
 from ..errors import InputValueError
-from ..trajectory.control_points import JOINT_RANGE_DEG
 from ..trajectory.output import JOINTS
 from ..trajectory.profiles import MAX_ACCEL_MPS2
 from ..trajectory.request import PlanRequest
 from ..trajectory.stop import shortest_stop_s, stop_profile
+from .drive import MotorSetpoints, joint_map_of, motor_setpoints
+from .emergency import (
+    INNER_HIGH_DEG,
+    INNER_LOW_DEG,
+    STAND_TIME_S,
+    EmergencyStop,
+    keep_in_range,
+)
 from .feedforward import target_motion
-from .limits import MotorLimiter, follow, joint_limits
+from .inputs import (
+    DISTANCE_JUMP_M,
+    MAX_DT_S,
+    MAX_PHASE_CYCLES,
+    MIN_DT_S,
+    SPEED_JUMP_MPS,
+    CarrierInput,
+    finite_number,
+    odd_dt,
+    split_phase,
+)
+from .limits import MotorLimiter, joint_limits
+from .setpoints import Setpoints
 from .standstill import StandstillDetector, StandstillThresholds
 from .table import PHASE_POINTS, TOLERANCE_DEG, LookupTable, build_table
 from .tracker import CarrierTracker
@@ -92,124 +110,16 @@ __all__ = ["GaitController", "Setpoints", "SPEED_FILTER_HZ", "STANDSTILL_MPS", "
 SPEED_FILTER_HZ = 5.0
 #: Speeds below this never start the legs on a noisy sensor, m/s (`StandstillThresholds.start_drift_mps`).
 STANDSTILL_MPS = StandstillThresholds().start_drift_mps
-#: Longest tick accepted, s; a longer one is a fault (the legs would jump).
-MAX_DT_S = 0.1
-#: Shorter ticks (a double call) are read as dt = 0: the setpoints again, nothing advanced, s.
-MIN_DT_S = 1e-6
-#: Largest change of a measured speed in one tick beyond MAX_ACCEL_MPS2 * dt, m/s (sensor noise); more is a fault.
-SPEED_JUMP_MPS = 1.0
-#: Largest change of a distance increment from the previous one beyond MAX_ACCEL_MPS2 * dt^2, m; more is a fault.
-DISTANCE_JUMP_M = 0.05
 #: After a start, the shape speed is eased in over this time, s.
 START_BLEND_S = 0.1
 #: After the carrier stops, the shape speed goes to 0 (the legs to standing) over this time, s.
 SETTLE_S = 0.05
-#: Default time for `GaitController.emergency_stop` ``"stand"``, s.
-STAND_TIME_S = 0.3
-#: Largest start phase, cycles (the whole count stays a 63-bit integer in C).
-MAX_PHASE_CYCLES = 2.0 ** 62
-#: "stand" aims at this share of its time, s / s (the discrete follower needs a tick or two more).
-_STAND_MARGIN = 0.9
-#: Bisection steps for the stand's acceleration.
-_STAND_ITERATIONS = 60
 _INF = math.inf
-#: Each setpoint's range (low, high), deg, `JOINTS` order: `JOINT_RANGE_DEG`, the last guard before the motors.
-_RANGES = tuple(JOINT_RANGE_DEG[joint.split("_")[0]] for joint in JOINTS)
-#: Setpoints inside [_INNER_LOW, _INNER_HIGH] are inside every joint's range (one test per tick, not six).
-_INNER_LOW, _INNER_HIGH = max(low for low, _ in _RANGES), min(high for _, high in _RANGES)
 #: Builds a `Setpoints` from a tuple without NamedTuple's argument handling (once per tick).
 _new_setpoints = tuple.__new__
 
 
-class Setpoints(NamedTuple):
-    """One tick's setpoints: the trajectory columns (`COLUMNS`, in order) and what happened.
-
-    Attributes
-    ----------
-    time_s : float
-        Time since the controller was reset, s (the sum of ``dt_s``).
-    phase : float
-        Right-leg phase, gait cycles, cumulative (0 = right heel contact; left leg = phase + 0.5);
-        `GaitController.phase_fraction` and ``phase_cycles`` hold it without rounding.
-    speed_mps : float
-        The shape speed: the speed whose gait the legs show, m/s.
-    hip_left_deg, hip_right_deg, knee_left_deg, knee_right_deg, shoulder_left_deg, shoulder_right_deg : float
-        Setpoints, deg, flexion positive (hip = thigh to the vertical).
-    measured_speed_mps : float
-        The measured speed (or distance increment / dt) clipped to [0, top], m/s.
-    limited : bool
-        A motor limit changed at least one setpoint this tick.
-    clipped : bool
-        The input was negative, above the top speed, or a distance behind the furthest one reached.
-    stopping : bool
-        `GaitController.stop` is in force.
-    standing : bool
-        The carrier is taken as stationary and every setpoint is at the standing pose.
-    emergency : bool
-        An emergency stop (or a fault's hold) is in force.
-    fault : bool
-        A fault input was seen since the last `GaitController.reset` (the legs hold).
-    hip_left_velocity_dps, ..., shoulder_right_velocity_dps : float
-        Feed-forward: each setpoint's velocity, deg/s (`JOINTS` order; the names of
-        ``gaitdata trajectory --derivatives``): the derivative of the motion the setpoints make, that
-        of the limited motion where a motor limit, an emergency stop or the joint's range acted, 0
-        standing.
-    hip_left_accel_dps2, ..., shoulder_right_accel_dps2 : float
-        Feed-forward: each setpoint's acceleration, deg/s^2 (the same).
-
-    Notes
-    -----
-    The feed-forward fields come last with defaults (0), so a `Setpoints` built or unpacked by
-    position as before keeps working; `Setpoints.velocity_dps` and `Setpoints.accel_dps2` give them
-    as tuples in `JOINTS` order. How they are computed: `gaitdata.controller.loop` step 8.
-    """
-
-    time_s: float
-    phase: float
-    speed_mps: float
-    hip_left_deg: float
-    hip_right_deg: float
-    knee_left_deg: float
-    knee_right_deg: float
-    shoulder_left_deg: float
-    shoulder_right_deg: float
-    measured_speed_mps: float
-    limited: bool
-    clipped: bool
-    stopping: bool
-    standing: bool = False
-    emergency: bool = False
-    fault: bool = False
-    hip_left_velocity_dps: float = 0.0
-    hip_right_velocity_dps: float = 0.0
-    knee_left_velocity_dps: float = 0.0
-    knee_right_velocity_dps: float = 0.0
-    shoulder_left_velocity_dps: float = 0.0
-    shoulder_right_velocity_dps: float = 0.0
-    hip_left_accel_dps2: float = 0.0
-    hip_right_accel_dps2: float = 0.0
-    knee_left_accel_dps2: float = 0.0
-    knee_right_accel_dps2: float = 0.0
-    shoulder_left_accel_dps2: float = 0.0
-    shoulder_right_accel_dps2: float = 0.0
-
-    @property
-    def angles_deg(self) -> tuple:
-        """The six setpoints, deg, `JOINTS` order."""
-        return self[3:9]
-
-    @property
-    def velocity_dps(self) -> tuple:
-        """The six feed-forward velocities, deg/s, `JOINTS` order."""
-        return self[16:22]
-
-    @property
-    def accel_dps2(self) -> tuple:
-        """The six feed-forward accelerations, deg/s^2, `JOINTS` order."""
-        return self[22:28]
-
-
-class GaitController:
+class GaitController(CarrierInput, EmergencyStop):
     """Leg, knee and shoulder setpoints that follow a carrier's measured speed or distance in real time.
 
     Parameters
@@ -241,6 +151,9 @@ class GaitController:
     table : LookupTable, optional
         A table already built (the options above that shape it are then not used); any object
         with a ``reader()`` giving `TableReader`'s members.
+    joint_map : JointMap, str or Path, optional
+        The drives' map (sign, offset, gear ratio, encoder counts; a `JointMap` or the path of a
+        ``--joint-map`` CSV): `motor` gives each tick's setpoints on the drives' side with it.
 
     Notes
     -----
@@ -252,8 +165,10 @@ class GaitController:
                  speed_filter_hz=SPEED_FILTER_HZ, max_velocity_dps=None, max_accel_dps2=None,
                  phase_points: int = PHASE_POINTS, tolerance_deg: float = TOLERANCE_DEG,
                  table: LookupTable | None = None, emergency_velocity_dps=None, emergency_accel_dps2=None,
-                 standstill=None, **options):
+                 standstill=None, joint_map=None, **options):
         request = _controller_request(request, options)
+        #: The drives' `JointMap` (`motor`); the identity without ``joint_map``.
+        self.joint_map = joint_map_of(joint_map)
         omega = None if speed_filter_hz is None else 2 * math.pi * check_positive(
             speed_filter_hz, "speed filter frequency", "Hz")
         limiter = MotorLimiter.of(max_velocity_dps, max_accel_dps2)
@@ -262,7 +177,7 @@ class GaitController:
         accel = joint_limits(max_accel_dps2 if emergency_accel_dps2 is None else emergency_accel_dps2,
                         "emergency max acceleration", "deg/s^2")
         self._thresholds = StandstillThresholds.of(standstill)
-        start = _phase(request.start_phase, "start phase")
+        start = split_phase(request.start_phase, "start phase")
         if table is None:
             if model is None:
                 raise InputValueError("GaitController needs a GaitModel (or a LookupTable as table=)")
@@ -350,6 +265,14 @@ class GaitController:
         """How the table was planned (`LookupTable.info`)."""
         return getattr(self.table, "info", {})
 
+    def motor(self, setpoints: Setpoints | None = None) -> MotorSetpoints:
+        """The drives' position, velocity and acceleration (counts or motor deg) of the last tick (or ``setpoints``).
+
+        The joint map (``joint_map=``) as the file exports apply it (`JointMap.position`,
+        `JointMap.rate_scale`): the numbers a file written with ``--joint-map`` holds.
+        """
+        return motor_setpoints(self._last if setpoints is None else setpoints, self.joint_map)
+
     # -- state -------------------------------------------------------------------------------
     def reset(self, *, speed_mps: float = 0.0, phase: float | None = None) -> Setpoints:
         """Start again at a speed (m/s, default standing) and phase (cycles; default: keep the current one).
@@ -360,7 +283,7 @@ class GaitController:
         """
         speed = min(check_positive(speed_mps, "speed", "m/s", allow_zero=True), self._top)
         if phase is not None:
-            self._whole, self._fraction = _phase(phase, "phase")
+            self._whole, self._fraction = split_phase(phase, "phase")
         self._time = 0.0
         self._carrier = self._legs = self._legs_walked = 0.0
         self._previous_speed = speed          # the last measured speed (speed input), m/s
@@ -446,47 +369,6 @@ class GaitController:
         """Follow the measured speed again after `stop`."""
         self._stopping = False
 
-    def emergency_stop(self, mode: str = "hold", *, stand_time_s: float = STAND_TIME_S) -> float:
-        """Stop the legs now, whatever the carrier does; lifted only by `reset`.
-
-        Parameters
-        ----------
-        mode : {"hold", "stand"}
-            ``"hold"``: every joint's velocity to 0 by the shortest motion the emergency
-            acceleration limit allows (each joint brakes at it: no overshoot; without limits the
-            joints freeze at once). ``"stand"``: every joint to the standing pose, monotone once
-            it moves toward it, never past it, at the gentlest acceleration (within the emergency
-            limits) that gets there within ``stand_time_s``. (A joint moving toward standing too
-            fast to stop there within its emergency acceleration passes it by the least that
-            allows, ``u^2 / (2 A) - distance``, and comes back.)
-        stand_time_s : float
-            For ``"stand"``, s (> 0).
-
-        Returns
-        -------
-        float
-            How long it takes, s (predicted; longer than ``stand_time_s`` only if the emergency
-            limits do not allow it).
-        """
-        if mode not in ("hold", "stand"):
-            raise InputValueError(f"emergency stop mode {mode!r} must be 'hold' or 'stand'")
-        if self._emergency is None:     # the setpoints' velocities now (the feed-forward), deg/s
-            self._velocity = list(self._ff_velocity)
-        if mode == "hold":
-            self._emergency_time = max(abs(u) / a for u, a in zip(self._velocity, self._emergency_accel))
-        else:
-            target = _STAND_MARGIN * check_positive(stand_time_s, "stand time", "s")
-            self._stand_accel, times = [], []
-            for y, u, rest, v_max, a_max in zip(self._output, self._velocity, self._standing_pose,
-                                                self._emergency_velocity, self._emergency_accel):
-                accel, time = _stand_accel(rest - y, u if rest >= y else -u, v_max, a_max, target,
-                                           self._previous_dt or 0.001)
-                self._stand_accel.append(accel)
-                times.append(time)
-            self._emergency_time = max(times) / _STAND_MARGIN if max(times) <= target else max(times)
-        self._emergency = mode
-        return self._emergency_time
-
     # -- one tick ------------------------------------------------------------------------------
     def update(self, dt_s: float, speed_mps: float | None = None, distance_m: float | None = None) -> Setpoints:
         """Advance one control tick and return its setpoints (the module docstring's steps 1-8).
@@ -515,7 +397,7 @@ class GaitController:
             ``dt_s``, a speed or a distance that is not a number at all; neither or both given;
             a change from speed to distance input or back. (NaN, infinite and jumps are faults.)
         """
-        dt = dt_s if (dt_s.__class__ is float and MIN_DT_S <= dt_s <= MAX_DT_S) else _odd_dt(dt_s)
+        dt = dt_s if (dt_s.__class__ is float and MIN_DT_S <= dt_s <= MAX_DT_S) else odd_dt(dt_s)
         if dt == 0.0:
             return self._last
         if dt != dt:        # a fault dt (NaN marks it): no time to move in
@@ -624,8 +506,8 @@ class GaitController:
     def _finish(self, out: list, dt: float, shape: float) -> None:
         """Keep the setpoints and their velocities; say whether the legs stand (and how late the limits made it)."""
         self._previous_dt = dt
-        if not _INNER_LOW <= min(out) or not max(out) <= _INNER_HIGH:
-            for k in _keep_in_range(out, self._limiter.velocity if self._limiter is not None else None):
+        if not INNER_LOW_DEG <= min(out) or not max(out) <= INNER_HIGH_DEG:
+            for k in keep_in_range(out, self._limiter.velocity if self._limiter is not None else None):
                 self._ff_velocity[k] = self._ff_accel[k] = 0.0      # held at the end of its range
         if shape == 0.0 and out == self._standing_pose:
             self._ff_velocity, self._ff_accel = [0.0] * len(JOINTS), [0.0] * len(JOINTS)
@@ -658,107 +540,12 @@ class GaitController:
             + (3 - 2 * s) * s * s * speeds[k + 1] + (s - 1) * s * s * h * slopes[k + 1]
         return value if value > 0.0 else 0.0
 
-    def _emergency_tick(self, dt: float) -> Setpoints:
-        """One tick of the emergency stop in force (step 7); the input is ignored."""
-        out, velocity, accel = [], [], []
-        hold = self._emergency == "hold"
-        for k, (y, u) in enumerate(zip(self._output, self._velocity)):
-            before = u
-            if hold:
-                step = self._emergency_accel[k] * dt
-                u = 0.0 if abs(u) <= step else u - math.copysign(step, u)
-                y += u * dt
-            else:
-                rest = self._standing_pose[k]
-                y, u, _ = follow(y, u, rest, 0.0, self._emergency_velocity[k], self._stand_accel[k], dt, -_INF, _INF)
-            out.append(y)
-            velocity.append(u)
-            accel.append((u - before) / dt)
-        # a hold braking gently from a fast swing would leave a joint's range
-        for k in _keep_in_range(out, velocity):
-            accel[k] = 0.0
-        self._output, self._velocity = out, velocity
-        self._ff_velocity, self._ff_accel = list(velocity), accel
-        self._time += dt
-        self._shape = 0.0
-        self._standing = out == self._standing_pose
-        self._last = self._setpoints(0.0, False, False)
-        return self._last
-
-    def _raise_fault(self, dt: float) -> Setpoints:
-        """A fault input: latch the flag and hold (step 1; an emergency stop already in force goes on)."""
-        self._fault = True
-        if self._emergency is None:
-            self.emergency_stop("hold")
-        self._last = self._emergency_tick(dt) if dt > 0.0 else self._setpoints(0.0, False, False)
-        return self._last
-
     def _setpoints(self, measured: float, limited: bool, clipped: bool) -> Setpoints:
         out, u, a = self._output, self._ff_velocity, self._ff_accel
         return _new_setpoints(Setpoints, (self._time, self._whole + self._fraction, self._shape, out[0], out[1],
                                           out[2], out[3], out[4], out[5], measured, limited, clipped, self._stopping,
                                           self._standing, self._emergency is not None, self._fault, u[0], u[1], u[2],
                                           u[3], u[4], u[5], a[0], a[1], a[2], a[3], a[4], a[5]))
-
-    # -- the input ---------------------------------------------------------------------------
-    def _measured_or_none(self, dt: float, speed_mps, distance_m, *, check_only: bool = False):
-        """(increment m, exact zero, measured speed m/s clipped, clipped) of this tick's input; None for a fault.
-
-        Not-a-number inputs, neither or both, and switching raise `InputValueError`.
-        """
-        if distance_m is None and speed_mps.__class__ is float and self._mode == "speed":
-            value = speed_mps   # the fast path: a float speed
-        elif speed_mps is not None and distance_m is None:
-            value = to_number(speed_mps, "speed", "m/s")
-            self._set_mode("speed")
-        elif distance_m is not None and speed_mps is None:
-            distance = to_number(distance_m, "distance", "m")
-            self._set_mode("distance")
-            return None if check_only else self._from_distance(dt, distance)
-        elif speed_mps is None and distance_m is None and (self._stopping or self._emergency is not None):
-            return None if check_only else self._from_stop(dt)
-        else:
-            raise InputValueError("give exactly one of speed_mps and distance_m to GaitController.update")
-        if check_only:
-            return None
-        previous = self._previous_speed
-        if not -_INF < value < _INF or abs(value - previous) > SPEED_JUMP_MPS + MAX_ACCEL_MPS2 * dt:
-            return None
-        self._previous_speed = value
-        clipped = value < 0.0 or value > self._top
-        measured = 0.0 if value < 0.0 else (self._top if value > self._top else value)
-        return 0.5 * (value + previous) * dt, value == 0.0, measured, clipped
-
-    def _from_distance(self, dt: float, distance: float):
-        if not -_INF < distance < _INF:
-            return None
-        if self._previous_distance is None:
-            self._previous_distance = distance
-            return 0.0, True, 0.0, False
-        increment = distance - self._previous_distance
-        if abs(increment - self._previous_increment) > DISTANCE_JUMP_M + MAX_ACCEL_MPS2 * dt * dt:
-            return None
-        self._previous_distance, self._previous_increment = distance, increment
-        speed = increment / dt
-        measured = 0.0 if speed < 0.0 else (self._top if speed > self._top else speed)
-        behind = self._carrier + increment < self._legs - 1e-12
-        return increment, increment == 0.0, measured, behind or speed > self._top
-
-    def _from_stop(self, dt: float):
-        """No input while stopping: the carrier is taken to follow the stop profile."""
-        before = self._stop_speed()
-        t = self._stop_elapsed
-        self._stop_elapsed = t + dt
-        after = self._stop_speed()
-        self._stop_elapsed = t
-        return 0.5 * (before + after) * dt, after == 0.0, after, False
-
-    def _set_mode(self, mode: str) -> None:
-        if self._mode is None:
-            self._mode = mode
-        elif self._mode != mode:
-            raise InputValueError(f"this controller follows the carrier's {self._mode}; keep giving it "
-                                  f"(or call reset() before switching to {mode})")
 
     # -- reading the table without state -------------------------------------------------------
     def angles_at(self, speed_mps, phase) -> dict:
@@ -777,8 +564,8 @@ class GaitController:
         import numpy as np
 
         if np.ndim(speed_mps) == 0 and np.ndim(phase) == 0:
-            speed = min(max(_finite(speed_mps, "speed", "m/s"), 0.0), self._top)
-            values = self._reader.angles(speed, _finite(phase, "phase", "cycles"))
+            speed = min(max(finite_number(speed_mps, "speed", "m/s"), 0.0), self._top)
+            values = self._reader.angles(speed, finite_number(phase, "phase", "cycles"))
             return {f"{joint}_deg": value for joint, value in zip(JOINTS, values)}
         speeds, phases = np.broadcast_arrays(np.asarray(speed_mps, dtype=float), np.asarray(phase, dtype=float))
         if not (np.isfinite(speeds).all() and np.isfinite(phases).all()):
@@ -790,28 +577,7 @@ class GaitController:
 
     def stride_frequency_hz(self, speed_mps: float) -> float:
         """Stride frequency (Hz) at a speed (m/s, clipped to [0, top])."""
-        return self._reader.stride_frequency_hz(min(max(_finite(speed_mps, "speed", "m/s"), 0.0), self._top))
-
-
-def _keep_in_range(out: list, velocity: list | None) -> list:
-    """Clamp each setpoint (deg, in place) to its joint's `JOINT_RANGE_DEG`; a joint held at an end stops (velocity 0).
-
-    Returns the indices of the joints clamped.
-
-    The limiter keeps every setpoint inside the gait's envelope; what can still leave the range is
-    an emergency hold braking at a low acceleration from a fast swing. The C controller does the same
-    (``gd_keep_in_range``) at the same two places: after the targets and limits, and each emergency tick.
-    """
-    clamped = []
-    for k, (low, high) in enumerate(_RANGES):
-        y = out[k]
-        if y < low or y > high:
-            out[k] = low if y < low else high
-            clamped.append(k)
-            if velocity is not None:
-                velocity[k] = 0.0
-    return clamped
-
+        return self._reader.stride_frequency_hz(min(max(finite_number(speed_mps, "speed", "m/s"), 0.0), self._top))
 
 
 def _smoothstep(x: float) -> float:
@@ -819,83 +585,6 @@ def _smoothstep(x: float) -> float:
     if x >= 1.0:
         return 1.0
     return x * x * (3.0 - 2.0 * x) if x > 0.0 else 0.0
-
-
-def _odd_dt(dt_s) -> float:
-    """0 for a zero tick, the tick for a good one, NaN for a fault; InputValueError for a non-number."""
-    dt = to_number(dt_s, "dt", "s")
-    if 0.0 <= dt < MIN_DT_S:
-        return 0.0
-    if MIN_DT_S <= dt <= MAX_DT_S:
-        return dt
-    return math.nan
-
-
-def _phase(value, name: str) -> tuple[int, float]:
-    """(whole cycles, fraction in [0, 1)) of a phase given in cycles."""
-    number = to_number(value, name, "cycles")
-    if not abs(number) <= MAX_PHASE_CYCLES:
-        raise InputValueError(f"{name} {number} is not finite or beyond +-2^62 cycles; give a phase in cycles")
-    whole = math.floor(number)
-    fraction = number - whole
-    if fraction >= 1.0:
-        whole, fraction = whole + 1, 0.0
-    return int(whole), fraction
-
-
-def _finite(value, name: str, unit: str) -> float:
-    number = to_number(value, name, unit)
-    if not math.isfinite(number):
-        raise InputValueError(f"{name} {number} is not a finite number; give a value in {unit}")
-    return number
-
-
-def _time_to_stand(error: float, toward: float, accel: float, v_max: float) -> float:
-    """Shortest time (s) to cover ``error`` deg (>= 0) from ``toward`` deg/s (positive toward) to rest, at ``accel``."""
-    t0 = 0.0
-    if toward < 0.0:                      # moving away: brake first
-        t0 = -toward / accel
-        error += toward * toward / (2.0 * accel)
-        toward = 0.0
-    toward = min(toward, v_max)
-    peak = math.sqrt(accel * error + 0.5 * toward * toward)
-    if peak <= v_max:
-        return t0 + (2.0 * peak - toward) / accel
-    cruise = error - (v_max * v_max - toward * toward) / (2.0 * accel) - v_max * v_max / (2.0 * accel)
-    return t0 + (v_max - toward) / accel + cruise / v_max + v_max / accel
-
-
-def _stand_accel(error: float, toward: float, v_max: float, a_max: float, target_s: float,
-                 dt: float) -> tuple[float, float]:
-    """The gentlest acceleration (deg/s^2, <= a_max) that stands within ``target_s`` (s), and the time it takes.
-
-    ``error`` deg to go (its sign is the direction), ``toward`` deg/s toward it, ``dt`` the tick
-    (s). Never below what stops the joint before it would pass standing, braking tick by tick
-    (``toward^2 / (2 (|error| - toward dt))``: the discrete braking covers ``toward dt / 2`` more
-    than the continuous one; a whole tick of margin).
-    """
-    distance = abs(error)
-    top = a_max if a_max < _INF else 1e12
-    if distance == 0.0 and toward == 0.0:
-        return top, 0.0
-    if toward > 0.0 and distance <= toward * dt:
-        return top, _time_to_stand(distance, toward, top, v_max)
-    floor = toward * toward / (2.0 * (distance - toward * dt)) if toward > 0.0 else 0.0
-    if distance == 0.0 or _time_to_stand(distance, toward, top, v_max) > target_s:
-        return top, _time_to_stand(distance, toward, top, v_max)
-    if floor >= top:        # too fast to stop at standing within the limit: the least overshoot it allows
-        return top, _time_to_stand(distance, toward, top, v_max)
-    low = max(floor, 1e-6)
-    if _time_to_stand(distance, toward, low, v_max) <= target_s:
-        return low, _time_to_stand(distance, toward, low, v_max)
-    high = top
-    for _ in range(_STAND_ITERATIONS):
-        middle = math.sqrt(low * high)
-        if _time_to_stand(distance, toward, middle, v_max) <= target_s:
-            high = middle
-        else:
-            low = middle
-    return high, _time_to_stand(distance, toward, high, v_max)
 
 
 def _controller_request(request, options: dict) -> PlanRequest:

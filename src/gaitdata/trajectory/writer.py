@@ -13,7 +13,11 @@ Options (all off by default, so that the default CSV is byte for byte what it al
   exact across blocks;
 - ``units="rad"``: angles in rad (``<joint>_rad``, ``_velocity_radps``, ``_accel_radps2``);
 - ``joint_map``: per joint ``sign`` (+1 or -1) and ``offset_deg`` for drives whose zero or
-  direction differs: written value = sign x angle + offset (velocity and acceleration x sign).
+  direction differs: written value = sign x angle + offset (velocity and acceleration x sign);
+  optionally ``gear_ratio`` (motor turns per joint turn) and ``counts_per_rev`` (encoder counts
+  per motor turn): the motor side, ``(sign x angle + offset) x gear`` deg, or x counts / 360 in
+  counts (columns ``<joint>_counts``, ``_velocity_cps``, ``_accel_cps2``). `JointMap.position`
+  and `JointMap.rate_scale` are the one definition (the controller's `GaitController.motor` too).
 
 ``.npz`` files hold ``values`` (n, C) float64, ``columns`` (C,) and ``metadata`` (the JSON
 document as a string), written as the samples come (memory flat in the duration); read them with
@@ -25,7 +29,6 @@ file. Every block is formatted as it is planned, so memory stays flat however lo
 
 from __future__ import annotations
 
-import csv
 import io
 import json
 import math
@@ -37,11 +40,12 @@ from pathlib import Path
 import numpy as np
 
 from .._atomic import atomic_open, atomic_pair, describe_os_error, is_direct
-from .._checks import check_choice, to_number
+from .._checks import check_choice
 from .._version import __version__
 from ..document import default_path
 from ..errors import InputValueError, OutputError
 from .differences import derivatives
+from .joint_map import JointMap, map_rule, read_joint_map
 
 __all__ = ["PHASE_DEFINITION", "FORMATS", "UNITS", "METADATA_MODES", "JointMap", "read_joint_map",
            "OutputOptions", "Writable", "setpoint_columns", "setpoint_blocks", "metadata_document",
@@ -64,88 +68,10 @@ METADATA_MODES = ("header", "sidecar")
 CSV_BLOCK_ROWS = 8192
 _FORMAT_ID = "gaitdata-setpoints"
 _FORMAT_VERSION = "1.0.0"
-_UNIT_OF_SUFFIX = {"_s": "s", "_mps": "m/s", "_deg": "deg", "_rad": "rad", "_dps": "deg/s", "_radps": "rad/s",
+_UNIT_OF_SUFFIX = {"_counts": "counts", "_cps": "counts/s", "_cps2": "counts/s^2",
+                   "_s": "s", "_mps": "m/s", "_deg": "deg", "_rad": "rad", "_dps": "deg/s", "_radps": "rad/s",
                    "_dps2": "deg/s^2", "_radps2": "rad/s^2", "phase": "cycles"}
 _RAD_SUFFIX = (("_deg", "_rad"), ("_dps", "_radps"), ("_dps2", "_radps2"))
-#: Largest offset a joint map may give, deg.
-_MAX_OFFSET_DEG = 360.0
-
-
-@dataclass(frozen=True)
-class JointMap:
-    """Per-joint sign and offset for drives whose zero or direction differs from the model's.
-
-    Attributes
-    ----------
-    sign : dict
-        Joint (``"knee_left"``, ...) -> +1.0 or -1.0 (default +1).
-    offset_deg : dict
-        Joint -> offset, deg (default 0), added after the sign.
-    source : str or None
-        Where the map was read from.
-    """
-
-    sign: dict
-    offset_deg: dict
-    source: str | None = None
-
-    def to_dict(self) -> dict:
-        """``{joint: {"sign": s, "offset_deg": o}}`` for the joints the map changes, and its source."""
-        return {"source": self.source,
-                "joints": {j: {"sign": self.sign.get(j, 1.0), "offset_deg": self.offset_deg.get(j, 0.0)}
-                           for j in sorted(set(self.sign) | set(self.offset_deg))}}
-
-
-def read_joint_map(path, *, joints) -> JointMap:
-    """Read a joint map CSV: columns ``joint``, ``sign`` (+1 or -1) and ``offset_deg``; ``#`` comments.
-
-    Parameters
-    ----------
-    path : str or Path
-    joints : sequence of str
-        The joints a map may name (`JOINTS`).
-
-    Returns
-    -------
-    JointMap
-
-    Raises
-    ------
-    InputValueError
-        Missing file or columns, an unknown or repeated joint, a sign other than +1/-1, an offset
-        that is not a finite number within +-360 deg.
-    """
-    path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputValueError(f"joint map {path}: cannot read it ({exc.__class__.__name__})") from None
-    lines = [line.split("#", 1)[0] for line in text.splitlines()]
-    rows = [row for row in csv.reader(line for line in lines if line.strip())]
-    if not rows or [c.strip() for c in rows[0]] != ["joint", "sign", "offset_deg"]:
-        raise InputValueError(f"joint map {path}: the first row must be the columns joint,sign,offset_deg")
-    sign, offset = {}, {}
-    for number, row in enumerate(rows[1:], start=2):
-        cells = [c.strip() for c in row]
-        if len(cells) != 3:
-            raise InputValueError(f"joint map {path}, row {number}: give joint,sign,offset_deg")
-        joint = cells[0]
-        if joint not in joints:
-            raise InputValueError(f"joint map {path}, row {number}: unknown joint {joint!r}; "
-                                  f"use {', '.join(joints)}")
-        if joint in sign:
-            raise InputValueError(f"joint map {path}, row {number}: joint {joint} is given twice")
-        s = to_number(cells[1], f"sign of {joint}", "(+1 or -1)")
-        if s not in (1.0, -1.0):
-            raise InputValueError(f"joint map {path}, row {number}: sign {cells[1]!r} of {joint} must be +1 or -1")
-        o = to_number(cells[2], f"offset of {joint}", "deg")
-        if not (math.isfinite(o) and abs(o) <= _MAX_OFFSET_DEG):
-            raise InputValueError(f"joint map {path}, row {number}: offset {cells[2]!r} of {joint} must be a "
-                                  f"finite number of deg within +-{_MAX_OFFSET_DEG:g}")
-        sign[joint], offset[joint] = s, o
-    return JointMap(sign, offset, str(path))
-
-
 def coefficients_record(model) -> dict:
     """Which coefficient file made an output: its path, ``values_version``, ``content_sha256``, ``values_note``."""
     path = model.path if model.path is not None else default_path()
@@ -224,6 +150,10 @@ def setpoint_columns(columns, options: OutputOptions) -> tuple[str, ...]:
     out = list(columns)
     if options.derivatives:
         out += [c[:-4] + "_velocity_dps" for c in angles] + [c[:-4] + "_accel_dps2" for c in angles]
+    mapping = options.joint_map
+    if mapping is not None and mapping.counts_per_rev:
+        joint_of = {name: c[:-4] for c in angles for name in (c, c[:-4] + "_velocity_dps", c[:-4] + "_accel_dps2")}
+        out = [mapping.column(c, joint_of[c]) if c in joint_of else c for c in out]
     if options.units == "rad":
         out = [_to_rad_name(c) for c in out]
     return tuple(out)
@@ -258,11 +188,11 @@ def setpoint_blocks(source, options: OutputOptions, *, rate_hz: float) -> Iterat
             continue
         block = np.array(block, dtype=float)   # a copy: the source's buffer is not changed
         for joint, (row, derived) in zip(joints, rows_of):
-            sign = mapping.sign.get(joint, 1.0) if mapping else 1.0
-            offset = mapping.offset_deg.get(joint, 0.0) if mapping else 0.0
-            block[row] = (sign * block[row] + offset) * scale
+            unit = 1.0 if mapping is not None and mapping.in_counts(joint) else scale    # counts: no rad
+            block[row] = (mapping.position(joint, block[row]) if mapping else block[row]) * unit
+            rate = (mapping.rate_scale(joint) if mapping else 1.0) * unit
             for other in derived:
-                block[other] *= sign * scale
+                block[other] *= rate
         yield block
 
 
@@ -319,7 +249,7 @@ def metadata_document(source, columns: tuple, options: OutputOptions, *, fmt: st
                         "(five samples), numpy.gradient's second-order ones within two samples of the ends: "
                         "the differences motor_requirements uses") if options.derivatives else None,
         "joint_map": None if options.joint_map is None else dict(
-            options.joint_map.to_dict(), rule="written = sign x angle + offset_deg (velocity, acceleration x sign)"),
+            options.joint_map.to_dict(), rule=map_rule(options.joint_map)),
         "gaits_used": plan.get("gaits_used"),
         "notes": plan.get("notes"),
         "options": dict(options.options),
