@@ -34,21 +34,21 @@ gaitdata chooses here, and every preset's notes say so:
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import json
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import numpy as np
-
 from . import document as _document
+from ._checks import check_positive
 from .errors import CoefficientFileError, InputValueError
 from .parameters import KMH_PER_MPS
-from .scaling import G_MPS2, trapezoid
-from .trajectory.differences import derivatives
+from .scaling import G_MPS2
+from .scenario_checks import check_run
+from .trajectory.body import body_height_m
 from .trajectory.evaluate import plan_trajectory
-from .trajectory.motors import motor_requirements
 from .trajectory.request import PlanRequest
 from .trajectory.scurves import motion_profile
 from .trajectory.sizing import SIZING_RATE_HZ, motor_sizing
@@ -148,6 +148,9 @@ class Preset:
         What a user must be told (sources, choices, caveats).
     record : dict
         The data file's row (values with their ``sources``).
+    leg_length_m : float or None
+        A leg length given instead of the height (`resized`), m; the plan scales by it, and
+        `height_m` is the height the model's rule gives it. None: the height decides.
     """
 
     name: str
@@ -169,6 +172,7 @@ class Preset:
     protocol_gait_word: str
     notes: tuple
     record: dict = field(repr=False, compare=False)
+    leg_length_m: float | None = None
 
     @property
     def speed_kmh(self) -> float:
@@ -213,12 +217,87 @@ class Preset:
         return PlanRequest.of(PlanRequest.of(request, **self.plan_options(gait=gait, model=model)), **options)
 
     def plan_options(self, *, gait: str | None = None, model=None) -> dict:
-        """`plan_request`'s preset fields as keywords: population, height, gait, shoulder rule and factor."""
+        """`plan_request`'s preset fields as keywords: population, body size, gait, shoulder rule and factor."""
         if gait is None and model is not None:
             gait = preset_gait(model, self)
-        return {"population": self.target_class, "height_cm": self.height_m * 100.0, "gait": gait or "auto",
-                "shoulder_factor": self.shoulder_factor,
-                "shoulder": "paper" if self.shoulder_factor == 0 else "data"}
+        return dict(self.size_options(), population=self.target_class, gait=gait or "auto",
+                    shoulder_factor=self.shoulder_factor, shoulder="paper" if self.shoulder_factor == 0 else "data")
+
+    def size_options(self) -> dict:
+        """The body size the preset plans: ``height_cm`` and ``leg_length_m`` (one of them None)."""
+        if self.leg_length_m is not None:
+            return {"height_cm": None, "leg_length_m": self.leg_length_m}
+        return {"height_cm": self.height_m * 100.0, "leg_length_m": None}
+
+    def resized(self, model, *, height_cm: float | None = None, leg_length_m: float | None = None) -> Preset:
+        """The preset for another body: a height (cm), or a leg length (m); the notes say so.
+
+        With a leg length the plan scales by it and `height_m` (the OSI skeleton's, the notes') is
+        the height the model's leg-length rule gives it (`height_for_leg_length_m`, labelled derived).
+        The population stays the preset's. Neither given: the preset itself.
+
+        Raises
+        ------
+        InputValueError
+            Both given, or a size the model does not take (its message).
+        """
+        if height_cm is None and leg_length_m is None:
+            return self
+        if height_cm is not None and leg_length_m is not None:
+            raise InputValueError("give either height_cm or leg_length_m, not both")
+        height_m, how = body_height_m(model, population=self.target_class, height_cm=height_cm,
+                                      leg_length_m=leg_length_m)
+        given = f"{how} (--height-cm)" if height_cm is not None else f"{how} (--leg-length-m)"
+        source = (f"{given}: the run's choice instead of the preset's {self.height_m:g} m "
+                  f"(the preset's target: {self.height_source}); population {self.target_class} as the preset's")
+        return dataclasses.replace(self, height_m=height_m, height_source=source, leg_length_m=leg_length_m,
+                                   notes=_renoted(self.notes, self.height_source, source))
+
+    def with_length(self, *, steady_m: float | None = None, duration_s: float | None = None) -> Preset:
+        """The preset with another steady part: ``steady_m`` m at the speed, or a whole run of ``duration_s`` s.
+
+        ``duration_s`` is the whole run (first sample to last): the steady part is what the
+        preset's standing, start and stop leave of it (a stationary preset stands it all). The
+        start, the stop and the standing before and after stay the preset's; the notes say what
+        changed. Neither given: the preset itself.
+
+        Raises
+        ------
+        InputValueError
+            Both given; ``steady_m`` for the stationary preset (it has no speed to hold); a duration
+            not longer than the preset's standing, start and stop; a value not > 0.
+        """
+        if steady_m is None and duration_s is None:
+            return self
+        if steady_m is not None and duration_s is not None:
+            raise InputValueError("give either --steady-m (the steady part, m) or --duration (the whole run, s), "
+                                  "not both")
+        if steady_m is not None:
+            steady_m = check_positive(steady_m, "--steady-m", "m")
+            if not self.moving:
+                raise InputValueError(f"--steady-m {steady_m:g}: preset {self.name} stands (no speed to hold); "
+                                      "give --duration S for its standing time")
+            steady_s = steady_m / self.speed_mps
+            rule = (f"{steady_m:g} m at the speed ({steady_s:.3g} s): --steady-m, the run's choice instead of the "
+                    f"preset's {self.steady_s:.3g} s")
+        else:
+            duration_s = check_positive(duration_s, "--duration", "s")
+            fixed = self.duration_s - self.steady_s
+            steady_s = duration_s - fixed
+            if steady_s <= 0:
+                raise InputValueError(f"--duration {duration_s:g} s: preset {self.name}'s standing, start and stop "
+                                      f"take {fixed:.4g} s; give more, or --steady-m D")
+            rule = (f"{steady_s:.4g} s (--duration {duration_s:g} s for the whole run, less {fixed:.4g} s of "
+                    f"standing, start and stop): the run's choice instead of the preset's {self.steady_s:.3g} s")
+        return dataclasses.replace(self, steady_s=steady_s, steady_rule=rule,
+                                   notes=_renoted(self.notes, self.steady_rule, rule))
+
+
+def _renoted(notes: tuple, old: str, new: str) -> tuple:
+    """``notes`` with the text ``old`` replaced by ``new`` where a note says it; else with ``new`` added."""
+    if not any(old in note for note in notes):
+        return tuple(notes) + (new,)
+    return tuple(note.replace(old, new) for note in notes)
 
 
 def presets(path=None) -> list[Preset]:
@@ -317,7 +396,7 @@ def _preset(row: dict, rows: list) -> Preset:
 
 def froude_number(model, preset: Preset) -> tuple[float, float]:
     """(Froude number v^2 / (g L), leg length L in m) of the preset's target at its speed (L by the model's rule)."""
-    leg = model.leg_length_m(population=preset.target_class, gait="walk", height_cm=preset.height_m * 100.0)
+    leg = model.leg_length_m(population=preset.target_class, gait="walk", **preset.size_options())
     return preset.speed_mps ** 2 / (G_MPS2 * leg), leg
 
 
@@ -363,7 +442,7 @@ def _explicit_run_note(model, preset: Preset) -> str:
     """What an explicit run of a walking preset does: a labelled choice, or refused below the running data."""
     if "run" not in model.gaits(population=preset.target_class):
         return "; there is no running model for this target"
-    leg = model.leg_length_m(population=preset.target_class, gait="run", height_cm=preset.height_m * 100.0)
+    leg = model.leg_length_m(population=preset.target_class, gait="run", **preset.size_options())
     run_lo, _ = model.speed_domain_mps(population=preset.target_class, gait="run", leg_length_m=leg)
     if preset.speed_mps < run_lo:
         return (f"; an explicit run (gait='run', --gait run) is refused: the running data start at {run_lo:.2f} m/s "
@@ -382,7 +461,7 @@ def steady_parameters(model, preset: Preset, *, gait: str | None = None):
         return None
     options = preset.plan_options(gait=gait, model=model)
     return model.params(preset.speed_mps, population=options["population"], height_cm=options["height_cm"],
-                        gait=options["gait"])
+                        leg_length_m=options["leg_length_m"], gait=options["gait"])
 
 
 @dataclass
@@ -398,7 +477,8 @@ class ScenarioRun:
 
 
 def run_preset(model, name, *, rate_hz: float = 1000.0, gait: str | None = None, safe_stop_at_s: float | None = None,
-               request: PlanRequest | None = None, **options) -> ScenarioRun:
+               steady_m: float | None = None, duration_s: float | None = None, request: PlanRequest | None = None,
+               **options) -> ScenarioRun:
     """Plan a preset (by name or `Preset`) at ``rate_hz``.
 
     Parameters
@@ -409,10 +489,13 @@ def run_preset(model, name, *, rate_hz: float = 1000.0, gait: str | None = None,
         Setpoint rate, Hz.
     gait : {"walk", "run"}, optional
         An explicit gait instead of the preset's (`preset_gait`; labelled in the notes).
+    steady_m, duration_s : float, optional
+        The steady part's distance (m) or the whole run's length (s) instead of the preset's
+        (`Preset.with_length`).
     request, **options
         As `plan_trajectory` (e.g. ``extrapolate``, ``lead``, ``amplitude_factor`` from
         `fit_to_limits`); the preset sets population, height, gait and shoulder (`Preset.plan_request`),
-        keywords replace them.
+        keywords replace them; ``height_cm`` or ``leg_length_m`` resize the preset (`Preset.resized`).
     safe_stop_at_s : float, optional
         Command a safe stop (`safe_stop_at`) at this time instead of the preset's stop.
 
@@ -421,6 +504,8 @@ def run_preset(model, name, *, rate_hz: float = 1000.0, gait: str | None = None,
     ScenarioRun
     """
     preset = name if isinstance(name, Preset) else get_preset(name)
+    preset = preset.with_length(steady_m=steady_m, duration_s=duration_s).resized(
+        model, height_cm=options.pop("height_cm", None), leg_length_m=options.pop("leg_length_m", None))
     profile, phases = preset.profile()
     plan = preset.plan_request(gait=gait, model=model, request=request, **options)
     notes = list(preset.notes)
@@ -436,63 +521,6 @@ def run_preset(model, name, *, rate_hz: float = 1000.0, gait: str | None = None,
         trajectory = plan_trajectory(model, profile, rate_hz, duration_s=phases["duration_s"], request=plan)
     notes += list(trajectory.notes) + list(trajectory.plan.get("motion_notes", []))
     return ScenarioRun(preset, trajectory, profile, phases, notes, stop)
-
-
-def _check_reach_and_steady(run: ScenarioRun, speed: np.ndarray, time_s: np.ndarray, out: dict) -> None:
-    """``reach_distance_m`` and ``max_speed_error_kmh``, with their limits.
-
-    None where a safe stop came first: the speed never reached, or no steady sample before the stop.
-    """
-    preset = run.preset
-    moving = np.flatnonzero(speed > 0)
-    at_speed = np.flatnonzero(np.isclose(speed, preset.speed_mps, rtol=0, atol=1e-9))
-    out["reach_distance_m"] = None
-    if moving.size and at_speed.size:
-        part = slice(max(int(moving[0]) - 1, 0), int(at_speed[0]) + 1)
-        out["reach_distance_m"] = float(trapezoid(speed[part], time_s[part]))
-    out["reach_limit_m"] = preset.acceleration_distance_m
-    begin, end = run.phases["steady_s"]
-    if run.stop is not None:
-        end = min(end, run.stop.begins_s)
-    steady = (time_s >= begin) & (time_s <= end)
-    out["max_speed_error_kmh"] = float(np.abs(speed[steady] - preset.speed_mps).max() * KMH_PER_MPS) \
-        if steady.any() else None
-    out["tolerance_kmh"] = preset.speed_tolerance_mps * KMH_PER_MPS
-
-
-def check_run(run: ScenarioRun) -> dict:
-    """The acceptance checks of a run, from its samples (independent of how they were planned).
-
-    Returns
-    -------
-    dict
-        ``reach_distance_m`` (travelled from the first move to the first sample at the speed, by
-        the trapezoid rule on the samples; None if a safe stop came before the speed was reached) and
-        ``reach_limit_m``; ``max_speed_error_kmh`` in the steady phase before any safe stop (None if
-        there is none) and ``tolerance_kmh``; ``still_when_standing`` (every joint at 0 deg wherever
-        the speed is 0); ``arms_still`` (every shoulder sample 0, when the preset keeps them still);
-        ``max_velocity_step_dps`` (largest change of a joint's velocity between two samples) beside
-        ``velocity_step_bound_dps`` (peak acceleration x sample time x 1.5: what a continuous velocity allows).
-    """
-    t = run.trajectory
-    speed, time_s = t.speed_mps, t.time_s
-    preset = run.preset
-    out = {}
-    if preset.moving:
-        _check_reach_and_steady(run, speed, time_s, out)
-    standing = speed == 0
-    angles = np.vstack([t.angles_deg[j] for j in t.angles_deg])
-    out["still_when_standing"] = bool((angles[:, standing] == 0).all())
-    out["arms_still"] = bool((t["shoulder_left_deg"] == 0).all() and (t["shoulder_right_deg"] == 0).all()) \
-        if preset.shoulder_factor == 0 else None
-    report = motor_requirements(t)
-    dt = float(time_s[1] - time_s[0])
-    steps = [float(np.abs(np.diff(derivatives(t[f"{j}_deg"], dt)[0])).max()) for j in t.angles_deg]
-    peak_accel = max(report.table["peak_accel_dps2"])
-    out["max_velocity_step_dps"] = max(steps)
-    out["velocity_step_bound_dps"] = 1.5 * peak_accel * dt
-    out["peak_accel_dps2"] = peak_accel
-    return out
 
 
 def scenario_report(model, name, *, rate_hz: float = 200.0, sizing_rate_hz: float = SIZING_RATE_HZ) -> dict:
