@@ -31,14 +31,14 @@ def test_build_table_takes_a_request_or_its_keywords_alike(model):
     assert adult.info["population"] == "adult" and adult.info["height_cm"] == 120.0 and adult.shoulder_factor == 0.5
 
 
-def test_build_compact_table_takes_a_request_or_its_keywords_alike(model):
-    """The compact table too: the same codes and nodes from a request as from its keywords."""
-    options = {"harmonics": {"hip": 4, "knee": 4, "shoulder": 4}, "tolerance_deg": 2.0}
-    by_request = build_compact_table(model, request=CHILD, **options)
-    by_keywords = build_compact_table(model, population="child", height_cm=120.0, shoulder_factor=0.5, **options)
-    assert np.array_equal(by_request.speeds_mps, by_keywords.speeds_mps)
-    assert all(np.array_equal(by_request.codes[j], by_keywords.codes[j]) for j in by_request.codes)
-    assert by_request.info == by_keywords.info
+def test_build_compact_table_takes_a_request_or_its_keywords_alike(model, compact_child):
+    """The compact table too: from ``request=PlanRequest(population="child")`` the very codes and nodes of the
+    session's ``build_compact_table(model, population="child")``.
+    """
+    by_request = build_compact_table(model, request=PlanRequest(population="child"))
+    assert np.array_equal(by_request.speeds_mps, compact_child.speeds_mps)
+    assert all(np.array_equal(by_request.codes[j], compact_child.codes[j]) for j in by_request.codes)
+    assert by_request.info == compact_child.info
 
 
 @pytest.mark.parametrize("field, value", [("start_phase", 0.25), ("lead", "left"), ("cadence_factor", 0.5),
