@@ -355,3 +355,24 @@ def test_params_inside_the_walk_run_band_are_the_planned_blend(model):
     assert many["knee_swing_flexion_deg"][1] == pytest.approx(p["knee_swing_flexion_deg"], abs=1e-9)
     # an explicit gait is never blended
     assert model.params(speed, height_cm=180, gait="walk")["knee_swing_flexion_deg"] == walk["knee_swing_flexion_deg"]
+
+
+def test_auto_gait_walks_at_the_top_of_the_walking_domain_and_runs_above(model):
+    """choose_gait: the walking domain's top speed itself (within rounding) walks, a speed 1e-9 above it runs."""
+    _, top = model.speed_domain_mps(population="adult", gait="walk")
+    assert list(model.choose_gait([top, top * (1 + 1e-13), top * (1 + 1e-9)])) == ["walk", "walk", "run"]
+
+
+def test_the_published_set_s_notes_name_its_errata(model):
+    """gait_notes of the yi2013 set name the audit findings recorded as errata of its equations."""
+    notes = model.gait_notes(population="adult", gait="walk", model_set="yi2013")
+    errata = [n for n in notes if "published equations with errata" in n]
+    assert len(errata) == 1 and "units.table1.speed_unit" in errata[0] and "gaitdata audit" in errata[0]
+
+
+def test_only_parameters_whose_data_cover_less_than_the_domain_are_narrower():
+    """Of data domains 0.5-2, 0.8-2, 0.5-1.5 and none in a 0.5-2 m/s block, the second and third are the narrower."""
+    from gaitdata.model import _narrower_domains
+
+    found = _narrower_domains((0.5, 2.0), ["a", "b", "c", "d"], [(0.5, 2.0), (0.8, 2.0), (0.5, 1.5), None])
+    assert found == (("b", 0.8, 2.0), ("c", 0.5, 1.5))

@@ -150,3 +150,28 @@ def test_sizing_gear_and_series():
     with pytest.raises(InputValueError, match="not both"):
         motor_sizing(model, profile, duration_s=phases["duration_s"], rate_hz=1000, segments=links,
                      inertia_kgm2="0.1", **preset.plan_options())
+
+
+def test_links_and_limb_segments_are_frozen():
+    """A Link and a LimbSegments cannot be changed once made (a sized motor's inputs stay as given)."""
+    import dataclasses
+
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        LEG.thigh.mass_kg = 1.0
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        LEG.source = "changed"
+
+
+def test_a_thigh_s_inertia_is_its_mass_times_the_square_of_its_radius_of_gyration():
+    """The thigh of a 1.8 m, 80 kg man (de Leva 1996): I = m (r L)^2 about its centre of mass (r: gyration)."""
+    from gaitdata.trajectory.dynamics import DE_LEVA_1996, PROPORTIONS
+
+    segments = segments_from_anthropometry(1.8, 80.0)
+    thigh = segments.thigh
+    fraction, com, radius = DE_LEVA_1996["male"]["thigh"]
+    assert thigh.length_m == pytest.approx((PROPORTIONS["hip_height"] - PROPORTIONS["knee_height"]) * 1.8, rel=1e-12)
+    assert segments.shank.length_m == pytest.approx((PROPORTIONS["knee_height"] - PROPORTIONS["ankle_height"]) * 1.8,
+                                                    rel=1e-12)
+    assert thigh.mass_kg == pytest.approx(fraction * 80.0, rel=1e-12)
+    assert thigh.com_m == pytest.approx(com * thigh.length_m, rel=1e-12)
+    assert thigh.inertia_kgm2 == pytest.approx(thigh.mass_kg * (radius * thigh.length_m) ** 2, rel=1e-12)

@@ -241,3 +241,50 @@ def test_a_profile_through_a_denormal_speed_is_planned(model):
     profile = ([0.32036282839373653, 1.823356246029418, 3.213356246029418], [0.5100477079, 2.225073858507203e-309, 0])
     trajectory = tr.plan_trajectory(model, profile, 20)
     assert np.isfinite(trajectory.to_numpy()).all() and len(trajectory) == 64
+
+
+def test_a_two_row_profile_whose_given_accelerations_dip_below_zero_is_refused():
+    """Two rows (0.1 m/s at -2 m/s^2, then 0 m/s): the cubic between them falls below 0, refused naming the rows."""
+    from gaitdata.trajectory.profiles import SpeedProfile
+
+    with pytest.raises(InputValueError, match="between rows 1 and 2 the speed would fall to"):
+        tr.as_speed_profile(SpeedProfile([0.0, 1.0], [0.1, 0.0], [-2.0, 0.0]))
+
+
+def test_a_motion_without_start_or_stop_has_no_jerk():
+    """A constant-speed motion profile (no start, no stop): its phases say a peak jerk of 0 and no start or stop."""
+    _, phases = tr.motion_profile(1.2, duration_s=3.0)
+    assert phases["peak_jerk_mps3"] == 0.0 and phases["start_s"] is None and phases["stop_s"] is None
+
+
+def test_a_motion_s_peak_jerk_is_that_of_its_shorter_s_curve():
+    """Start over 1 m and stop over 3 m at 1.2 m/s: the peak jerk is the start's 6 v / T^2, the larger of the two."""
+    _, phases = tr.motion_profile(1.2, duration_s=8.0, start_distance_m=1.0, stop_distance_m=3.0)
+    start = phases["start_s"][1] - phases["start_s"][0]
+    stop = phases["stop_s"][1] - phases["stop_s"][0]
+    assert start < stop and phases["peak_jerk_mps3"] == pytest.approx(6.0 * 1.2 / start ** 2, rel=1e-12)
+
+
+def test_a_one_row_profile_has_no_acceleration():
+    """A constant speed given as one row: its peak acceleration is 0 m/s^2, at row 0."""
+    assert tr.as_speed_profile(1.2).peak_acceleration() == (0.0, 0)
+
+
+def test_a_profile_file_over_the_readme_s_64_mb_is_refused_by_its_size(tmp_path):
+    """A (sparse) profile file of 64 MiB + 1 byte, the README's limit, is refused by its size before it is read."""
+    path = tmp_path / "big.csv"
+    with open(path, "wb") as handle:
+        handle.truncate(64 * 1024 * 1024 + 1)
+    with pytest.raises(InputValueError, match=r"is 67108865 bytes; at most 67108864 are read"):
+        tr.read_speed_profile(path)
+
+
+def test_segment_ranges_find_a_cubic_s_overshoot_between_its_rows():
+    """Rows 1 m/s at +2 m/s^2 then 1 m/s: the piece between rises to its vertex, the densely sampled maximum."""
+    from gaitdata.trajectory.profiles import SpeedProfile
+
+    profile = SpeedProfile([0.0, 0.8, 2.0], [1.0, 1.0, 1.0], [2.0, 0.0, 0.0])
+    lo, hi = profile.segment_ranges()
+    sampled = profile.speed_at(np.linspace(0.0, 0.8, 200001))
+    assert hi[0] == pytest.approx(sampled.max(), rel=1e-9) and hi[0] > 1.2 and lo[0] == 1.0
+    assert (lo[1], hi[1]) == (1.0, 1.0)

@@ -75,3 +75,65 @@ def test_the_stop_is_continuous_in_the_acceleration_at_its_command(v0):
         assert a0 / easing <= EASING_JERK_MPS3 * (1 + 1e-12)       # the acceleration falls at most at J
     lengths = [shortest_stop_s(v0, a0) for a0 in np.linspace(0.0, 3.0, 3001)]
     assert np.abs(np.diff(lengths)).max() <= 0.01                   # no step anywhere
+
+
+def test_a_stop_from_a_decelerating_state_stays_at_or_above_zero_speed(model):
+    """A stop from (0.9 m/s, -1.5 m/s^2) that cannot finish the swing in time ends within 3 v0 / -a0, its speed >= 0."""
+    # a longer cubic from a falling speed dips below 0 before its end (its curvature there has the sign
+    # of 3 v0 + a0 T): the search stops at that bound and says the stop is not met (trajectory/stop.py)
+    v0, a0 = 0.9, -1.5
+    stop = tr.plan_safe_stop(model, speed_mps=v0, acceleration_mps2=a0, phase=0.0, rate_hz=200)
+    assert 0.0 < stop.stop_time_s <= 3.0 * v0 / -a0
+    assert not stop.ok                                  # the bound, not the swing or the limits, ended the search
+    times = np.linspace(0.0, stop.stop_time_s, 4001)
+    assert stop.profile.speed_at(times).min() >= 0.0
+    assert stop.trajectory.speed_mps.min() >= 0.0 and stop.trajectory.speed_mps[-1] == 0.0
+
+
+def test_a_stop_from_a_gently_rising_speed_is_planned_over_the_speeds_it_reaches(model):
+    """From (1.39 m/s, +0.5 m/s^2) the stop levels off above v0 first, is planned up to that top and begins at t = 0."""
+    from gaitdata.trajectory.stop import _easing_s
+
+    v0, a0 = 1.39, 0.5
+    stop = tr.plan_safe_stop(model, speed_mps=v0, acceleration_mps2=a0, phase=0.3, rate_hz=200,
+                             max_velocity_dps=2000, max_accel_dps2=1e5)
+    top = v0 + 0.5 * a0 * _easing_s(a0)
+    assert stop.ok and stop.begins_s == 0.0 and stop.trajectory.time_s[0] == 0.0
+    assert stop.trajectory.speed_mps.max() == pytest.approx(top, abs=1e-4) and top > v0 + 0.01
+
+
+def test_a_stop_from_a_rising_speed_meets_its_default_limits_quickly(model):
+    """From (1.2 m/s, +1 m/s^2) with default limits the stop fits the gait at its top speed and is met within 2 s."""
+    # the default limits were the gait's peaks at v0, which the levelling-off above v0 exceeds: the
+    # search ran to its 60 s end (50.8 s, NOT met; found by the mutation check)
+    from gaitdata.trajectory.stop import stop_top_mps
+
+    stop = tr.plan_safe_stop(model, speed_mps=1.2, acceleration_mps2=1.0, phase=0.3, rate_hz=200)
+    assert stop.ok and stop.stop_time_s < 2.0
+    assert f"peaks at {stop_top_mps(1.2, 1.0):.3g} m/s" in stop.limits["source"] and stop_top_mps(1.2, 1.0) > 1.2
+
+
+def test_a_stop_during_a_run_starts_from_the_run_s_phase_at_the_command(model):
+    """safe_stop_at 1.6 s into a run at 1.39 m/s finds the swing of the run's phase there, not of t = 0."""
+    limits = {"max_velocity_dps": 2000, "max_accel_dps2": 1e5}
+    run = tr.plan_trajectory(model, 1.39, 1000, duration_s=2.0)
+    phase = float(np.interp(1.6, run.time_s, run.phase)) % 1.0
+    stop = tr.safe_stop_at(model, ([0.0, 10.0], [1.39, 1.39]), 1.6, 200, **limits)
+    alone = tr.plan_safe_stop(model, speed_mps=1.39, phase=phase, rate_hz=200, **limits)
+    assert set(stop.swing) == set(alone.swing) == {"right"}
+    assert stop.swing["right"] == pytest.approx(alone.swing["right"], abs=1e-3)
+
+
+def test_a_stop_during_a_run_with_one_limit_given_is_fitted_to_that_limit(model):
+    """safe_stop_at with only a velocity limit: the stop is fitted to it ("given"), not to the run's own peaks."""
+    stop = tr.safe_stop_at(model, ([0.0, 10.0], [1.39, 1.39]), 1.6, 200, max_velocity_dps=2000)
+    assert stop.ok and stop.limits["source"] == "given"
+    assert set(stop.limits["velocity_dps"].values()) == {2000.0}
+
+
+def test_a_stop_commanded_while_standing_needs_no_stop(model):
+    """safe_stop_at 0.5 s into a run that stands for its first second: no stop (0 s), then standing 0.5 s."""
+    stop = tr.safe_stop_at(model, ([0.0, 1.0, 3.0], [0.0, 0.0, 1.2]), 0.5, 100)
+    assert stop.ok and stop.stop_time_s == 0.0 and stop.stop_distance_m == 0.0 and "none needed" in stop.note
+    assert stop.trajectory.time_s[-1] == pytest.approx(0.5 + tr.stop.STAND_AFTER_S, abs=0.011)
+    assert (stop.trajectory.speed_mps == 0.0).all()
