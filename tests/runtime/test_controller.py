@@ -17,8 +17,8 @@ ANGLES = tr.COLUMNS[3:]
 
 
 @pytest.fixture(scope="module")
-def table(model):
-    return build_table(model)
+def table(lookup_adult):
+    return lookup_adult
 
 
 def _run(controller, speeds, dt, *, first_dt=None):

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from gaitdata import trajectory as tr
-from gaitdata.controller import GaitController, build_table
+from gaitdata.controller import GaitController
 from gaitdata.errors import InputValueError
 from gaitdata.trajectory.output import JOINTS
 from gaitdata.trajectory.writer import read_joint_map
@@ -20,8 +20,8 @@ hip_left,-1,0,50,
 
 
 @pytest.fixture(scope="module")
-def table(model):
-    return build_table(model)
+def table(lookup_adult):
+    return lookup_adult
 
 
 @pytest.fixture()

@@ -6,20 +6,19 @@ import numpy as np
 import pytest
 
 from gaitdata import trajectory as tr
-from gaitdata.controller import GaitController, Setpoints, build_table
+from gaitdata.controller import GaitController, Setpoints
 from gaitdata.trajectory.differences import derivatives
 from gaitdata.trajectory.output import JOINTS
 from gaitdata.trajectory.scurves import motion_profile
 
 DT = 0.001
 KMH = {5: 5 / 3.6, 8: 8 / 3.6}
-CHILD_CM = 115.4
 
 
 @pytest.fixture(scope="module")
-def lookup(model):
+def lookup(lookup_adult, lookup_child):
     """The default lookup tables (what `GaitController` reads by default) of the adult and the 1.154 m child."""
-    return {"adult": build_table(model), "child": build_table(model, population="child", height_cm=CHILD_CM)}
+    return {"adult": lookup_adult, "child": lookup_child}
 
 
 @pytest.fixture(scope="module")

@@ -21,12 +21,11 @@ from gaitdata.trajectory.stop import shortest_stop_s, stop_profile
 
 DT = 0.001
 KMH = {5: 5 / 3.6, 8: 8 / 3.6}
-CHILD_CM = 115.4
 
 
 @pytest.fixture(scope="module")
-def tables(model):
-    return {"adult": build_table(model), "child": build_table(model, population="child", height_cm=CHILD_CM)}
+def tables(lookup_adult, lookup_child):
+    return {"adult": lookup_adult, "child": lookup_child}
 
 
 def _feed(controller, speeds=None, distances=None):

@@ -371,11 +371,7 @@ class TableReader:
 
     def envelope_deg(self, speed_mps: float) -> tuple[list, list]:
         """Lowest and highest setpoint over a cycle (deg, `JOINTS` order) at a speed in [0, top]."""
-        nodes = self._nodes
-        i = bisect_right(nodes, speed_mps) - 1
-        if i > self._last_node:
-            i = self._last_node
-        w = (speed_mps - nodes[i]) * self._inverse[i]
+        i, w = self._interval(speed_mps)
         a, b = self._lows[i], self._lows[i + 1]
         hip, knee, shoulder = a[0] + w * (b[0] - a[0]), a[1] + w * (b[1] - a[1]), a[2] + w * (b[2] - a[2])
         low = [hip, hip, knee, knee, shoulder, shoulder]      # JOINTS order: a side's envelope is the other's
@@ -386,24 +382,12 @@ class TableReader:
     def angles(self, speed_mps: float, phase: float) -> list:
         """Setpoints (deg) in `JOINTS` order at a speed in [0, top] and right-leg phase (cycles).
 
-        Written out joint by joint (no inner loop or call): this runs once per control tick.
+        Written out joint by joint (no inner loop): `reset`, `angles_at` and the standing pose read it; a
+        tick reads `motion`, which shares its speed interval and phase cells (`_interval`, `_cells`).
         """
-        nodes = self._nodes
-        i = bisect_right(nodes, speed_mps) - 1
-        if i > self._last_node:
-            i = self._last_node
-        w = (speed_mps - nodes[i]) * self._inverse[i]
-        points, c, up = self._points, self._coefficients, self._node_stride
-        right = (phase - math.floor(phase)) * points
-        j = int(right)
-        if j >= points:            # a phase a hair below a whole cycle
-            j, right = points - 1, float(points)
-        t = right - j
-        left = right + self._half_cycle
-        if left >= points:
-            left -= points
-        jl = int(left)
-        tl = left - jl
+        i, w = self._interval(speed_mps)
+        c, up = self._coefficients, self._node_stride
+        j, t, jl, tl = self._cells(phase)
         # Each joint: the cubic at speed node i, then at node i + 1 (``up`` further), then linear in speed.
         o = i * up + 4 * jl
         a = c[o] + tl * (c[o + 1] + tl * (c[o + 2] + tl * c[o + 3]))
@@ -442,23 +426,10 @@ class TableReader:
         in speed, the table's curvature in speed is the step of the speed slope to the nearer
         neighbouring interval over the distance between the intervals' middles.
         """
-        nodes = self._nodes
-        i = bisect_right(nodes, speed_mps) - 1
-        if i > self._last_node:
-            i = self._last_node
+        i, w = self._interval(speed_mps)
         inverse = self._inverse[i]
-        w = (speed_mps - nodes[i]) * inverse
         points = self._points
-        right = (phase - math.floor(phase)) * points
-        j = int(right)
-        if j >= points:
-            j, right = points - 1, float(points)
-        t = right - j
-        left = right + self._half_cycle
-        if left >= points:
-            left -= points
-        jl = int(left)
-        tl = left - jl
+        j, t, jl, tl = self._cells(phase)
         square = 2.0 * points * points    # d^2/dt^2 of the cubic is 2 (c2 + 3 c3 t)
         extra, sign, curvature_scale, other_inverse = self._neighbour(i, w)
         cubics, up = self._cubics, self._node_stride // 4
@@ -491,6 +462,29 @@ class TableReader:
                     by_speed2.append(0.0)
         return angle, slope, curvature, by_speed, slope_by_speed, by_speed2
 
+
+    def _interval(self, speed_mps: float) -> tuple[int, float]:
+        """The speed interval ``i`` holding a speed in [0, top] and the fraction ``w`` of the way through it."""
+        nodes = self._nodes
+        i = bisect_right(nodes, speed_mps) - 1
+        if i > self._last_node:
+            i = self._last_node
+        return i, (speed_mps - nodes[i]) * self._inverse[i]
+
+    def _cells(self, phase: float) -> tuple[int, float, int, float]:
+        """The phase cell and the fraction through it of the right leg (``j``, ``t``) and the left (half a cycle on)."""
+        points = self._points
+        right = (phase - math.floor(phase)) * points
+        j = int(right)
+        if j >= points:            # a phase a hair below a whole cycle
+            j, right = points - 1, float(points)
+        t = right - j
+        left = right + self._half_cycle
+        if left >= points:
+            left -= points
+        jl = int(left)
+        tl = left - jl
+        return j, t, jl, tl
 
     def _neighbour(self, i: int, w: float) -> tuple[int, float, float, float]:
         """For `motion`'s d^2/d speed^2: the nearer neighbouring interval of interval i at fraction w.
