@@ -12,11 +12,14 @@ single-line mutations).
 Which tests: the test files of the module (`TARGETS`) are run once, unmutated, under coverage.py
 with one context per test; a mutation then runs only the tests of those files that execute its
 statement (``-x -q -n 0 -p no:cacheprovider``, fastest first), or all of them for a statement run
-at import (module level, class bodies, defaults). A test that cannot reach the mutated line cannot
+at import (module level, class bodies, defaults). Each test file is traced in a process of its own,
+so that a function cached for the process (``lru_cache``) is seen in the first of that file's tests
+that calls it, not only in an earlier file's. A test that cannot reach the mutated line cannot
 see the mutation, so the selection loses no kill (tests that start a process are not traced: their
 kills may be missed, which only lowers the rate). A mutation on a line no test executes is not run
 and counts as a survivor ("not executed"), never excluded. The coverage map is cached under
-build/ (keyed by the sources' and tests' contents).
+build/ per test file (keyed by the sources' and that file's contents: an edited test file is traced
+again alone).
 
 Equivalent mutations (no behaviour changes) are excluded from the rate only when listed, each with
 a written reason, in benchmarks/mutation_equivalent.toml; the run prints how many it excluded.
@@ -279,8 +282,34 @@ def _digest(tests: list[str]) -> str:
     return h.hexdigest()[:16]
 
 
-def coverage_map(tests: list[str], source: Path, cached: Path | None = None) -> dict:
-    """The tests' per-test coverage of the package (run once unmutated; cached under build/).
+def _trace(test_file: str, source: Path) -> dict:
+    """One test file's per-test coverage of the package, traced in a process of its own (cached under build/).
+
+    A process per file, so that a function whose result is cached for the process (``lru_cache``,
+    a module-level table) is seen executing in the first of *this file's* tests that calls it,
+    not in some earlier file's test that is never run against the module's mutants; and a test file
+    edited is traced again alone.
+    """
+    cached = CACHE / f"{Path(test_file).stem}-{_digest([test_file])}.json"
+    if cached.is_file():
+        return json.loads(cached.read_text(encoding="utf-8"))
+    start = time.perf_counter()
+    env = dict(os.environ, PYTHONPATH=str(source), PYTHONDONTWRITEBYTECODE="1")
+    part = Path(f"{cached}.{os.getpid()}.part")
+    done = subprocess.run([sys.executable, "-c", _COLLECT, str(part), str(source / "gaitdata"), test_file],
+                          cwd=REPO, env=env, capture_output=True, text=True)
+    if not part.is_file():
+        raise SystemExit(f"mutation: error: tracing {test_file} failed:\n{done.stdout[-3000:]}\n{done.stderr[-3000:]}")
+    os.replace(part, cached)
+    found = json.loads(cached.read_text(encoding="utf-8"))
+    failing = f"; {len(found['failed'])} failing unmutated (left out)" if found["failed"] else ""
+    print(f"  traced {test_file}: {len(found['durations'])} tests in {time.perf_counter() - start:.0f} s{failing}",
+          flush=True)
+    return found
+
+
+def coverage_map(tests: list[str], source: Path, cached: Path | None = None, jobs: int = 1) -> dict:
+    """The tests' per-test coverage of the package (each file traced once unmutated, alone; cached under build/).
 
     ``cached``: a map traced before (``--coverage-map``), e.g. before tests were added: still
     exact for the tests it has, the newer ones are then not run.
@@ -293,23 +322,22 @@ def coverage_map(tests: list[str], source: Path, cached: Path | None = None) -> 
             raise SystemExit(f"mutation: error: {cached} has no test of {', '.join(missing)}; trace again "
                              "(leave out --coverage-map)")
         return found
-    cached = CACHE / f"{_digest(tests)}.json"
-    if cached.is_file():
-        return json.loads(cached.read_text(encoding="utf-8"))
     CACHE.mkdir(parents=True, exist_ok=True)
-    print(f"tracing {len(tests)} test files once under coverage (cached in {cached.relative_to(REPO)}) ...",
-          flush=True)
-    start = time.perf_counter()
-    env = dict(os.environ, PYTHONPATH=str(source), PYTHONDONTWRITEBYTECODE="1")
-    done = subprocess.run([sys.executable, "-c", _COLLECT, str(cached) + ".part", str(source / "gaitdata"), *tests],
-                          cwd=REPO, env=env, capture_output=True, text=True)
-    if not Path(str(cached) + ".part").is_file():
-        raise SystemExit(f"mutation: error: tracing the tests failed:\n{done.stdout[-3000:]}\n{done.stderr[-3000:]}")
-    os.replace(str(cached) + ".part", cached)
-    found = json.loads(cached.read_text(encoding="utf-8"))
-    print(f"traced {len(found['durations'])} tests in {time.perf_counter() - start:.0f} s; "
-          f"{len(found['failed'])} failing unmutated (left out)", flush=True)
-    return found
+    fresh = [t for t in tests if not (CACHE / f"{Path(t).stem}-{_digest([t])}.json").is_file()]
+    if fresh:
+        print(f"tracing {len(fresh)} of {len(tests)} test files under coverage (cached in "
+              f"{CACHE.relative_to(REPO)}) ...", flush=True)
+    with ThreadPoolExecutor(max_workers=max(jobs, 1)) as pool:
+        parts = list(pool.map(lambda t: _trace(t, source), tests))
+    merged = {"code": max(p["code"] for p in parts), "durations": {}, "failed": [], "lines": {}}
+    for part in parts:
+        merged["durations"].update(part["durations"])
+        merged["failed"] += part["failed"]
+        for module, lines in part["lines"].items():
+            into = merged["lines"].setdefault(module, {})
+            for number, contexts in lines.items():
+                into[number] = sorted(set(into.get(number, [])) | set(contexts))
+    return merged
 
 
 def selected_tests(mutation: Mutation, covered: dict) -> list[str]:
@@ -484,7 +512,7 @@ def main(argv=None) -> int:
         sources = [_scratch(Path(scratch), n) for n in range(max(args.jobs, 1))]
         # every module's test files, whatever the sample: one map (one cache entry) serves every run
         tests = sorted({t for files in TARGETS.values() for t in files if (REPO / t).is_file()})
-        covered = coverage_map(tests, sources[0], Path(args.coverage_map) if args.coverage_map else None)
+        covered = coverage_map(tests, sources[0], Path(args.coverage_map) if args.coverage_map else None, args.jobs)
         if args.trace_only:
             return 0
         free = list(sources)
