@@ -112,7 +112,7 @@ def test_a_smoothing_pass_keeps_a_point_symmetric_shape_point_symmetric():
 
 
 def test_the_monotone_scale_is_the_largest_keeping_the_shape_monotone_to_rounding():
-    """u' = 1 - 2 k t with the extra's k = 1 + 1.25e-12: k = 1/2 turns back by 1.25e-12 (beyond the 1e-12 allowed), so just under 1/2."""
+    """With u' = 1 - 2 k t and the extra's k = 1 + 1.25e-12, scale 1/2 turns back by 1.25e-12 (> 1e-12): just under 1/2."""
     pieces = np.array([0.0, 1.0, 0.0, 0.0]).reshape(4, 1, 1)
     extra = np.array([0.0, 0.0, -(1.0 + 1.25e-12), 0.0]).reshape(4, 1, 1)
     scale = shapes._monotone_scale(pieces, extra)
@@ -132,7 +132,8 @@ def test_curvature_corrections_are_scaled_down_where_a_shape_would_turn_back():
     # the whole corrections: each side reaches the joint target
     u0, u1 = shapes.end_curvatures(pieces)
     target = shapes._joint_targets(rises * u0 / widths**2, rises * u1 / widths**2, rises, rises / widths**2)
-    whole0, whole1 = (target - rises * u0 / widths**2) * widths**2, (np.roll(target, -1) - rises * u1 / widths**2) * widths**2
+    whole0 = (target - rises * u0 / widths**2) * widths**2
+    whole1 = (np.roll(target, -1) - rises * u1 / widths**2) * widths**2
     fraction = a0 / whole0
     assert ((0.05 < fraction) & (fraction < 0.95)).all()
     np.testing.assert_allclose(a1 / whole1, fraction, rtol=1e-12)   # one scale per segment
@@ -155,7 +156,7 @@ def test_joint_targets_scale_with_the_rises():
 
 
 def test_a_blended_chain_gives_each_template_at_its_own_position(model):
-    """blended at coordinate k is template k's pieces, for the whole chain, two templates and one."""
+    """A chain blended at coordinate k gives template k's pieces: for the whole chain, two templates and one."""
     chain = tr.load_templates(model).chain("walk")
     table = chain.coefficients["knee"]
     for k in (0, 2, 4):
