@@ -112,7 +112,7 @@ def test_a_smoothing_pass_keeps_a_point_symmetric_shape_point_symmetric():
 
 
 def test_the_monotone_scale_is_the_largest_keeping_the_shape_monotone_to_rounding():
-    """With u' = 1 - 2 k t and the extra's k = 1 + 1.25e-12, scale 1/2 turns back by 1.25e-12 (> 1e-12): just under 1/2."""
+    """With u' = 1 - 2 k t, the extra's k = 1 + 1.25e-12: scale 1/2 turns back by 1.25e-12 (> 1e-12), so just under."""
     pieces = np.array([0.0, 1.0, 0.0, 0.0]).reshape(4, 1, 1)
     extra = np.array([0.0, 0.0, -(1.0 + 1.25e-12), 0.0]).reshape(4, 1, 1)
     scale = shapes._monotone_scale(pieces, extra)
