@@ -138,6 +138,10 @@ def test_sizing_gear_and_series():
     assert row["peak_motor_speed_rpm"] == pytest.approx(row["peak_velocity_dps"] * 40 / 6)
     plain = motor_sizing(model, profile, duration_s=phases["duration_s"], rate_hz=1000, **preset.plan_options())
     assert plain.row("hip_right")["peak_velocity_dps"] == row["peak_velocity_dps"]
+    said = plain.plan.get("notes", [])    # the links' note and theirs follow the plan's own notes
+    own = sizing.plan["notes"][len(said)]
+    assert sizing.plan["notes"] == [*said, own, *links.notes]
+    assert own.startswith("torque with gravity") and links.source in own
     assert row["peak_torque_nm"] > 20  # gravity and the shank: far above a bare inertia
     run = SeriesRun(preset.name, profile, phases["duration_s"], preset.plan_options())
     series = duty_over_runs(model, [run, run], rest_s=10.0, rate_hz=1000, segments=links)
