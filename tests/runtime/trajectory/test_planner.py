@@ -142,3 +142,12 @@ def test_the_plan_says_its_templates_and_its_walk_run_band(model):
     assert run["gaits_used"] == ["walk", "run"] and hi == model.speed_domain_mps(population="adult", gait="run")[0]
     assert hi - lo == pytest.approx(0.05 * (G_MPS2 * run["leg_length_m"]["walk"]) ** 0.5, rel=1e-12)
     assert f"blend into running over {lo:.4g}-{hi:.4g} m/s" in run["gait_rule"]
+
+
+def test_an_explicit_run_from_standing_names_the_lowest_speed_it_could_reach(model):
+    """Standing to 1 m/s with gait='run' is refused naming running's bottom, or bottom / 1.5 when extrapolating."""
+    run_lo, _ = model.speed_domain_mps(population="adult", gait="run")
+    ramp = ((0.0, 2.0), (0.0, 1.0))
+    for extrapolate, bottom in ((False, run_lo), (True, run_lo / 1.5)):
+        with pytest.raises(SpeedDomainError, match=f"passes through every speed below {bottom:.6g} m/s"):
+            tr.plan_trajectory(model, ramp, 50, gait="run", extrapolate=extrapolate)
