@@ -257,3 +257,26 @@ def test_gait_model_trajectory_is_plan_trajectory(model):
     again = tr.plan_trajectory(model, 1.2, 100, duration_s=1.0, population="child")
     np.testing.assert_array_equal(trajectory.to_numpy(), again.to_numpy())
     assert trajectory.plan == again.plan
+
+
+def test_a_hand_accelerated_piece_reached_in_part_counts_whole():
+    """Rows 0 and 1 m/s with accelerations 0 given, cut at 1 s: the samples reach 0-0.5 m/s, the piece's 0-1 counts."""
+    from gaitdata.trajectory.evaluate import _speeds_reached
+
+    profile = tr.SpeedProfile([0.0, 2.0], [0.0, 1.0], [0.0, 0.0])
+    path_v, intervals = _speeds_reached(profile, 1.0)
+    np.testing.assert_allclose(path_v, [0.0, 0.5])
+    np.testing.assert_array_equal(intervals, [[0.0, 1.0]])
+    monotone = tr.SpeedProfile([0.0, 2.0], [0.0, 1.0])     # the monotone rule: the samples' own range
+    np.testing.assert_allclose(_speeds_reached(monotone, 1.0)[1], [[0.0, 0.5]])
+
+
+def test_plan_angles_allow_the_plan_range_1e_12_of_rounding_and_no_more(model):
+    """Speeds within 1e-12 m/s beyond the plan's grid are evaluated (rounding), 1.25e-12 beyond are refused."""
+    plan = tr.plan_speed_grid(model, [1.0, 1.4])
+    lo, hi = plan.grid_mps[0], plan.grid_mps[-1]
+    for speed in (lo - 0.75e-12, hi + 0.75e-12):
+        assert np.isfinite(tr.plan_angles(plan, [0.25], speed)["knee_right_deg"]).all()
+    for speed in (lo - 1.25e-12, hi + 1.25e-12):
+        with pytest.raises(InputValueError, match="outside the plan's"):
+            tr.plan_angles(plan, [0.25], speed)
