@@ -16,7 +16,7 @@ def test_lerp_of_a_table_at_an_array_of_intervals_is_row_by_row():
 
 
 def test_speed_grid_nodes_are_as_close_as_documented():
-    """Reaching 0.1-2 m/s and 2.5 (v_lo 0.5): nodes at most 0.5/1024 apart below v_lo, 2.5/2048 above; ends, marks kept."""
+    """Reaching 0.1-2 m/s and 2.5 (v_lo 0.5): nodes at most 0.5/1024 apart below v_lo, 2.5/2048 above; ends kept."""
     grid = speed_grid([(0.1, 2.0)], [2.5], 0.5, marks=[1.2345])
     below, above = grid[(grid >= 0.1) & (grid <= 0.5)], grid[(grid >= 0.5) & (grid <= 2.0)]
     assert np.diff(below).max() <= 0.5 / 1024 * (1 + 1e-12) and below.size >= 0.4 / (0.5 / 1024)
