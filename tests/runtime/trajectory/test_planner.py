@@ -151,3 +151,12 @@ def test_an_explicit_run_from_standing_names_the_lowest_speed_it_could_reach(mod
     for extrapolate, bottom in ((False, run_lo), (True, run_lo / 1.5)):
         with pytest.raises(SpeedDomainError, match=f"passes through every speed below {bottom:.6g} m/s"):
             tr.plan_trajectory(model, ramp, 50, gait="run", extrapolate=extrapolate)
+
+
+def test_the_plan_grid_is_finest_below_the_lowest_walking_speed(model):
+    """A start from standing to 1.2 m/s: nodes at most v_lo / 1024 apart below v_lo (the standing blend), 1.2/2048 above."""
+    plan = tr.plan_speed_grid(model, [0.0, 1.2], intervals=[(0.0, 1.2)])
+    v_lo, grid = plan.lowest_speed_mps, plan.grid_mps
+    assert 0.0 < v_lo < 1.2 and grid[0] == 0.0 and grid[-1] == 1.2 and v_lo in grid
+    assert np.diff(grid[grid <= v_lo]).max() <= v_lo / 1024 * (1 + 1e-12)
+    assert np.diff(grid[grid >= v_lo]).max() <= 1.2 / 2048 * (1 + 1e-12)
