@@ -154,7 +154,7 @@ def test_an_explicit_run_from_standing_names_the_lowest_speed_it_could_reach(mod
 
 
 def test_the_plan_grid_is_finest_below_the_lowest_walking_speed(model):
-    """A start from standing to 1.2 m/s: nodes at most v_lo / 1024 apart below v_lo (the standing blend), 1.2/2048 above."""
+    """From standing to 1.2 m/s: nodes at most v_lo / 1024 apart below v_lo (the standing blend), 1.2 / 2048 above."""
     plan = tr.plan_speed_grid(model, [0.0, 1.2], intervals=[(0.0, 1.2)])
     v_lo, grid = plan.lowest_speed_mps, plan.grid_mps
     assert 0.0 < v_lo < 1.2 and grid[0] == 0.0 and grid[-1] == 1.2 and v_lo in grid
