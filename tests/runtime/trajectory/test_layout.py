@@ -113,3 +113,16 @@ def test_the_old_names_still_import():
     assert tables.JointTables is layout.JointLayout and tables.ShapeTables is layout.ShapeLayout
     assert tables.FusedInterpolant is layout.FusedInterpolant
     assert trajectory.GaitTables is trajectory.GaitPlan
+
+
+def test_three_nodes_with_a_grid_make_a_cubic_interpolant_two_a_linear_one():
+    """y = v^2 at speeds 0, 1, 2: the cubic (3 nodes) keeps the nodes and bends between them; 2 nodes interpolate linearly."""
+    grid = np.array([0.0, 1.0, 2.0])
+    cubic = Interpolant.of(grid ** 2, grid)
+    assert cubic.c2 is not None and cubic.c3 is not None
+    flat, weight = np.array([0, 0, 1, 1]), np.array([0.0, 0.5, 0.0, 1.0])
+    at = cubic.at(flat, weight, np.empty(4), np.empty(4))
+    assert at[[0, 2, 3]] == pytest.approx([0.0, 1.0, 4.0]) and at[1] < 0.5 - 0.1   # below the chord: curved
+    linear = Interpolant.of(grid[:2] ** 2, grid[:2])
+    assert linear.c2 is None
+    np.testing.assert_allclose(linear.at(np.array([0]), np.array([0.5]), np.empty(1), np.empty(1)), [0.5])
