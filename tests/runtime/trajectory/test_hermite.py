@@ -81,3 +81,11 @@ def test_the_derivatives_outside_the_nodes_are_zero():
     first, second = hermite.hermite_derivatives(x, np.array([0.0, 1.0, 0.0]), np.array([1.0, 0.0, -1.0]),
                                                 np.array([-0.5, 0.5, 2.5]))
     assert first[0] == first[2] == second[0] == second[2] == 0.0 and second[1] != 0.0
+
+
+def test_a_break_node_keeps_each_side_s_own_curvature_when_both_bend():
+    """C1 at x = 1, curvature 2 left and 6 right (parabolas), uneven nodes: the break node's slope is exactly 2."""
+    grid = np.array([0.0, 0.3, 0.5, 0.65, 0.8, 0.9, 1.0, 1.1, 1.3, 1.6, 2.0])
+    bent = np.where(grid < 1.0, grid ** 2, 1.0 + 2.0 * (grid - 1.0) + 3.0 * (grid - 1.0) ** 2)
+    at_one = int(np.argmin(np.abs(grid - 1.0)))
+    assert hermite.centred_slopes(grid, bent, breaks=[at_one])[at_one] == pytest.approx(2.0, abs=1e-12)
