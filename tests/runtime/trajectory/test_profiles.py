@@ -193,6 +193,16 @@ def test_a_profile_beyond_the_row_cap_is_refused_in_one_line(tmp_path, monkeypat
         profiles.read_speed_profile(path)
 
 
+def test_a_profile_of_exactly_the_row_cap_is_read(tmp_path, monkeypatch):
+    """The cap is a most: a file of exactly MAX_PROFILE_ROWS rows (here patched to 1000) is read whole."""
+    from gaitdata.trajectory import profiles
+
+    path = tmp_path / "exact.csv"
+    _rows_file(path, 1000)
+    monkeypatch.setattr(profiles, "MAX_PROFILE_ROWS", 1000)
+    assert len(profiles.read_speed_profile(path)) == 1000
+
+
 def test_an_overflowing_profile_is_refused_not_an_internal_error(tmp_path):
     """Issue 16 item 23: `0,0 / 0.5,1e308` overflows the cubic (its peak acceleration is NaN): refused by name."""
     path = tmp_path / "p.csv"
