@@ -36,3 +36,20 @@ def test_the_braking_speed_of_a_whole_number_of_braking_ticks():
     distance = accel * dt * dt * (5 * 6 / 2 + 1 / 8)
     assert braking_speed(distance, accel, dt) == pytest.approx(5 * accel * dt, rel=1e-12)
     assert braking_speed(accel * dt * dt / 8, accel, dt) == 0.0
+
+
+@pytest.mark.parametrize(("u", "target", "target_velocity"), [
+    (-10.0, -5.0, -10.0),   # wanted -10 deg/s: exactly -v_max
+    (10.0, 5.0, 10.0),      # exactly +v_max
+    (3.0, 1.0, 2.0),        # wanted 2 from u = 3: exactly -A dt
+    (1.0, 1.0, 2.0),        # from u = 1: exactly +A dt
+    (2.0, 1.0, 3.0),        # 1 below the target's own velocity: exactly -A dt
+    (2.0, 1.0, 1.0),        # 1 above it: exactly +A dt
+])
+def test_a_target_at_exactly_a_limit_is_followed_not_limited(u, target, target_velocity):
+    """Limits are inclusive: a target needing exactly v_max or exactly A dt more or less is reached and not reported."""
+    from gaitdata.controller.limits import follow
+
+    # dt = 0.5 s, v_max = 10 deg/s, A = 2 deg/s^2 (A dt = 1 deg/s): every figure exact in binary
+    y, velocity, limited = follow(0.0, u, target, target_velocity, 10.0, 2.0, 0.5, -100.0, 100.0)
+    assert (y, velocity, limited) == (target, target / 0.5, False)
