@@ -55,3 +55,15 @@ def test_one_template_cycle_is_the_planner_s_cycle(model, speed, gait):
         angles = tr.cycle_angles(model.params(speed, gait=gait), pct, joint=joint, method="template", chain=chain,
                                  speed_hat=speed_hat)
         np.testing.assert_allclose(angles, np.asarray(cycle[f"{joint}_deg"]), rtol=0, atol=1e-9)
+
+
+def test_template_rotation_picks_the_nearest_shift_either_way_round_the_cycle(model):
+    """The templates' own points rotated by r and moved 10 % (knee) or 20 % (hip) earlier or later: rotation r."""
+    from gaitdata.trajectory.cycle import template_rotation
+
+    chain = tr.load_templates(model).chain("walk")
+    for joint, move in (("hip", 20.0), ("knee", 10.0)):
+        mean = chain.mean_pct(joint)
+        for r in range(mean.size):
+            for shift in (-move, move):
+                assert template_rotation(list(range(mean.size)), np.roll(mean, -r) + shift, chain, joint) == r
