@@ -54,6 +54,20 @@ def test_the_swing_ends_while_the_amplitude_is_kept(model, speed):
     assert checked >= 5
 
 
+def test_with_no_leg_in_swing_every_stop_length_finishes_the_swing(model):
+    """No swing left at the command (a gait with a moment of both legs in stance): the swing test passes at any length.
+
+    The packaged gaits always have one leg in swing, so this is the case of another coefficient file.
+    """
+    from gaitdata.trajectory import stop as stopping
+
+    plan = tr.plan_speed_grid(model, [0.0, 1.0], intervals=[(0.0, 1.0)])
+    for length in (0.2, 3.0):
+        profile = stopping.stop_profile(1.0, 0.0, length)
+        assert stopping._swing_finished(plan, profile, length, {})
+        assert not stopping._swing_finished(plan, profile, length, {"right": 50.0})   # 50 cycles: never
+
+
 @pytest.mark.parametrize("v0", [1.39, 2.22])
 def test_the_stop_is_continuous_in_the_acceleration_at_its_command(v0):
     """shortest_stop_s and stop_profile hardly move between a0 = 0 and a tiny a0 > 0; the easing's jerk <= 10 m/s^3.
