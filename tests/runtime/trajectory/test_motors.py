@@ -90,3 +90,12 @@ def test_motor_requirements_vs_speed_rise_with_speed(model):
     paper = tr.motor_requirements_vs_speed(model, [0.8, 1.4], rate_hz=1000.0, population="child", shoulder="paper")
     np.testing.assert_allclose(paper["peak_velocity_dps"][2::3], paper["peak_velocity_dps"][0::3], rtol=1e-4)
     assert table.attrs["notes"] == []
+
+
+def test_a_joint_that_never_moves_peaks_at_the_first_sized_sample(model):
+    """Standing 1 s at 200 Hz: every peak is 0, at the first sample with whole stencils (t = 3 / 200 s), not at 0."""
+    sizing = tr.motor_sizing(model, ([0.0, 1.0], [0.0, 0.0]), duration_s=1.0, rate_hz=200)
+    row = sizing.row("knee_right")
+    assert row["peak_velocity_dps"] == 0.0 and row["peak_accel_dps2"] == 0.0
+    assert row["peak_velocity_time_s"] == row["peak_accel_time_s"] == pytest.approx(3 / 200, abs=1e-12)
+    assert row["duration_s"] == pytest.approx(0.97)                  # 200 samples less 3 at each end

@@ -284,3 +284,11 @@ def test_a_joint_map_is_frozen(tmp_path):
     mapping = tr.read_joint_map(tmp_path / "map.csv", joints=tr.output.JOINTS)
     with pytest.raises(dataclasses.FrozenInstanceError):
         mapping.sign = {}
+
+
+def test_the_metadata_header_is_the_json_one_space_indented_a_line_per_comment():
+    """The header's format is fixed (files made twice compare equal): a title line, then the JSON indented by 1."""
+    text = writer.header_lines({"rate_hz": 100.0, "joints": ["hip", "knee"]}, title="t")
+    assert text == ("# t: metadata as JSON on the lines below (strip '# ' to read it); pandas.read_csv(path, "
+                    "comment='#') reads the data\n"
+                    '# {\n#  "rate_hz": 100.0,\n#  "joints": [\n#   "hip",\n#   "knee"\n#  ]\n# }\n')
