@@ -179,3 +179,22 @@ def test_a_thigh_s_inertia_is_its_mass_times_the_square_of_its_radius_of_gyratio
     assert thigh.mass_kg == pytest.approx(fraction * 80.0, rel=1e-12)
     assert thigh.com_m == pytest.approx(com * thigh.length_m, rel=1e-12)
     assert thigh.inertia_kgm2 == pytest.approx(thigh.mass_kg * (radius * thigh.length_m) ** 2, rel=1e-12)
+
+
+def test_the_sizing_torques_are_the_leg_dynamics_of_the_planned_angles():
+    """Walking 1.2 m/s at 1 kHz: the sized hip and knee peak torques are leg_torques_nm of the angles' derivatives."""
+    from gaitdata import trajectory as tr
+
+    model = GaitModel.load()
+    links = segments_from_anthropometry(1.75, 75.0)
+    sizing = motor_sizing(model, 1.2, duration_s=2.0, rate_hz=1000, segments=links)
+    run = tr.plan_trajectory(model, 1.2, 1000, duration_s=2.0)
+    dt = 1e-3
+    rad = {j: np.radians(run[f"{j}_right_deg"]) for j in ("hip", "knee")}
+    rate = {j: np.gradient(v, dt) for j, v in rad.items()}
+    accel = {j: np.gradient(v, dt) for j, v in rate.items()}
+    hip, knee = leg_torques_nm(links, rad["hip"], rad["knee"], rate["hip"], rate["knee"], accel["hip"],
+                               accel["knee"], 0.0)
+    inner = slice(3, -3)   # the sizing's stencils need 3 samples each side
+    for joint, torque in (("hip_right", hip), ("knee_right", knee)):
+        assert sizing.row(joint)["peak_torque_nm"] == pytest.approx(np.abs(torque[inner]).max(), rel=0.01)
