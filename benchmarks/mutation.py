@@ -81,7 +81,7 @@ TARGETS = {
     "trajectory/layout.py": [_TR + "test_layout.py"],
     "trajectory/output.py": [_TR + "test_output.py"],
     "trajectory/writer.py": [_TR + "test_writer.py"],
-    "trajectory/evaluate.py": [_TR + "test_evaluate.py"],
+    "trajectory/evaluate.py": [_TR + "test_evaluate.py", _TR + "test_guards.py"],
     "trajectory/sizing.py": [_TR + "test_sizing_limits_stop.py", _TR + "test_motors.py", _TR + "test_dynamics.py"],
     "trajectory/motors.py": [_TR + "test_motors.py"],
     "trajectory/limits.py": [_TR + "test_sizing_limits_stop.py"],

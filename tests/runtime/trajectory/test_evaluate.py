@@ -280,3 +280,23 @@ def test_plan_angles_allow_the_plan_range_1e_12_of_rounding_and_no_more(model):
     for speed in (lo - 1.25e-12, hi + 1.25e-12):
         with pytest.raises(InputValueError, match="outside the plan's"):
             tr.plan_angles(plan, [0.25], speed)
+
+
+def test_a_run_longer_than_one_chunk_keeps_its_phase_and_says_every_gait_it_reaches(model):
+    """70 s at 1 kHz (two chunks of 65,536): walking until 66 s, then running; the phase steps evenly across the chunks."""
+    from gaitdata.trajectory.evaluate import CHUNK_SAMPLES
+
+    run = tr.plan_trajectory(model, ((0.0, 66.0, 69.0, 70.0), (1.2, 1.2, 3.5, 3.5)), 1000)
+    assert run.phase.size > CHUNK_SAMPLES and run.speed_mps[CHUNK_SAMPLES] == 1.2
+    assert run.plan["gaits_used"] == ["walk", "run"]            # the run is reached in the second chunk only
+    steps = np.diff(run.phase[CHUNK_SAMPLES - 3:CHUNK_SAMPLES + 3])   # walking at 1.2 m/s: one stride rate
+    np.testing.assert_allclose(steps, steps[0], rtol=1e-9)
+    constant = tr.plan_trajectory(model, 1.2, 1000, duration_s=1.0)
+    assert steps[0] == pytest.approx(np.diff(constant.phase)[0], rel=1e-9)
+
+
+def test_a_ramp_of_exactly_one_metre_per_second_moves(model):
+    """Standing to 1 m/s over 2 s: the samples follow the ramp and the legs move (a range of 1 m/s is no constant)."""
+    run = tr.plan_trajectory(model, ((0.0, 2.0), (0.0, 1.0)), 100, duration_s=3.0)
+    assert run.speed_mps[0] == 0.0 and run.speed_mps[-1] == 1.0
+    assert np.ptp(run["knee_right_deg"][-100:]) > 10.0
