@@ -372,6 +372,8 @@ def run(mutation: Mutation, source: Path, tests: list[str], timeout_s: float) ->
             return "timeout"
         if done.returncode in (0, 1, 2):  # passed; a test failed; an error (a mutant that breaks an import)
             return "survived" if done.returncode == 0 else "killed"
+        if done.returncode == 4 and "while loading conftest" in done.stdout + done.stderr:
+            return "killed"  # the mutant breaks a conftest's import (pytest calls that a usage error)
         raise SystemExit(f"mutation: error: pytest exit {done.returncode} for {mutation.key} (tests not found?):\n"
                          f"{done.stdout[-2000:]}")
     finally:

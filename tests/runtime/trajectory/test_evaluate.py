@@ -283,7 +283,7 @@ def test_plan_angles_allow_the_plan_range_1e_12_of_rounding_and_no_more(model):
 
 
 def test_a_run_longer_than_one_chunk_keeps_its_phase_and_says_every_gait_it_reaches(model):
-    """70 s at 1 kHz (two chunks of 65,536): walking until 66 s, then running; the phase steps evenly across the chunks."""
+    """70 s at 1 kHz (two chunks of 65,536): walking to 66 s, then running; the phase steps evenly across chunks."""
     from gaitdata.trajectory.evaluate import CHUNK_SAMPLES
 
     run = tr.plan_trajectory(model, ((0.0, 66.0, 69.0, 70.0), (1.2, 1.2, 3.5, 3.5)), 1000)
