@@ -330,18 +330,30 @@ def coverage_map(tests: list[str], source: Path, cached: Path | None = None, job
     with ThreadPoolExecutor(max_workers=max(jobs, 1)) as pool:
         parts = list(pool.map(lambda t: _trace(t, source), tests))
     merged = {"code": max(p["code"] for p in parts), "durations": {}, "failed": [], "lines": {}}
-    for part in parts:
+    for test_file, part in zip(tests, parts):
         merged["durations"].update(part["durations"])
         merged["failed"] += part["failed"]
         for module, lines in part["lines"].items():
             into = merged["lines"].setdefault(module, {})
             for number, contexts in lines.items():
-                into[number] = sorted(set(into.get(number, [])) | set(contexts))
+                # a line run before any test (importing the file's modules: a table made at import)
+                # serves every test of the file
+                named = {c or test_file + IMPORTING for c in contexts}
+                into[number] = sorted(set(into.get(number, [])) | named)
     return merged
 
 
+#: The context of the lines a test file runs before its first test (collecting it: module-level code of
+#: what it imports), after the file's name.
+IMPORTING = "::<import>"
+
+
 def selected_tests(mutation: Mutation, covered: dict) -> list[str]:
-    """The tests of the module's files that execute the mutated statement, fastest first ([] if none)."""
+    """The tests of the module's files that execute the mutated statement, fastest first ([] if none).
+
+    A statement run while a file was collected (a table made when a module is imported) counts as
+    executed by every test of that file.
+    """
     files = tuple(TARGETS[mutation.module])
     failed = set(covered["failed"])
     durations = covered["durations"]
@@ -353,7 +365,8 @@ def selected_tests(mutation: Mutation, covered: dict) -> list[str]:
         chosen = set(ours)
     else:
         contexts = {c for n in range(mutation.first, mutation.last + 1) for c in lines.get(str(n), [])}
-        chosen = contexts & set(ours)
+        imported = {c[:-len(IMPORTING)] for c in contexts if c.endswith(IMPORTING)}
+        chosen = (contexts & set(ours)) | {t for t in ours if t.split("::")[0] in imported}
     return sorted(chosen, key=lambda t: (durations[t], t))
 
 
