@@ -160,3 +160,20 @@ def test_the_plan_grid_is_finest_below_the_lowest_walking_speed(model):
     assert 0.0 < v_lo < 1.2 and grid[0] == 0.0 and grid[-1] == 1.2 and v_lo in grid
     assert np.diff(grid[grid <= v_lo]).max() <= v_lo / 1024 * (1 + 1e-12)
     assert np.diff(grid[grid >= v_lo]).max() <= 1.2 / 2048 * (1 + 1e-12)
+
+
+def test_range_only_hips_join_their_bridge_below_walking_without_a_step(model):
+    """yi2013 gives the hip as a range (split by the templates' share): its angles are continuous in speed at the
+    walking domain's bottom, below which the values are bridged from the edge's own.
+    """
+    lo, _ = model.speed_domain_mps(population="adult", gait="walk", model_set="yi2013")
+    phase = np.linspace(0.0, 1.0, 401)
+    plan = tr.plan_speed_grid(model, [lo], intervals=[(0.9 * lo, 1.05 * lo)], model_set="yi2013", gait="walk")
+    below, above = (tr.plan_angles(plan, phase, lo * (1 + d))["hip_right_deg"] for d in (-1e-7, 1e-7))
+    assert np.abs(below - above).max() < 1e-4
+
+
+def test_an_explicit_walk_starts_from_standing(model):
+    """gait='walk' from standing to 1.2 m/s plans (walking's domain reaches down to the standing blend), walk only."""
+    run = tr.plan_trajectory(model, ((0.0, 2.0), (0.0, 1.2)), 50, duration_s=3.0, gait="walk")
+    assert run.plan["gaits_used"] == ["walk"] and run.speed_mps[0] == 0.0 and run.speed_mps[-1] == pytest.approx(1.2)
