@@ -68,6 +68,17 @@ def test_with_no_leg_in_swing_every_stop_length_finishes_the_swing(model):
         assert not stopping._swing_finished(plan, profile, length, {"right": 50.0})   # 50 cycles: never
 
 
+def test_a_rising_speed_levels_off_at_the_easing_jerk():
+    """From 1 m/s at +3 m/s^2 the acceleration falls to 0 at 10 m/s^3: over 0.3 s, to a top of 1 + 3 x 0.3 / 2 m/s."""
+    from gaitdata.trajectory import stop as stopping
+
+    profile = stopping.stop_profile(1.0, 3.0, 2.0)
+    assert stopping.stop_top_mps(1.0, 3.0) == pytest.approx(1.45, rel=1e-12)
+    assert float(profile.speed_at(0.3)) == pytest.approx(1.45, rel=1e-12)
+    assert float(profile.acceleration_at(0.3)) == pytest.approx(0.0, abs=1e-12)
+    assert float(profile.speed_at(0.2)) < 1.45
+
+
 @pytest.mark.parametrize("v0", [1.39, 2.22])
 def test_the_stop_is_continuous_in_the_acceleration_at_its_command(v0):
     """shortest_stop_s and stop_profile hardly move between a0 = 0 and a tiny a0 > 0; the easing's jerk <= 10 m/s^3.

@@ -292,3 +292,12 @@ def test_the_metadata_header_is_the_json_one_space_indented_a_line_per_comment()
     assert text == ("# t: metadata as JSON on the lines below (strip '# ' to read it); pandas.read_csv(path, "
                     "comment='#') reads the data\n"
                     '# {\n#  "rate_hz": 100.0,\n#  "joints": [\n#   "hip",\n#   "knee"\n#  ]\n# }\n')
+
+
+def test_output_options_cannot_be_changed_once_made():
+    """OutputOptions are frozen: a writer's options stay those it was given (assignment raises)."""
+    import dataclasses
+
+    options = writer.OutputOptions()
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        options.units = "rad"
