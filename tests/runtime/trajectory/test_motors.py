@@ -99,3 +99,13 @@ def test_a_joint_that_never_moves_peaks_at_the_first_sized_sample(model):
     assert row["peak_velocity_dps"] == 0.0 and row["peak_accel_dps2"] == 0.0
     assert row["peak_velocity_time_s"] == row["peak_accel_time_s"] == pytest.approx(3 / 200, abs=1e-12)
     assert row["duration_s"] == pytest.approx(0.97)                  # 200 samples less 3 at each end
+
+
+def test_the_sized_jerk_is_the_planned_angles_third_difference(model):
+    """Walking 1.2 m/s at 1 kHz (a C2 cycle, no acceleration step): the peak jerk is the largest third difference."""
+    sizing = tr.motor_sizing(model, 1.2, duration_s=2.0, rate_hz=1000)
+    run = tr.plan_trajectory(model, 1.2, 1000, duration_s=2.0)
+    for joint in ("hip_right", "knee_right"):
+        third = np.abs(np.diff(run[f"{joint}_deg"], 3)) / 1e-3 ** 3
+        assert sizing.row(joint)["peak_jerk_dps3"] == pytest.approx(third.max(), rel=0.02)
+        assert sizing.row(joint)["peak_jerk_dps3"] > 100.0
