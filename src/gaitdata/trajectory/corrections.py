@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from .layout import FusedInterpolant, Interpolant
-from .shapes import chain_pieces, curvature_corrections
+from .shapes import curvature_corrections
 
 __all__ = ["BLOCK_NODES", "CorrectionBlocks"]
 
@@ -55,6 +55,7 @@ class CorrectionBlocks:
         self.table = np.zeros((len(self.terms) * 2, nodes * count))
         self.fused = FusedInterpolant.over(self.table, len(self.terms), 2)
         self.done = np.zeros(-(-nodes // BLOCK_NODES), dtype=bool)
+        self._chains = {g: _ChainSteps(plan.gaits[g], joint) for g in self.weights}
 
     def covering(self, index) -> FusedInterpolant:
         """(A0, A1) with every node of the grid intervals ``index`` (int or array) computed."""
@@ -73,10 +74,8 @@ class CorrectionBlocks:
         window = slice(lo, hi)
         pieces = 0.0
         for g, weight in self.weights.items():
-            tables = self.plan.gaits[g]
             w = weight if np.ndim(weight) == 0 else np.asarray(weight)[window][None, :, None, None]
-            pieces = pieces + w * chain_pieces(tables.chain, self.joint, tables.coordinate[window],
-                                               tables.rotation[self.joint])
+            pieces = pieces + w * self._chains[g].pieces(self.plan.gaits[g].coordinate[window])
         a0, a1 = curvature_corrections(pieces, self.widths[window], self.rises[window])
         breaks = [i - lo for i in self.plan.break_nodes if lo <= i < hi]
         for value, corrections in enumerate((a0, a1)):
@@ -85,3 +84,32 @@ class CorrectionBlocks:
             for term, name in enumerate(self.terms):
                 self.table[term * 2 + value, start * self.count:stop * self.count] = getattr(local, name)[keep]
         self.done[start // BLOCK_NODES:-(-stop // BLOCK_NODES)] = True
+
+
+class _ChainSteps:
+    """One gait's shape pieces of one joint along its chain, rotated to the targets: `shapes.chain_pieces` by look-up.
+
+    ``chain_pieces`` rotates the chain's table and takes the templates k and k + 1 of every node
+    each time it is called; here the rotated table and its steps ``table[k + 1] - table[k]`` are
+    made once, and a block's pieces are ``table[k] + w * step[k]`` gathered by `numpy.take`: the
+    same subtraction, product and sum of the same numbers (bit for bit), without the fancy
+    indexing of the templates' axis.
+    """
+
+    def __init__(self, gait_plan, joint: str):
+        table = np.roll(gait_plan.chain.coefficients[joint], -gait_plan.rotation[joint], axis=2)  # (4, n, K, m)
+        self.templates = table.shape[1]
+        self.table = np.ascontiguousarray(table)
+        self.steps = np.ascontiguousarray(table[:, 1:] - table[:, :-1]) if self.templates > 1 else None
+
+    def pieces(self, coordinate: np.ndarray) -> np.ndarray:
+        """Cubic pieces (4, G, K, m) at chain positions ``coordinate`` (G,), as `shapes.chain_pieces`."""
+        coordinate = np.asarray(coordinate, dtype=float)
+        shape = (4, coordinate.size) + self.table.shape[2:]
+        if self.steps is None:
+            return np.broadcast_to(self.table[:, :1], shape).copy()
+        k = np.clip(np.floor(coordinate).astype(np.int64), 0, self.templates - 2)
+        out = np.take(self.steps, k, axis=1)
+        out *= (coordinate - k)[None, :, None, None]
+        out += np.take(self.table, k, axis=1)
+        return out

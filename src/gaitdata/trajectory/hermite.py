@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["monotone_slopes", "centred_slopes", "cubic_coefficients", "hermite_value", "hermite_derivatives",
-           "hermite_integral"]
+__all__ = ["monotone_slopes", "centred_slopes", "cubic_coefficients", "hermite_value", "hermite_value_in_interval",
+           "hermite_derivatives", "hermite_integral"]
 
 
 def monotone_slopes(x, y) -> np.ndarray:
@@ -119,14 +119,31 @@ def hermite_value(x_nodes, y, slopes, x, coefficients=None) -> np.ndarray:
     coefficients : tuple of ndarray, optional
         `cubic_coefficients` of the nodes, if already computed.
     """
+    return hermite_value_in_interval(x_nodes, y, slopes, x, coefficients)[0]
+
+
+def hermite_value_in_interval(x_nodes, y, slopes, x, coefficients=None) -> tuple[np.ndarray, np.ndarray | None]:
+    """`hermite_value` at ``x`` and the interval of each ``x`` it was evaluated in (None for one node).
+
+    The interval is ``searchsorted(x_nodes, x, side="right") - 1`` clipped to ``0 .. n - 2``, or the
+    next one where ``x`` lies within rounding below its node (the fraction rounds up to 1).
+    """
     x = np.asarray(x, dtype=float)
     if x_nodes.size == 1:
-        return np.full(x.shape, float(y[0]))
-    index, s, h = _locate(x_nodes, x)
+        return np.full(x.shape, float(y[0])), None
+    index, s = _position(x_nodes, x)
     if coefficients is None:
         coefficients = cubic_coefficients(y, slopes, np.diff(x_nodes))
-    c1, c2, c3 = (c[index] for c in coefficients)
-    return y[index] + s * (c1 + s * (c2 + s * c3))
+    c1, c2, c3 = coefficients
+    # y + s (c1 + s (c2 + s c3)), in place (the same products and sums)
+    value = c3.take(index)
+    value *= s
+    value += c2.take(index)
+    value *= s
+    value += c1.take(index)
+    value *= s
+    value += y.take(index)
+    return value, index
 
 
 def hermite_derivatives(x_nodes, y, slopes, x) -> tuple[np.ndarray, np.ndarray]:
@@ -160,8 +177,14 @@ def hermite_integral(x_nodes, y, slopes, x) -> np.ndarray:
 
 def _locate(x_nodes: np.ndarray, x: np.ndarray):
     """Interval of each ``x`` (clipped to the first and last), its fraction in it (clipped to 0-1), length."""
+    index, s = _position(x_nodes, x)
+    return index, s, x_nodes[index + 1] - x_nodes[index]
+
+
+def _position(x_nodes: np.ndarray, x: np.ndarray):
+    """Interval of each ``x`` (clipped to the first and last) and its fraction in it (clipped to 0-1)."""
     # The fractional node number by linear interpolation: interval and fraction in one pass.
     position = np.interp(x, x_nodes, np.arange(x_nodes.size, dtype=float))
     index = np.minimum(position.astype(np.int64), x_nodes.size - 2)
-    s = position - index
-    return index, s, x_nodes[index + 1] - x_nodes[index]
+    position -= index
+    return index, position

@@ -27,7 +27,7 @@ import numpy as np
 from .._checks import plain, unmasked
 from ..errors import InputValueError
 from ..parameters import KMH_PER_MPS
-from .hermite import cubic_coefficients, hermite_derivatives, hermite_integral, hermite_value, monotone_slopes
+from .hermite import cubic_coefficients, hermite_derivatives, hermite_integral, hermite_value_in_interval, monotone_slopes
 from .output import Table
 
 __all__ = ["MAX_ACCEL_MPS2", "MAX_PROFILE_ROWS", "MAX_PROFILE_BYTES", "SpeedProfile", "read_speed_profile",
@@ -79,6 +79,7 @@ class SpeedProfile(Table):
             acceleration_mps2 = monotone_slopes(self.time_s, self.speed_mps)
         self.acceleration_mps2 = np.asarray(acceleration_mps2, dtype=float)
         self._coefficients = None
+        self._row_ranges = None
 
     @property
     def time_s(self) -> np.ndarray:
@@ -98,13 +99,19 @@ class SpeedProfile(Table):
         1e-300 m/s, or 1e16 m/s, the cubic's last bit could).
         """
         if self._coefficients is None and len(self) > 1:
-            self._coefficients = cubic_coefficients(self.speed_mps, self.acceleration_mps2, np.diff(self.time_s))
-        value = hermite_value(self.time_s, self.speed_mps, self.acceleration_mps2, time_s, self._coefficients)
-        if self.monotone and len(self) > 1:
             v = self.speed_mps
-            row = np.clip(np.searchsorted(self.time_s, np.asarray(time_s, dtype=float), side="right") - 1, 0,
-                          len(self) - 2)
-            value = np.clip(value, np.minimum(v[row], v[row + 1]), np.maximum(v[row], v[row + 1]))
+            self._coefficients = cubic_coefficients(v, self.acceleration_mps2, np.diff(self.time_s))
+            self._row_ranges = np.minimum(v[:-1], v[1:]), np.maximum(v[:-1], v[1:])
+        value, row = hermite_value_in_interval(self.time_s, self.speed_mps, self.acceleration_mps2, time_s,
+                                               self._coefficients)
+        if self.monotone and row is not None:
+            # the rows around each time (the last row at or before it, as `numpy.searchsorted`): the
+            # interval the cubic was evaluated in, or the one before where a time just below a row
+            # rounded onto it
+            times = np.asarray(time_s, dtype=float)
+            row = np.maximum(row - (times < self.time_s.take(row)), 0)
+            lo, hi = self._row_ranges
+            value = np.clip(value, lo.take(row), hi.take(row))
         return np.maximum(value, 0.0) + 0.0  # + 0.0: never -0.0
 
     def acceleration_at(self, time_s) -> np.ndarray:
