@@ -81,3 +81,34 @@ def test_the_derivatives_outside_the_nodes_are_zero():
     first, second = hermite.hermite_derivatives(x, np.array([0.0, 1.0, 0.0]), np.array([1.0, 0.0, -1.0]),
                                                 np.array([-0.5, 0.5, 2.5]))
     assert first[0] == first[2] == second[0] == second[2] == 0.0 and second[1] != 0.0
+
+
+def _searchsorted_interval(x_nodes, x):
+    """The interval a time lies in by bisection: the last node at or before it, clipped to 0 .. n - 2."""
+    return np.clip(np.searchsorted(x_nodes, x, side="right") - 1, 0, x_nodes.size - 2)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.lists(st.floats(0.001, 5.0), min_size=1, max_size=10), st.floats(-3.0, 3.0),
+       st.lists(st.floats(0.0, 4.0), min_size=11, max_size=11))
+def test_the_interval_evaluated_in_is_the_bisection_s_or_the_next_at_its_node(steps, origin, values):
+    """`hermite_value_in_interval`: `hermite_value`'s numbers; the interval is searchsorted's, or the next one
+    only where the time rounds onto that interval's first node (and the value is then that node's)."""
+    x = origin + np.concatenate([[0.0], np.cumsum(steps)])
+    y = np.asarray(values[: x.size])
+    slopes = hermite.monotone_slopes(x, y)
+    probes = np.concatenate([np.linspace(x[0] - 1.0, x[-1] + 1.0, 301), x, np.nextafter(x, -np.inf),
+                             np.nextafter(x, np.inf)])
+    value, interval = hermite.hermite_value_in_interval(x, y, slopes, probes)
+    assert np.array_equal(value, hermite.hermite_value(x, y, slopes, probes))
+    bisection = _searchsorted_interval(x, probes)
+    moved = interval != bisection
+    assert (interval[moved] == bisection[moved] + 1).all()
+    assert np.array_equal(value[moved], y[interval[moved]])
+
+
+def test_one_node_has_no_interval():
+    """A single node: the value held everywhere, and no interval."""
+    value, interval = hermite.hermite_value_in_interval(np.array([2.0]), np.array([1.5]), np.zeros(1),
+                                                        np.array([0.0, 5.0]))
+    assert interval is None and np.array_equal(value, [1.5, 1.5])

@@ -13,6 +13,8 @@ from hypothesis import strategies as st
 from gaitdata import trajectory as tr
 from gaitdata.errors import InputValueError
 from gaitdata.scaling import trapezoid
+from gaitdata.trajectory.hermite import hermite_value
+from gaitdata.trajectory.profiles import SpeedProfile
 
 
 @pytest.mark.parametrize("text, fragment", [
@@ -288,3 +290,21 @@ def test_segment_ranges_find_a_cubic_s_overshoot_between_its_rows():
     sampled = profile.speed_at(np.linspace(0.0, 0.8, 200001))
     assert hi[0] == pytest.approx(sampled.max(), rel=1e-9) and hi[0] > 1.2 and lo[0] == 1.0
     assert (lo[1], hi[1]) == (1.0, 1.0)
+
+
+def test_the_speed_is_clipped_to_the_rows_around_each_time_as_by_bisection():
+    """`speed_at` clips to the two rows around each time (the last at or before it), also just below a row."""
+    rng = np.random.default_rng(5)
+    for _ in range(50):
+        count = int(rng.integers(2, 30))
+        times = np.cumsum(rng.uniform(1e-3, 3.0, count)) + rng.uniform(-1.0, 1.0)
+        speeds = np.where(rng.random(count) < 0.3, 0.0, np.abs(rng.normal(1.0, 1.0, count)))
+        profile = SpeedProfile(times, speeds)
+        probes = np.concatenate([rng.uniform(times[0] - 1, times[-1] + 1, 500), times,
+                                 np.nextafter(times, -np.inf), np.nextafter(times, np.inf)])
+        row = np.clip(np.searchsorted(times, probes, side="right") - 1, 0, count - 2)
+        unclipped = hermite_value(times, speeds, profile.acceleration_mps2, probes)
+        expected = np.maximum(np.clip(unclipped, np.minimum(speeds[row], speeds[row + 1]),
+                                      np.maximum(speeds[row], speeds[row + 1])), 0.0) + 0.0
+        got = profile.speed_at(probes)
+        assert np.array_equal(got, expected) and not np.signbit(got).any()
