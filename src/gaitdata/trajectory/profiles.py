@@ -27,7 +27,13 @@ import numpy as np
 from .._checks import plain, unmasked
 from ..errors import InputValueError
 from ..parameters import KMH_PER_MPS
-from .hermite import cubic_coefficients, hermite_derivatives, hermite_integral, hermite_value_in_interval, monotone_slopes
+from .hermite import (
+    cubic_coefficients,
+    hermite_derivatives,
+    hermite_integral,
+    hermite_value_in_interval,
+    monotone_slopes,
+)
 from .output import Table
 
 __all__ = ["MAX_ACCEL_MPS2", "MAX_PROFILE_ROWS", "MAX_PROFILE_BYTES", "SpeedProfile", "read_speed_profile",

@@ -92,8 +92,7 @@ def _searchsorted_interval(x_nodes, x):
 @given(st.lists(st.floats(0.001, 5.0), min_size=1, max_size=10), st.floats(-3.0, 3.0),
        st.lists(st.floats(0.0, 4.0), min_size=11, max_size=11))
 def test_the_interval_evaluated_in_is_the_bisection_s_or_the_next_at_its_node(steps, origin, values):
-    """`hermite_value_in_interval`: `hermite_value`'s numbers; the interval is searchsorted's, or the next one
-    only where the time rounds onto that interval's first node (and the value is then that node's)."""
+    """The interval is searchsorted's, or the next one where x rounds onto its first node (value: that node's)."""
     x = origin + np.concatenate([[0.0], np.cumsum(steps)])
     y = np.asarray(values[: x.size])
     slopes = hermite.monotone_slopes(x, y)
