@@ -26,7 +26,6 @@ Schema check is `gaitdata validate` (when the ``pipeline`` extra is installed) a
 
 from __future__ import annotations
 
-import hashlib
 import json
 import math
 import os
@@ -36,9 +35,13 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ._structure import check_models, check_templates, check_top_level
 from ._version import __version__
 from .errors import CoefficientFileError
+
+try:  # the C module behind hashlib.blake2b: hashlib itself loads OpenSSL, milliseconds of start-up
+    from _blake2 import blake2b as _blake2b
+except ImportError:  # pragma: no cover - a Python without CPython's _blake2
+    from hashlib import blake2b as _blake2b
 
 if TYPE_CHECKING:  # pathlib (and the urllib.parse it imports) is not needed to read the packaged file
     from pathlib import Path
@@ -47,7 +50,7 @@ __all__ = [
     "FORMAT_ID", "SCHEMA_VERSION", "VALUES_VERSION", "VALUES_HISTORY", "COEFFICIENTS_FILENAME",
     "SCHEMA_FILENAME", "MAX_FILE_BYTES", "canonical_numbers", "canonical_bytes", "content_hash",
     "values_hash", "default_path", "read", "validate", "TEMPLATES_KEY", "TEMPLATES_FORMAT", "TEMPLATES_VERSION",
-    "SEGMENT_POINTS", "MAX_DEPTH", "unreleased_values_note",
+    "SEGMENT_POINTS", "MAX_DEPTH", "unreleased_values_note", "PACKAGED_FILE_BLAKE2B", "file_digest",
 ]
 
 FORMAT_ID = "gaitdata-coefficients"
@@ -65,6 +68,13 @@ VALUES_HISTORY = {
     # test, person intervals for the children's timing and the adults' steps
     "0.3.0": "6f017d7c893ad55388b2e42f17799a3b717a69a5c9103a020bf5b2298218ebe1",
 }
+#: blake2b-256 (``b2sum -l 256``) of the coefficient file of release `VALUES_VERSION` byte for byte, as
+#: `gaitdata export` writes it to data/fitted (the wheel ships that file as ``gaitdata/_fitted``). The
+#: tests read that file with every check (tests/runtime/test_document.py), so `read` only parses a
+#: file with these bytes. An export that changes the file's bytes (another package version in
+#: ``written_by``, a changed input, new values) needs the new digest here: a test fails until it is
+#: recorded, and the file meanwhile loads through the checks, slower but the same.
+PACKAGED_FILE_BLAKE2B = "5bf2dd8ee353bc3a0e03ff9c175af7d8a54f0f98fb00e5345596e344b4ccd365"
 COEFFICIENTS_FILENAME = "gaitdata-coefficients.json"
 SCHEMA_FILENAME = "gaitdata-coefficients.schema.json"
 #: Largest coefficient file read (the real one is about 0.3 MB).
@@ -144,7 +154,19 @@ def _member_hashes(parts: dict[str, bytes]) -> tuple[str, str]:
     """
     content = b"{" + b",".join(parts[key] for key in sorted(parts)) + b"}"
     values = b"{" + b",".join(parts.get(key, _compact(key) + b":null") for key in _VALUE_KEYS) + b"}"
-    return hashlib.sha256(content).hexdigest(), hashlib.sha256(values).hexdigest()
+    return _sha256(content), _sha256(values)
+
+
+def _sha256(data: bytes) -> str:
+    """Hex sha256 of ``data`` (hashlib imported here: the packaged file is read without it, see `file_digest`)."""
+    import hashlib
+
+    return hashlib.sha256(data).hexdigest()
+
+
+def file_digest(raw: bytes) -> str:
+    """blake2b-256 of a file's bytes, hex (`PACKAGED_FILE_BLAKE2B`; what ``b2sum -l 256`` prints)."""
+    return _blake2b(raw, digest_size=32).hexdigest()
 
 
 def values_hash(document: dict) -> str:
@@ -154,13 +176,13 @@ def values_hash(document: dict) -> str:
     when the values a user gets change.
     """
     body = {key: document.get(key) for key in _VALUE_KEYS}
-    return hashlib.sha256(_hash_bytes(body, str(document.get("schema_version", SCHEMA_VERSION)))).hexdigest()
+    return _sha256(_hash_bytes(body, str(document.get("schema_version", SCHEMA_VERSION))))
 
 
 def content_hash(document: dict) -> str:
     """sha256 over the canonical document without its ``content_sha256`` field."""
     body = {k: v for k, v in document.items() if k != "content_sha256"}
-    return hashlib.sha256(_hash_bytes(body, str(document.get("schema_version", SCHEMA_VERSION)))).hexdigest()
+    return _sha256(_hash_bytes(body, str(document.get("schema_version", SCHEMA_VERSION))))
 
 
 def default_path() -> Path:
@@ -227,10 +249,12 @@ def read(path: Path | str | None = None, *, allow_unreleased_values: bool = Fals
 
     Notes
     -----
-    A file holding the values of this release (`values_hash` = ``VALUES_HISTORY[VALUES_VERSION]``,
-    checked in full by the tests) skips the structural and physical checks of those values, the
-    slow part of loading; everything else is checked as for any file (`_is_current_release`). Any
-    other file, or any problem, goes through every check in order, with the same messages.
+    The file of this release byte for byte (`PACKAGED_FILE_BLAKE2B`, read with every check by the
+    tests) is only parsed. A file holding the values of this release (`values_hash` =
+    ``VALUES_HISTORY[VALUES_VERSION]``, checked in full by the tests) skips the structural and
+    physical checks of those values, the slow part of loading; everything else is checked as for
+    any file (`_is_current_release`). Any other file, or any problem, goes through every check in
+    order, with the same messages.
     """
     if path is None:
         path = _default_location()
@@ -239,6 +263,8 @@ def read(path: Path | str | None = None, *, allow_unreleased_values: bool = Fals
 
         path = Path(path)
     raw = _file_bytes(path)
+    if file_digest(raw) == PACKAGED_FILE_BLAKE2B:
+        return json.loads(raw.decode("utf-8"))
     try:
         document = _parse(raw)
     except (UnicodeDecodeError, json.JSONDecodeError, RecursionError, CoefficientFileError):
@@ -397,6 +423,8 @@ def validate(document, *, path: Path | str = "<document>", allow_unreleased_valu
     CoefficientFileError
         The first problem found, naming where in the document it is.
     """
+    from ._structure import check_models, check_templates  # not needed to read the packaged file
+
     _check_header(document, path)
     check_models(path, document.get("models"), physical_sets=PHYSICALLY_CHECKED_SETS)
     if TEMPLATES_KEY in document:
@@ -423,6 +451,8 @@ def validate(document, *, path: Path | str = "<document>", allow_unreleased_valu
 
 def _check_header(document, path) -> None:
     """The document is an object of this format and schema major version, with well-typed top-level fields."""
+    from ._structure import check_top_level  # not needed to read the packaged file
+
     if not isinstance(document, dict):
         raise CoefficientFileError(f"{path}: expected a JSON object, got {type(document).__name__}")
     if document.get("format") != FORMAT_ID:

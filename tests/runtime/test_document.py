@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import hashlib
 import json
 import re
 
@@ -260,6 +261,95 @@ def test_the_current_release_passes_every_check(coefficients_path):
     assert coefficient_file.values_hash(document) == coefficient_file.VALUES_HISTORY[coefficient_file.VALUES_VERSION]
     assert coefficient_file._is_current_release(document, coefficients_path)
     assert coefficient_file.read(coefficients_path) == document
+
+
+def test_the_packaged_file_is_the_release_s_file_byte_for_byte(coefficients_path):
+    """The premise of `read`'s byte shortcut: the file of the recorded digest is this release and passes every check."""
+    raw = coefficients_path.read_bytes()
+    digest = coefficient_file.file_digest(raw)
+    assert digest == coefficient_file.PACKAGED_FILE_BLAKE2B, (
+        f"the packaged coefficient file's bytes changed (an export): record document.PACKAGED_FILE_BLAKE2B = {digest!r}"
+    )
+    assert digest == hashlib.blake2b(raw, digest_size=32).hexdigest()   # what `b2sum -l 256` prints
+    document = _read_with_every_check(coefficients_path)
+    assert document["values_version"] == coefficient_file.VALUES_VERSION
+    assert coefficient_file.read(coefficients_path) == document
+
+
+def test_the_packaged_file_is_only_parsed(coefficients_path, monkeypatch):
+    """The file with the recorded bytes is parsed and returned: no check runs again (the test above ran them)."""
+    def refuse(*args, **kwargs):
+        raise AssertionError("a check ran")
+
+    for name in ("validate", "_is_current_release", "_check_depth", "_parse", "_check_header", "_sha256"):
+        monkeypatch.setattr(coefficient_file, name, refuse)
+    assert coefficient_file.read(coefficients_path) == json.loads(coefficients_path.read_text(encoding="utf-8"))
+    assert coefficient_file.read(coefficients_path, allow_unreleased_values=True)["values_version"] == \
+        coefficient_file.VALUES_VERSION
+
+
+def _first_number_after(text: str, key: str) -> tuple[int, int]:
+    """Span of the first number after ``key`` in the file's text."""
+    match = re.compile(r"-?\d+(\.\d+)?(e-?\d+)?").search(text, text.index(key) + len(key))
+    return match.start(), match.end()
+
+
+def _one_digit_changed(text: str, key: str) -> str:
+    """``text`` with the last digit of the first number after ``key`` changed (the file keeps its size)."""
+    _, end = _first_number_after(text, key)
+    return text[:end - 1] + str((int(text[end - 1]) + 1) % 10) + text[end:]
+
+
+def _content_hash_changed(text: str) -> str:
+    """``text`` with the first hex digit of its content hash changed."""
+    at = text.index('"content_sha256": "') + len('"content_sha256": "')
+    return text[:at] + ("1" if text[at] == "0" else "0") + text[at + 1:]
+
+
+def _rehashed_text(text: str) -> str:
+    """An edited file's text with its content hash recomputed in place (64 hex digits: the size is kept)."""
+    document = json.loads(text)
+    return text.replace(document["content_sha256"], coefficient_file.content_hash(document), 1)
+
+
+#: Edits of the committed file's text that keep its size in bytes, by what they change.
+_SAME_SIZE_EDITS = {
+    "a coefficient's digit": lambda t: _one_digit_changed(t, '"coefficients": ['),
+    "a coefficient's digit, rehashed": lambda t: _rehashed_text(_one_digit_changed(t, '"coefficients": [')),
+    "a template point's digit": lambda t: _one_digit_changed(t, '"segments": ['),
+    "a template point's digit, rehashed": lambda t: _rehashed_text(_one_digit_changed(t, '"segments": [')),
+    "the leg-length ratio, rehashed": lambda t: _rehashed_text(_one_digit_changed(t, '"ratio": ')),
+    "the writer's version (the file's end)": lambda t: _one_digit_changed(t, '"written_by": {'),
+    "the release's name": lambda t: _one_digit_changed(t, '"values_version": "'),
+    "the release's name, rehashed": lambda t: _rehashed_text(_one_digit_changed(t, '"values_version": "')),
+    "the schema's major version": lambda t: t.replace(
+        f'"schema_version": "{coefficient_file.SCHEMA_VERSION.split(".")[0]}.', '"schema_version": "9.', 1),
+    "a digit of the content hash": _content_hash_changed,
+    "the first byte": lambda t: "[" + t[1:],
+    "the final newline as a space (the same document)": lambda t: t[:-1] + " ",
+    "an indent as a tab (the same document)": lambda t: t.replace("\n  ", "\n\t ", 1),
+}
+
+
+@pytest.mark.parametrize("allow", [False, True])
+@pytest.mark.parametrize("edit", sorted(_SAME_SIZE_EDITS))
+def test_an_edit_of_the_packaged_file_that_keeps_its_size_gets_every_check(tmp_path, coefficients_path, edit, allow):
+    """The byte shortcut reads nothing but the release's exact bytes: an edit anywhere (the same size) is read or
+    refused, with the same message, as by every check.
+    """
+    text = coefficients_path.read_text(encoding="utf-8")
+    edited = _SAME_SIZE_EDITS[edit](text)
+    assert edited != text and len(edited.encode("utf-8")) == len(text.encode("utf-8"))
+    path = tmp_path / "edited.json"
+    path.write_text(edited, encoding="utf-8")
+    outcome = _outcome(coefficient_file.read, path, allow)
+    assert outcome == _outcome(_read_with_every_check, path, allow)
+    if edit.endswith("(the same document)"):
+        assert outcome == json.loads(text)
+    elif allow and edit.endswith("rehashed"):   # other values or an unknown release, allowed: read
+        assert isinstance(outcome, dict) and outcome != json.loads(text)
+    else:
+        assert str(outcome).startswith("refused: ")
 
 
 def test_the_release_shortcut_skips_only_the_checks_of_the_values(tmp_path, coefficients_path, monkeypatch):

@@ -45,6 +45,16 @@ def test_import_and_load_need_no_planner():
     assert "importlib.resources" not in loaded
 
 
+def test_loading_the_packaged_file_imports_neither_the_checks_nor_openssl(tmp_path):
+    """The packaged file (the release's bytes) is only parsed: no `_structure`, no hashlib; another file needs both."""
+    loaded = _modules_after("import gaitdata\ngaitdata.GaitModel.load()")
+    assert not {"gaitdata._structure", "hashlib", "_hashlib"} & loaded
+    copy = tmp_path / "copy.json"
+    copy.write_bytes(gaitdata.document.default_path().read_bytes() + b"\n")   # the same document, other bytes
+    loaded = _modules_after(f"import gaitdata\ngaitdata.GaitModel.load({str(copy)!r})")
+    assert {"gaitdata._structure", "hashlib"} <= loaded
+
+
 def test_the_face_imports_the_planner_when_asked():
     """The planner's names and the sub-packages are the face's attributes, imported on first use."""
     loaded = _modules_after("import gaitdata\nassert gaitdata.plan_trajectory is gaitdata.trajectory.plan_trajectory")
