@@ -18,8 +18,8 @@ which sees NumPy's allocations, i.e. the peak of memory allocated by the call):
    any numpy program pays; best of ``--repeat`` x 3 runs): ``gaitdata params --speed 1.39`` in this
    checkout and from the built wheel in a clean venv (``--skip-wheel`` leaves that out: it builds
    the wheel and a venv, about half a minute), and ``import gaitdata`` + ``GaitModel.load()`` after
-   numpy, timed inside the interpreter, the median (wall and CPU time) of ``--load-runs`` fresh
-   interpreters (targets: params <= 2x numpy, import + load <= 30 ms). The
+   numpy, timed inside the interpreter, the median and the best (wall and CPU time) of ``--load-runs``
+   fresh interpreters (targets: params <= 2x numpy, import + load <= 30 ms). The
    interpreters write and use bytecode (``PYTHONDONTWRITEBYTECODE`` is dropped), as an installed
    package does;
 5. ``gaitdata reproduce`` in a subprocess (wall time; peak resident memory of the child from
@@ -159,8 +159,12 @@ def _wheel_python(scratch: Path) -> Path:
     return python
 
 
-def import_and_load_ms(python: str, env: dict, runs: int = LOAD_RUNS) -> tuple[float, float]:
-    """Median (wall, CPU) ms of ``import gaitdata`` + ``GaitModel.load()`` after numpy, in ``runs`` interpreters."""
+def import_and_load_ms(python: str, env: dict, runs: int = LOAD_RUNS) -> tuple[float, float, float, float]:
+    """Median and best (wall, CPU) ms of ``import gaitdata`` + ``GaitModel.load()`` after numpy in fresh interpreters.
+
+    Returns (median wall, median CPU, best wall, best CPU): on a shared machine the best is what the
+    code costs, the median what a run under that load gets.
+    """
     subprocess.run([python, "-c", "import gaitdata"], env=env, check=True)  # bytecode written once
     walls, cpus = [], []
     for _ in range(runs):
@@ -169,7 +173,7 @@ def import_and_load_ms(python: str, env: dict, runs: int = LOAD_RUNS) -> tuple[f
         wall, cpu = (float(v) for v in out.split())
         walls.append(wall)
         cpus.append(cpu)
-    return statistics.median(walls), statistics.median(cpus)
+    return statistics.median(walls), statistics.median(cpus), min(walls), min(cpus)
 
 
 def startup_rows(repeat: int, *, wheel: bool, load_runs: int = LOAD_RUNS) -> list[str]:
@@ -194,10 +198,10 @@ def startup_rows(repeat: int, *, wheel: bool, load_runs: int = LOAD_RUNS) -> lis
         ratio = best[where, "params"] / best[where, "numpy"]
         rows.append(f"{'gaitdata params, ' + where + ' (subprocess)':<58} {best[where, 'params']:9.3f} {'':>9}"
                     f"   import numpy {best[where, 'numpy']:.3f} s, ratio {ratio:.2f} (target <= 2)")
-        wall, cpu = loads[where]
+        wall, cpu, best_wall, best_cpu = loads[where]
         rows.append(f"{'import gaitdata + GaitModel.load() after numpy, ' + where:<58} {wall / 1e3:9.4f}"
-                    f" {'':>9}   median of {load_runs} fresh interpreters (CPU time {cpu / 1e3:.4f} s); "
-                    "target <= 0.030 s")
+                    f" {'':>9}   median of {load_runs} fresh interpreters (CPU time {cpu / 1e3:.4f} s; best "
+                    f"{best_wall / 1e3:.4f} s wall, {best_cpu / 1e3:.4f} s CPU); target <= 0.030 s")
     if not wheel:
         rows.append("gaitdata params from the wheel: skipped (--skip-wheel)")
     return rows
