@@ -21,7 +21,9 @@ where it was fitted here, ``sources``, and the published coefficients beside it 
 Writing is the pipeline's (`gaitdata.pipeline.export`, which also holds the JSON Schema); this
 module reads and checks without jsonschema, so that loading the packaged file stays fast: the
 structure, the types the runtime relies on, finite numbers and the content hash. The full JSON
-Schema check is `gaitdata validate` (when the ``pipeline`` extra is installed) and the tests.
+Schema check is `gaitdata validate` (when the ``pipeline`` extra is installed) and the tests. The
+packaged file of this release, recognised by the digest of its bytes (`PACKAGED_FILE_BLAKE2B`), is
+only parsed: the tests run every check on those bytes.
 """
 
 from __future__ import annotations
