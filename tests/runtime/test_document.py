@@ -254,13 +254,20 @@ def _outcome(read, path, allow: bool):
         return f"refused: {exc}"
 
 
-def test_the_current_release_passes_every_check(coefficients_path):
-    """The premise of `read`'s shortcut: release VALUES_VERSION (the committed file) passes every check."""
+def test_the_current_release_passes_every_check(tmp_path, coefficients_path):
+    """The premise of `read`'s shortcut: release VALUES_VERSION (the committed file) passes every check.
+
+    A copy with other bytes (indented by 4) holds the same values and is read by that shortcut.
+    """
     document = _read_with_every_check(coefficients_path)
     assert document["values_version"] == coefficient_file.VALUES_VERSION
     assert coefficient_file.values_hash(document) == coefficient_file.VALUES_HISTORY[coefficient_file.VALUES_VERSION]
     assert coefficient_file._is_current_release(document, coefficients_path)
     assert coefficient_file.read(coefficients_path) == document
+    copy = tmp_path / "indented.json"
+    copy.write_text(json.dumps(document, indent=4), encoding="utf-8")
+    assert coefficient_file.file_digest(copy.read_bytes()) != coefficient_file.PACKAGED_FILE_BLAKE2B
+    assert coefficient_file.read(copy) == document
 
 
 def test_the_packaged_file_is_the_release_s_file_byte_for_byte(coefficients_path):
