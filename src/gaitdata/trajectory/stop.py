@@ -12,9 +12,8 @@ MAX_ACCEL_MPS2`` up, in steps of 25 %) for which
 2. **the limits hold**: every joint's velocity and acceleration during the stop (motor sizing at
    its own rate) within the given limits; by default, the stop never asks more of a motor than
    the run itself does (`safe_stop_at`: the run's own peaks, start and planned stop included) or,
-   for a state given alone (`plan_safe_stop`), than the steady gait at ``v0`` does (at the stop's top
-   speed if still speeding up, `stop_top_mps`; at the lowest
-   walking speed if ``v0`` is slower: below it the legs are already blending toward standing).
+   for a state given alone (`plan_safe_stop`), than the steady gait at any speed it passes through
+   does, plus `SLOWING_SHARE` for the speed change itself (`default_stop_limits`).
 
 At speed 0 every joint is at the standing pose (the planner's standing rule), so the stop ends
 there; the mannequin then stands. The result reports the stop's time and distance.
@@ -39,7 +38,7 @@ from .shapes import blend_weight
 from .sizing import SIZING_RATE_HZ, motor_sizing
 
 __all__ = ["SafeStop", "plan_safe_stop", "safe_stop_at", "stop_profile", "shortest_stop_s", "stop_top_mps",
-           "STAND_AFTER_S"]
+           "default_stop_limits", "STAND_AFTER_S", "SLOWING_SHARE"]
 
 #: Standing after the stop, s.
 STAND_AFTER_S = 0.5
@@ -47,6 +46,13 @@ STAND_AFTER_S = 0.5
 EASING_JERK_MPS3 = 10.0
 #: The easing's time at an acceleration of EASING_JERK_MPS3 x EASING_S (1 m/s^2), s; shorter below, jerk-limited above.
 EASING_S = 0.1
+#: What the default limits of a state given alone allow above the steady gait's peaks for the speed change itself.
+#: The slowing gait's velocity is the steady gait's plus ``d theta / dv x dv/dt`` (its acceleration gains the
+#: matching terms): from 2.0 m/s they add 1-3 % to the hip velocity and the shoulder's over stops of 1.5-10 s,
+#: and shrink as the stop lengthens (``dv/dt`` ~ 1 / T), so a stop always exists that keeps within 3 %.
+SLOWING_SHARE = 0.03
+#: Spacing of the steady speeds whose peaks bound the default limits, m/s (v_lo and the top among them).
+_STEADY_STEP_MPS = 0.05
 #: The swinging leg must finish its swing while the amplitude is at least this share of what it was.
 _AMPLITUDE_KEPT = 0.9
 _GROWTH = 1.25
@@ -75,7 +81,9 @@ class SafeStop:
         Leg -> the share of a cycle left of its swing at the command (legs in swing only).
     limits : dict
         ``{"velocity_dps": {joint: limit}, "accel_dps2": {...}}`` the stop was fitted to, and
-        ``"source"``: ``"given"`` or ``"steady gait at the command speed"``.
+        ``"source"``: ``"given"``, the run's own peaks (`safe_stop_at`), the default limits
+        (``"the steady gait's peaks up to V m/s, +3 % for the slowing"``, `default_stop_limits`) or
+        why given limits were replaced.
     ok : bool
         Whether the limits asked for hold (False if no stop up to 60 s meets them, or if the gait at
         the command already exceeds given limits: the stop is then fitted to the steady gait's peaks).
@@ -110,8 +118,9 @@ def plan_safe_stop(model, *, speed_mps, phase=0.0, acceleration_mps2=0.0, rate_h
     rate_hz : float
         Rate of the returned setpoints, Hz.
     max_velocity_dps, max_accel_dps2 : optional
-        Limits (`joint_limits` forms); default: the steady gait's peaks at ``speed_mps`` (at the
-        stop's top speed, `stop_top_mps`, if still speeding up).
+        Limits (`joint_limits` forms); default `default_stop_limits`: per joint the largest peak of
+        the steady gait at any speed from ``v_lo`` to the stop's top (`stop_top_mps`), plus
+        `SLOWING_SHARE` (3 %) for the speed change itself.
     request, **options
         As `plan_trajectory` (population, gait, height_cm, shoulder_factor, ...).
 
@@ -292,9 +301,9 @@ def _joined(profile: SpeedProfile, t_s: float, v0: float, a0: float, length: flo
 def _stop_plan(model, v0: float, a0: float, request: PlanRequest):
     """The one speed grid of a stop from (v0, a0): every speed from 0 to its top, and the steady speed.
 
-    The top is ``v0`` or, still speeding up, the top of the easing (`stop_top_mps`); the steady gait
-    whose peaks bound the stop by default is taken at the top, or at the lowest walking speed if
-    slower (`_limits`).
+    The top is ``v0`` or, still speeding up, the top of the easing (`stop_top_mps`); the steady gaits
+    whose peaks bound the stop by default are taken up to the top, or up to the lowest walking speed
+    if slower (`_limits`).
     """
     top = stop_top_mps(v0, a0)
     steady = max(top, lowest_speed_mps(model, **request.grid_options()))
@@ -306,26 +315,70 @@ def _limits(model, v0: float, max_velocity_dps, max_accel_dps2, request: PlanReq
     """The limits the stop is fitted to, where they come from, and whether they are the ones asked for.
 
     Given limits that the gait at the command already exceeds cannot be met by any stop from
-    there: the stop is then fitted to the steady gait's peaks, and the source says why. By default
-    the steady gait is taken at the stop's top speed (`stop_top_mps`): a stop from a rising speed
-    first levels off above ``v0``, and the gait at ``v0`` asks less than that (no stop met it: the
-    search ran to 60 s and said NOT met).
+    there: the stop is then fitted to the steady gait's peaks at ``v0`` (``v_lo`` if slower), and the
+    source says why. By default, `default_stop_limits` up to the stop's top speed (`stop_top_mps`): a
+    stop from a rising speed first levels off above ``v0``.
     """
-    given = max_velocity_dps is not None or max_accel_dps2 is not None
-    speed = max(v0 if given else stop_top_mps(v0, a0), plan.lowest_speed_mps)
-    cycle = 2.0 / max(stride_frequency_hz(model, speed, speed_plan=plan), 0.2)
-    if given:
-        steady = motor_sizing(model, speed, duration_s=cycle, max_velocity_dps=max_velocity_dps,
-                              max_accel_dps2=max_accel_dps2, request=request, speed_plan=plan)
-        if steady.ok:
-            return steady.limits, "given", True
-        reason = (f"the given limits cannot be met from this state (the gait at {speed:.3g} m/s already needs more: "
-                  f"{steady.violations[0]}); fitted to the steady gait's peaks instead")
-    else:
-        steady = motor_sizing(model, speed, duration_s=cycle, request=request, speed_plan=plan)
-        reason = f"the steady gait's peaks at {speed:.3g} m/s"
-    limits = _own_peaks(steady)
-    return limits, reason, max_velocity_dps is None and max_accel_dps2 is None
+    if max_velocity_dps is None and max_accel_dps2 is None:
+        top = max(stop_top_mps(v0, a0), plan.lowest_speed_mps)
+        return (default_stop_limits(model, top, request=request, speed_plan=plan),
+                f"the steady gait's peaks up to {top:.3g} m/s, +{SLOWING_SHARE:.0%} for the slowing", True)
+    speed = max(v0, plan.lowest_speed_mps)
+    steady = motor_sizing(model, speed, duration_s=_two_strides_s(model, speed, plan),
+                          max_velocity_dps=max_velocity_dps, max_accel_dps2=max_accel_dps2, request=request,
+                          speed_plan=plan)
+    if steady.ok:
+        return steady.limits, "given", True
+    reason = (f"the given limits cannot be met from this state (the gait at {speed:.3g} m/s already needs more: "
+              f"{steady.violations[0]}); fitted to the steady gait's peaks instead")
+    return _own_peaks(steady), reason, False
+
+
+def default_stop_limits(model, top_mps: float, *, request: PlanRequest | None = None, speed_plan=None) -> dict:
+    """The limits a stop from a state given alone is fitted to: the steady gait's peaks up to its top, + 3 %.
+
+    Per joint, the largest peak velocity (deg/s) and acceleration (deg/s^2) of the steady gait
+    (`motor_sizing` over two strides) at every `_STEADY_STEP_MPS` from ``v_lo`` to ``top_mps`` (both
+    included; below ``v_lo`` the steady gait asks less: its amplitude and stride frequency both fall),
+    times ``1 + SLOWING_SHARE`` for what the speed change itself adds (``d theta / dv x dv/dt`` and
+    its derivative, which shrink as the stop lengthens). The peaks at the top alone were no bound:
+    near the top of walking the knee's acceleration peaks at 1.72 m/s (7,068 deg/s^2, 3.1 % above
+    its 6,853 at 2.0 m/s), and the slowing adds ~1 % to the hip's velocity, so from 2.0 m/s no stop up
+    to a minute met them.
+
+    Parameters
+    ----------
+    model : GaitModel
+    top_mps : float
+        The stop's highest speed, m/s (`stop_top_mps`; ``v_lo`` if lower).
+    request : PlanRequest, optional
+        The plan's options.
+    speed_plan : SpeedPlan, optional
+        A speed grid covering ``v_lo`` to ``top_mps``, planned already.
+
+    Returns
+    -------
+    dict
+        ``{"velocity_dps": {joint: limit}, "accel_dps2": {...}}`` (joints that never move have none).
+    """
+    request = PlanRequest.of(request)
+    plan = speed_plan if speed_plan is not None else speed_plan_for(model, [0.0, top_mps], request=request)
+    lowest = plan.lowest_speed_mps
+    top = max(float(top_mps), lowest)
+    count = max(int(math.ceil((top - lowest) / _STEADY_STEP_MPS)), 1)
+    limits: dict = {"velocity_dps": {}, "accel_dps2": {}}
+    for speed in np.linspace(lowest, top, count + 1).tolist():
+        peaks = _own_peaks(motor_sizing(model, speed, duration_s=_two_strides_s(model, speed, plan), request=request,
+                                        speed_plan=plan))
+        for quantity, joints in peaks.items():
+            for joint, peak in joints.items():
+                limits[quantity][joint] = max(limits[quantity].get(joint, 0.0), peak * (1.0 + SLOWING_SHARE))
+    return limits
+
+
+def _two_strides_s(model, speed: float, plan) -> float:
+    """Two strides at a steady speed (s; the steady sizing's length), at most 10 s."""
+    return 2.0 / max(stride_frequency_hz(model, speed, speed_plan=plan), 0.2)
 
 
 def _own_peaks(sizing) -> dict:

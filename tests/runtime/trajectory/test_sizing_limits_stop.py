@@ -92,8 +92,8 @@ def test_limit_scale_by_cadence_slows_the_stride(model):
 
 
 def test_safe_stop_finishes_the_swing_within_the_steady_gait(model):
-    """From the middle of a stride at 5 km/h, the left knee in swing: stopped within the steady gait's
-    peaks, the swing completed before the legs fold to standing; time and distance reported.
+    """From the middle of a stride at 5 km/h, the left knee in swing: stopped within the default limits (the steady
+    gait's peaks + 3 %), the swing completed before the legs fold to standing; time and distance reported.
     """
     steady = tr.motor_sizing(model, 5 / 3.6, duration_s=3.0)
     stop = tr.plan_safe_stop(model, speed_mps=5 / 3.6, phase=0.3, rate_hz=1000)
@@ -102,9 +102,10 @@ def test_safe_stop_finishes_the_swing_within_the_steady_gait(model):
     end = stop.trajectory
     assert end.speed_mps[-1] == 0.0 and all((end[c][end.speed_mps == 0] == 0).all() for c in tr.COLUMNS[3:])
     sized = tr.motor_sizing(model, stop.profile, start_phase=0.3)
-    for joint in tr.MOTOR_JOINTS:
+    for joint in tr.MOTOR_JOINTS:       # the default limits: the steady peaks up to 5 km/h (rising with speed) + 3 %
         for quantity in ("velocity_dps", "accel_dps2"):
-            assert sized.row(joint)[f"peak_{quantity}"] <= steady.row(joint)[f"peak_{quantity}"] * 1.01
+            limit = stop.limits[quantity][joint]
+            assert sized.row(joint)[f"peak_{quantity}"] <= limit <= steady.row(joint)[f"peak_{quantity}"] * 1.035
     assert "standing after" in stop.note and "finishes its swing" in stop.note
 
 

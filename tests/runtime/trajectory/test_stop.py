@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from gaitdata import trajectory as tr
-from gaitdata.trajectory.shapes import smoothstep
+from gaitdata.trajectory.shapes import blend_weight
 
 #: What the safe stop promises (trajectory/stop.py's docstring): the swing ends while the standing
 #: amplitude is at least 90 % of its value at the command.
@@ -34,16 +34,19 @@ def _swings(model, speed: float, phase: float) -> dict:
 @pytest.mark.parametrize("speed", [0.8, 0.9])
 def test_the_swing_ends_while_the_amplitude_is_kept(model, speed):
     """From every tenth of a cycle: at the sample where the swinging leg's phase reaches the end of its swing,
-    the standing amplitude (smoothstep of speed / lowest walking speed) is still >= 90 % of the command's.
+    the standing amplitude (the planner's quintic blend_weight of speed / lowest walking speed) is still >= 90 %
+    of the command's.
 
-    Slow walking is where this, not the motors' limits, sets the stop's length (at 5 km/h the limits do).
+    Slow walking is where this, not the motors' limits, sets the stop's length (at 5 km/h the limits do). The
+    amplitude was the cubic smoothstep here, 1 % below the planner's near the end of a swing (0.890 against 0.9
+    from 0.9 m/s at phase 0.1 once the default limits no longer lengthened that stop).
     """
     lowest = model.speed_domain_mps(population="adult", gait="walk")[0]
     checked = 0
     for phase in np.arange(0.0, 1.0, 0.1):
         stop = tr.plan_safe_stop(model, speed_mps=speed, phase=float(phase), rate_hz=1000)
         run = stop.trajectory
-        amplitude = np.where(run.speed_mps < lowest, smoothstep(run.speed_mps / lowest), 1.0)
+        amplitude = np.where(run.speed_mps < lowest, blend_weight(run.speed_mps / lowest), 1.0)
         swings = _swings(model, speed, float(phase))
         assert set(swings) == set(stop.swing), phase
         for leg, end in swings.items():
@@ -103,14 +106,14 @@ def test_a_stop_from_a_gently_rising_speed_is_planned_over_the_speeds_it_reaches
 
 
 def test_a_stop_from_a_rising_speed_meets_its_default_limits_quickly(model):
-    """From (1.2 m/s, +1 m/s^2) with default limits the stop fits the gait at its top speed and is met within 2 s."""
+    """From (1.2 m/s, +1 m/s^2) with default limits the stop fits the gait up to its top speed and is met within 2 s."""
     # the default limits were the gait's peaks at v0, which the levelling-off above v0 exceeds: the
     # search ran to its 60 s end (50.8 s, NOT met; found by the mutation check)
     from gaitdata.trajectory.stop import stop_top_mps
 
     stop = tr.plan_safe_stop(model, speed_mps=1.2, acceleration_mps2=1.0, phase=0.3, rate_hz=200)
     assert stop.ok and stop.stop_time_s < 2.0
-    assert f"peaks at {stop_top_mps(1.2, 1.0):.3g} m/s" in stop.limits["source"] and stop_top_mps(1.2, 1.0) > 1.2
+    assert f"peaks up to {stop_top_mps(1.2, 1.0):.3g} m/s" in stop.limits["source"] and stop_top_mps(1.2, 1.0) > 1.2
 
 
 def test_a_stop_during_a_run_starts_from_the_run_s_phase_at_the_command(model):
