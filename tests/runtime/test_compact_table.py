@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from gaitdata.controller import GaitController, build_compact_table, build_table
-from gaitdata.controller.compact import compact_error_deg
+from gaitdata.controller.compact import ENVELOPE_STEP_DEG, compact_error_deg
 from gaitdata.errors import InputValueError
 from gaitdata.trajectory import plan_angles
 from gaitdata.trajectory.output import JOINTS
@@ -104,6 +104,31 @@ def test_envelope_holds_every_curve(compact_adult):
             assert low[k] <= curve.min() and curve.max() <= high[k], (v, joint)
     low, high = reader.envelope_deg(1.39)
     assert high[3] - low[3] > 40.0      # a real envelope, not -inf .. inf
+
+
+def test_envelope_is_stored_as_16_bit_counts_of_its_step(compact_adult):
+    """The envelope is whole 1/128 deg (int16 counts, 2 B each in data_bytes), outside the curves and close to them."""
+    table = compact_adult
+    low_codes, high_codes = table.envelope_codes()
+    assert low_codes.dtype == np.int16 and high_codes.dtype == np.int16
+    assert np.array_equal(low_codes * ENVELOPE_STEP_DEG, table.envelope_low_deg)
+    assert np.array_equal(high_codes * ENVELOPE_STEP_DEG, table.envelope_high_deg)
+    assert (high_codes > low_codes).all()
+    floats = (table.speeds_mps.size + table.stride_frequency_hz.size + sum(v.size for v in table.scales.values()) + 1)
+    codes = sum(v.size for v in table.codes.values()) + 2 * low_codes.size
+    assert table.data_bytes == 2 * codes + 4 * floats + len(table.break_nodes)
+    # rounded outward by less than a step from the bound `_envelope` describes: the extreme of 17 speeds x 512
+    # phases per interval, widened by the largest change between neighbouring samples
+    nodes = table.speeds_mps
+    speeds = (nodes[:-1, None] + np.linspace(0.0, 1.0, 17) * np.diff(nodes)[:, None]).ravel()
+    grid = table.evaluate(speeds, np.arange(512) / 512)["knee_right_deg"].reshape(nodes.size - 1, 17, 512)
+    widen = np.maximum(np.abs(np.diff(grid, axis=2, append=grid[..., :1])).max(axis=(1, 2)),
+                       np.abs(np.diff(grid, axis=1)).max(axis=(1, 2)))
+    low, high = grid.min(axis=(1, 2)) - widen, grid.max(axis=(1, 2)) + widen
+    assert (0.0 <= low - table.envelope_low_deg[:, 1]).all()
+    assert (low - table.envelope_low_deg[:, 1] < ENVELOPE_STEP_DEG).all()
+    assert (0.0 <= table.envelope_high_deg[:, 1] - high).all()
+    assert (table.envelope_high_deg[:, 1] - high < ENVELOPE_STEP_DEG).all()
 
 
 def test_gait_controller_runs_on_the_compact_table(model, compact_adult):

@@ -22,8 +22,10 @@ fewer numbers, for the C export (`gaitdata.exports.c_table`) and any controller 
   corner there, `stride_slopes`);
 - **numbers**: each coefficient is a 16-bit integer code times a float32 scale per coefficient
   (code = round(value / scale), scale = largest |value| of that coefficient / 32767: a step of
-  at most 0.002 deg); speed nodes, scales, stride frequencies and ``v_lo`` are float32. The
-  Python reader uses exactly the stored numbers, so a C build and Python read the same table.
+  at most 0.002 deg); speed nodes, scales, stride frequencies and ``v_lo`` are float32; the
+  envelope (a bound, not a setpoint) is a 16-bit count of `ENVELOPE_STEP_DEG` (1/128 deg, exact in
+  float and double), rounded outward. The Python reader uses exactly the stored numbers, so a C
+  build and Python read the same table.
 
 The walk -> run band is sampled as it is (the planner blends control points and shapes, not
 angles: blending the walking and running angles with the planner's weight is up to 3.6 deg off
@@ -57,7 +59,7 @@ from ..trajectory.writer import coefficients_record
 from .table import TABLE_FIELDS, TABLE_JOINTS, gait_top_speed_mps, table_request
 
 __all__ = ["CompactTable", "CompactReader", "build_compact_table", "compact_error_deg", "stride_slopes", "HARMONICS",
-           "COMPACT_TOLERANCE_DEG", "CODE_MAX"]
+           "COMPACT_TOLERANCE_DEG", "CODE_MAX", "ENVELOPE_STEP_DEG"]
 
 #: Harmonics per joint (the Fourier series' highest k).
 HARMONICS = {"hip": 12, "knee": 16, "shoulder": 12}
@@ -65,6 +67,10 @@ HARMONICS = {"hip": 12, "knee": 16, "shoulder": 12}
 COMPACT_TOLERANCE_DEG = 0.06
 #: Largest code magnitude (16-bit signed).
 CODE_MAX = 32767
+#: The envelope's step, deg: a power of two, so code x step is exact in float32 (C == Python); it widens
+#: each bound by less than one step (outward), and 16 bits hold +-256 deg (every joint range is inside).
+#: As float32 the envelope took 24 B per speed interval; as int16 12 B (the adult 1.80 m table: 756 B).
+ENVELOPE_STEP_DEG = 1.0 / 128.0
 #: Samples per cycle of the Fourier analysis (far above twice the highest harmonic: no aliasing).
 _ANALYSIS_POINTS = 256
 #: Phases per cycle of the refinement check and of the final measurement.
@@ -114,7 +120,8 @@ class CompactTable:
         ``v_lo`` (float32 value): the amplitude and stride-frequency formulas below it.
     envelope_low_deg, envelope_high_deg : ndarray
         (S - 1, 3) per speed interval and joint, the lowest and highest angle over the cycle and the
-        interval (never narrower than the table's curves there; see `_envelope`).
+        interval (never narrower than the table's curves there; see `_envelope`), whole multiples of
+        `ENVELOPE_STEP_DEG` (`envelope_codes`).
     shoulder_factor, shoulder : float, str
         The shoulder rule and factor the shoulder column was sampled with.
     info : dict
@@ -148,11 +155,15 @@ class CompactTable:
 
     @property
     def data_bytes(self) -> int:
-        """Bytes of the numbers a C build stores: codes (2 each), float32 nodes, scales, strides, envelope."""
-        codes = sum(c.size for c in self.codes.values())
-        floats = (self.speeds_mps.size + self.stride_frequency_hz.size + sum(s.size for s in self.scales.values())
-                  + self.envelope_low_deg.size + self.envelope_high_deg.size + 1)
+        """Bytes of the numbers a C build stores: codes and envelope (2 each), float32 nodes, scales, strides."""
+        codes = sum(c.size for c in self.codes.values()) + self.envelope_low_deg.size + self.envelope_high_deg.size
+        floats = self.speeds_mps.size + self.stride_frequency_hz.size + sum(s.size for s in self.scales.values()) + 1
         return 2 * codes + 4 * floats + len(self.break_nodes)
+
+    def envelope_codes(self) -> tuple[np.ndarray, np.ndarray]:
+        """The envelope as stored: (S - 1, 3) int16 counts of `ENVELOPE_STEP_DEG`, low and high."""
+        return tuple(np.rint(bound / ENVELOPE_STEP_DEG).astype(np.int16)
+                     for bound in (self.envelope_low_deg, self.envelope_high_deg))
 
     def reader(self) -> "CompactReader":
         """The table's plain-float reader (`CompactReader`), built once and shared (it holds no state)."""
@@ -490,7 +501,7 @@ def _envelope(table: CompactTable) -> tuple[np.ndarray, np.ndarray]:
 
     Sampled at 17 speeds (ends included) x 512 phases per interval; the bounds are widened by the
     largest change between two neighbouring samples (in phase or speed), which bounds what a
-    smooth curve can reach between them. Rounded outward to float32.
+    smooth curve can reach between them. Rounded outward to whole `ENVELOPE_STEP_DEG` (stored as int16).
     """
     nodes = table.speeds_mps
     fractions = np.linspace(0.0, 1.0, 17)
@@ -504,9 +515,11 @@ def _envelope(table: CompactTable) -> tuple[np.ndarray, np.ndarray]:
                           np.abs(np.diff(grid, axis=1)).max(axis=(1, 2)))
         low.append(grid.min(axis=(1, 2)) - step)
         high.append(grid.max(axis=(1, 2)) + step)
-    low32 = np.nextafter(np.asarray(np.stack(low, 1), dtype=np.float32), np.float32(-np.inf))
-    high32 = np.nextafter(np.asarray(np.stack(high, 1), dtype=np.float32), np.float32(np.inf))
-    return low32.astype(np.float64), high32.astype(np.float64)
+    low_codes = np.floor(np.stack(low, 1) / ENVELOPE_STEP_DEG)
+    high_codes = np.ceil(np.stack(high, 1) / ENVELOPE_STEP_DEG)
+    if max(np.abs(low_codes).max(), np.abs(high_codes).max()) > CODE_MAX:
+        raise InputValueError("the table's envelope reaches beyond +-256 deg; no joint of the gait can")
+    return low_codes * ENVELOPE_STEP_DEG, high_codes * ENVELOPE_STEP_DEG
 
 
 def stride_slopes(nodes: np.ndarray, stride: np.ndarray, breaks: tuple, lowest_index: int) -> np.ndarray:

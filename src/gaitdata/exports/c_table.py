@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..controller.compact import CompactTable
+from ..controller.compact import ENVELOPE_STEP_DEG, CompactTable
 from ..controller.table import TABLE_JOINTS
 from ..trajectory.control_points import STANDING_POSE_DEG
 from .c_source import comment_block, fill, float_array, float_literal, guard_name, int_array
@@ -90,8 +90,10 @@ extern const float gd_shoulder_scale[GD_SHOULDER_COEFFICIENTS];
 extern const int16_t gd_hip_code[GD_SPEED_NODES * GD_HIP_COEFFICIENTS];
 extern const int16_t gd_knee_code[GD_SPEED_NODES * GD_KNEE_COEFFICIENTS];
 extern const int16_t gd_shoulder_code[GD_SPEED_NODES * GD_SHOULDER_COEFFICIENTS];
-extern const float gd_envelope_low_deg[(GD_SPEED_NODES - 1) * 3];
-extern const float gd_envelope_high_deg[(GD_SPEED_NODES - 1) * 3];
+/* The envelope per speed interval and joint (hip, knee, shoulder), deg: code x GD_ENVELOPE_STEP_DEG. */
+#define GD_ENVELOPE_STEP_DEG @ENVELOPE_STEP@
+extern const int16_t gd_envelope_low_code[(GD_SPEED_NODES - 1) * 3];
+extern const int16_t gd_envelope_high_code[(GD_SPEED_NODES - 1) * 3];
 
 /* Table reads. Any input is taken: speed NaN or < 0 -> 0, above the top -> the top; phase NaN or
    infinite -> 0 (only its fraction is used). */
@@ -304,8 +306,8 @@ void gd_table_envelope(gd_real speed_mps, gd_real low_deg[GD_JOINTS], gd_real hi
     gd_real s;
     int i = gd_locate(gd_clip_speed(speed_mps), &s), k;
     for (k = 0; k < GD_JOINTS; ++k) {
-        low_deg[k] = (gd_real)gd_envelope_low_deg[i * 3 + k / 2];
-        high_deg[k] = (gd_real)gd_envelope_high_deg[i * 3 + k / 2];
+        low_deg[k] = (gd_real)gd_envelope_low_code[i * 3 + k / 2] * (gd_real)GD_ENVELOPE_STEP_DEG;
+        high_deg[k] = (gd_real)gd_envelope_high_code[i * 3 + k / 2] * (gd_real)GD_ENVELOPE_STEP_DEG;
     }
 }
 
@@ -339,6 +341,7 @@ def table_header(table: CompactTable) -> str:
     """The ``.h`` part of the table: sizes, ``extern`` declarations of the data, the read functions."""
     harmonics = table.harmonics
     return fill(_HEADER_TABLE, NODES=table.speeds_mps.size, LOWEST_NODE=_lowest_node(table),
+                ENVELOPE_STEP=f"{ENVELOPE_STEP_DEG!r}",
                 K_MAX=max(harmonics.values()), **_stems(table),
                 **{f"C_{j.upper()}": 2 * harmonics[j] + 1 for j in TABLE_JOINTS})
 
@@ -356,8 +359,9 @@ def table_source(table: CompactTable) -> str:
         arrays.append(float_array(f"gd_{joint}_scale[GD_{name}_COEFFICIENTS]", table.scales[joint]))
         arrays.append(int_array("int16_t", f"gd_{joint}_code[GD_SPEED_NODES * GD_{name}_COEFFICIENTS]",
                                 table.codes[joint]))
-    arrays.append(float_array("gd_envelope_low_deg[(GD_SPEED_NODES - 1) * 3]", table.envelope_low_deg.ravel()))
-    arrays.append(float_array("gd_envelope_high_deg[(GD_SPEED_NODES - 1) * 3]", table.envelope_high_deg.ravel()))
+    low, high = table.envelope_codes()
+    arrays.append(int_array("int16_t", "gd_envelope_low_code[(GD_SPEED_NODES - 1) * 3]", low.ravel()))
+    arrays.append(int_array("int16_t", "gd_envelope_high_code[(GD_SPEED_NODES - 1) * 3]", high.ravel()))
     stand = ", ".join(float_literal(STANDING_POSE_DEG.get(j, 0.0)) for j in TABLE_JOINTS)
     return fill(_SOURCE_TABLE, LOWEST=float_literal(table.lowest_speed_mps), STAND=stand, ARRAYS="".join(arrays),
                 **_stems(table))
@@ -377,7 +381,7 @@ def describe(table: CompactTable) -> list:
         f"Largest error against the planner: {info.get('max_error_deg', float('nan')):.4f} deg (plan_angles on the "
         "table's SpeedPlan, both sides, every joint, 1024 phases at every node, 7 points inside every speed "
         "interval and 2000 even speeds).",
-        f"Table data: {table.data_bytes} bytes (int16 codes, float32 nodes, scales, stride frequencies, envelope).",
+        f"Table data: {table.data_bytes} bytes (int16 codes and envelope, float32 nodes, scales, stride frequencies).",
         f"values_version {coefficients.get('values_version')}, content_sha256 {coefficients.get('content_sha256')}",
     ]
 
