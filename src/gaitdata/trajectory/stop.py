@@ -53,6 +53,8 @@ EASING_S = 0.1
 SLOWING_SHARE = 0.03
 #: Spacing of the steady speeds whose peaks bound the default limits, m/s (v_lo and the top among them).
 _STEADY_STEP_MPS = 0.05
+#: Sized beyond the easing's end (s), so that motor sizing has its samples however short the easing.
+_EASING_TAIL_S = 0.005
 #: The swinging leg must finish its swing while the amplitude is at least this share of what it was.
 _AMPLITUDE_KEPT = 0.9
 _GROWTH = 1.25
@@ -144,7 +146,7 @@ def plan_safe_stop(model, *, speed_mps, phase=0.0, acceleration_mps2=0.0, rate_h
         trajectory = plan_trajectory(model, profile, rate_hz, request=request.replace(start_phase=phase0))
         return SafeStop(trajectory, profile, 0.0, 0.0, 0.0, {}, {}, True, "standing already: nothing to stop")
     plan = _stop_plan(model, v0, a0, request)
-    limits, source, asked = _limits(model, v0, max_velocity_dps, max_accel_dps2, request, plan, a0=a0)
+    limits, source, asked = _limits(model, v0, max_velocity_dps, max_accel_dps2, request, plan, a0=a0, phase0=phase0)
     length, swing, ok = _stop_length(model, v0, a0, phase0, limits, request, plan)
     ok = ok and asked
     profile = stop_profile(v0, a0, length)
@@ -311,7 +313,7 @@ def _stop_plan(model, v0: float, a0: float, request: PlanRequest):
 
 
 def _limits(model, v0: float, max_velocity_dps, max_accel_dps2, request: PlanRequest,
-            plan, *, a0: float = 0.0) -> tuple[dict, str, bool]:
+            plan, *, a0: float = 0.0, phase0: float = 0.0) -> tuple[dict, str, bool]:
     """The limits the stop is fitted to, where they come from, and whether they are the ones asked for.
 
     Given limits that the gait at the command already exceeds cannot be met by any stop from
@@ -321,7 +323,7 @@ def _limits(model, v0: float, max_velocity_dps, max_accel_dps2, request: PlanReq
     """
     if max_velocity_dps is None and max_accel_dps2 is None:
         top = max(stop_top_mps(v0, a0), plan.lowest_speed_mps)
-        return (default_stop_limits(model, top, request=request, speed_plan=plan),
+        return (default_stop_limits(model, v0, a0, phase=phase0, request=request, speed_plan=plan),
                 f"the steady gait's peaks up to {top:.3g} m/s, +{SLOWING_SHARE:.0%} for the slowing", True)
     speed = max(v0, plan.lowest_speed_mps)
     steady = motor_sizing(model, speed, duration_s=_two_strides_s(model, speed, plan),
@@ -334,14 +336,19 @@ def _limits(model, v0: float, max_velocity_dps, max_accel_dps2, request: PlanReq
     return _own_peaks(steady), reason, False
 
 
-def default_stop_limits(model, top_mps: float, *, request: PlanRequest | None = None, speed_plan=None) -> dict:
+def default_stop_limits(model, speed_mps: float, acceleration_mps2: float = 0.0, *, phase: float = 0.0,
+                        request: PlanRequest | None = None, speed_plan=None) -> dict:
     """The limits a stop from a state given alone is fitted to: the steady gait's peaks up to its top, + 3 %.
 
     Per joint, the largest peak velocity (deg/s) and acceleration (deg/s^2) of the steady gait
-    (`motor_sizing` over two strides) at every `_STEADY_STEP_MPS` from ``v_lo`` to ``top_mps`` (both
-    included; below ``v_lo`` the steady gait asks less: its amplitude and stride frequency both fall),
-    times ``1 + SLOWING_SHARE`` for what the speed change itself adds (``d theta / dv x dv/dt`` and
-    its derivative, which shrink as the stop lengthens). The peaks at the top alone were no bound:
+    (`motor_sizing` over two strides) at every `_STEADY_STEP_MPS` from ``v_lo`` to the stop's top
+    (`stop_top_mps`; both included; below ``v_lo`` the steady gait asks less: its amplitude and stride
+    frequency both fall), times ``1 + SLOWING_SHARE`` for what the speed change itself adds
+    (``d theta / dv x dv/dt`` and its derivative, which shrink as the stop lengthens). From a rising
+    speed, at least what the easing asks (`stop_profile`'s first piece, 0.1 % above): it is the same
+    in every stop from that state (its length and jerk follow from ``a0`` alone), so no stop asks
+    less (from 0.6 m/s at +0.25 m/s^2 its jerk of 5 m/s^3 takes the hip's acceleration 0.7 % above
+    the steady peaks + 3 %). The peaks at the top alone were no bound:
     near the top of walking the knee's acceleration peaks at 1.72 m/s (7,068 deg/s^2, 3.1 % above
     its 6,853 at 2.0 m/s), and the slowing adds ~1 % to the hip's velocity, so from 2.0 m/s no stop up
     to a minute met them.
@@ -349,31 +356,45 @@ def default_stop_limits(model, top_mps: float, *, request: PlanRequest | None = 
     Parameters
     ----------
     model : GaitModel
-    top_mps : float
-        The stop's highest speed, m/s (`stop_top_mps`; ``v_lo`` if lower).
+    speed_mps, acceleration_mps2 : float
+        The state at the command: speed (m/s, >= 0) and its acceleration (m/s^2).
+    phase : float
+        Right-leg phase at the command, cycles (where the easing of a rising speed begins).
     request : PlanRequest, optional
         The plan's options.
     speed_plan : SpeedPlan, optional
-        A speed grid covering ``v_lo`` to ``top_mps``, planned already.
+        A speed grid covering 0 to the stop's top and ``v_lo``, planned already (`_stop_plan`).
 
     Returns
     -------
     dict
         ``{"velocity_dps": {joint: limit}, "accel_dps2": {...}}`` (joints that never move have none).
     """
+    v0 = check_positive(speed_mps, "speed at the stop", "m/s", allow_zero=True)
+    a0 = _finite(acceleration_mps2, "acceleration at the stop", "m/s^2")
     request = PlanRequest.of(request)
-    plan = speed_plan if speed_plan is not None else speed_plan_for(model, [0.0, top_mps], request=request)
+    plan = speed_plan if speed_plan is not None else _stop_plan(model, v0, a0, request)
     lowest = plan.lowest_speed_mps
-    top = max(float(top_mps), lowest)
+    top = max(stop_top_mps(v0, a0), lowest)
     count = max(int(math.ceil((top - lowest) / _STEADY_STEP_MPS)), 1)
     limits: dict = {"velocity_dps": {}, "accel_dps2": {}}
     for speed in np.linspace(lowest, top, count + 1).tolist():
-        peaks = _own_peaks(motor_sizing(model, speed, duration_s=_two_strides_s(model, speed, plan), request=request,
-                                        speed_plan=plan))
-        for quantity, joints in peaks.items():
-            for joint, peak in joints.items():
-                limits[quantity][joint] = max(limits[quantity].get(joint, 0.0), peak * (1.0 + SLOWING_SHARE))
+        sizing = motor_sizing(model, speed, duration_s=_two_strides_s(model, speed, plan), request=request,
+                              speed_plan=plan)
+        _raise_to(limits, _own_peaks(sizing), 1.0 + SLOWING_SHARE)
+    if a0 > 0 and v0 > 0:
+        easing = motor_sizing(model, stop_profile(v0, a0, _MAX_STOP_S), duration_s=_easing_s(a0) + _EASING_TAIL_S,
+                              request=request.replace(start_phase=_finite(phase, "phase at the stop", "cycles")),
+                              speed_plan=plan)
+        _raise_to(limits, _own_peaks(easing), 1.0)
     return limits
+
+
+def _raise_to(limits: dict, peaks: dict, factor: float) -> None:
+    """Raise each joint's limit (in place) to ``factor`` x its peak in ``peaks`` where that is higher."""
+    for quantity, joints in peaks.items():
+        for joint, peak in joints.items():
+            limits[quantity][joint] = max(limits[quantity].get(joint, 0.0), peak * factor)
 
 
 def _two_strides_s(model, speed: float, plan) -> float:

@@ -10,11 +10,12 @@ from gaitdata import trajectory as tr
 from gaitdata.trajectory.stop import SLOWING_SHARE, default_stop_limits, stop_top_mps
 
 #: Starts of the property: the adult's walking and running domains (0.499-2.216 and 1.928-4.981 m/s at
-#: the default 1.80 m, kept 0.1 m/s inside their ends), speeding up at up to 1 m/s^2 or slowing at up to 0.5.
-#: Below ~0.6 m/s a falling speed leaves no stop that finishes the swing at >= 90 % of the amplitude
-#: (the swing rule, not the limits: trajectory/stop.py), so the walking end starts at 0.6 m/s.
+#: the default 1.80 m, kept inside their ends), speeding up at up to 1 m/s^2 or slowing at up to 0.25.
+#: A falling speed at the bottom of walking (0.5 m/s at -0.25 m/s^2, 0.6-0.7 m/s at -0.5) leaves no stop that
+#: finishes the swing at >= 90 % of the amplitude within 3 v0 / -a0 (the swing rule, not the limits:
+#: trajectory/stop.py), so the walking end starts at 0.6 m/s and the fall at -0.25 m/s^2.
 SPEEDS_MPS = st.floats(0.6, 4.88)
-ACCELERATIONS_MPS2 = st.floats(-0.5, 1.0)
+ACCELERATIONS_MPS2 = st.floats(-0.25, 1.0)
 
 
 def _peaks(sizing) -> dict:
@@ -26,6 +27,7 @@ def _peaks(sizing) -> dict:
 @given(speed=SPEEDS_MPS, acceleration=ACCELERATIONS_MPS2, phase=st.floats(0.0, 0.999))
 @example(speed=2.0, acceleration=0.0, phase=0.3)      # NOT met by the steady peaks at 2.0 m/s (50.8 s searched)
 @example(speed=2.0, acceleration=0.5, phase=0.3)      # likewise at the top of its easing, 2.02 m/s
+@example(speed=0.6, acceleration=0.25, phase=0.55)    # the easing's jerk: 0.7 % above the steady peaks + 3 %
 def test_a_default_stop_from_any_start_is_met_within_its_limits(model, speed, acceleration, phase):
     """From any start in the walking and running domains, rising or falling, the default stop is met and
     its own motion (sized again here) keeps within the limits, which bound the steady gait at the stop's top.
