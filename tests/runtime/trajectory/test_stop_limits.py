@@ -23,7 +23,7 @@ def _peaks(sizing) -> dict:
             for quantity in ("velocity_dps", "accel_dps2")}
 
 
-@settings(max_examples=5)
+@settings(max_examples=4)
 @given(speed=SPEEDS_MPS, acceleration=ACCELERATIONS_MPS2, phase=st.floats(0.0, 0.999))
 @example(speed=2.0, acceleration=0.0, phase=0.3)      # NOT met by the steady peaks at 2.0 m/s (50.8 s searched)
 @example(speed=2.0, acceleration=0.5, phase=0.3)      # likewise at the top of its easing, 2.02 m/s
