@@ -48,8 +48,10 @@ EASING_JERK_MPS3 = 10.0
 EASING_S = 0.1
 #: What the default limits of a state given alone allow above the steady gait's peaks for the speed change itself.
 #: The slowing gait's velocity is the steady gait's plus ``d theta / dv x dv/dt`` (its acceleration gains the
-#: matching terms): from 2.0 m/s they add 1-3 % to the hip velocity and the shoulder's over stops of 1.5-10 s,
-#: and shrink as the stop lengthens (``dv/dt`` ~ 1 / T), so a stop always exists that keeps within 3 %.
+#: matching terms): from 2.0 m/s they add 1-3 % to the hip velocity and the shoulder's over stops of 1.5-10 s
+#: (10 s: the hip's peak 240.6 deg/s = 237.3 of the phase's advance + 3.3 of the speed's change), and shrink as
+#: the stop lengthens (``dv/dt`` ~ 1 / T), so where its length is free a stop exists that keeps within 3 % (a
+#: falling speed's cubic lasts at most ``3 v0 / -a0``).
 SLOWING_SHARE = 0.03
 #: Spacing of the steady speeds whose peaks bound the default limits, m/s (v_lo and the top among them).
 _STEADY_STEP_MPS = 0.05
