@@ -89,3 +89,33 @@ def test_a_break_node_keeps_each_side_s_own_curvature_when_both_bend():
     bent = np.where(grid < 1.0, grid ** 2, 1.0 + 2.0 * (grid - 1.0) + 3.0 * (grid - 1.0) ** 2)
     at_one = int(np.argmin(np.abs(grid - 1.0)))
     assert hermite.centred_slopes(grid, bent, breaks=[at_one])[at_one] == pytest.approx(2.0, abs=1e-12)
+
+
+def _searchsorted_interval(x_nodes, x):
+    """The interval a time lies in by bisection: the last node at or before it, clipped to 0 .. n - 2."""
+    return np.clip(np.searchsorted(x_nodes, x, side="right") - 1, 0, x_nodes.size - 2)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.lists(st.floats(0.001, 5.0), min_size=1, max_size=10), st.floats(-3.0, 3.0),
+       st.lists(st.floats(0.0, 4.0), min_size=11, max_size=11))
+def test_the_interval_evaluated_in_is_the_bisection_s_or_the_next_at_its_node(steps, origin, values):
+    """The interval is searchsorted's, or the next one where x rounds onto its first node (value: that node's)."""
+    x = origin + np.concatenate([[0.0], np.cumsum(steps)])
+    y = np.asarray(values[: x.size])
+    slopes = hermite.monotone_slopes(x, y)
+    probes = np.concatenate([np.linspace(x[0] - 1.0, x[-1] + 1.0, 301), x, np.nextafter(x, -np.inf),
+                             np.nextafter(x, np.inf)])
+    value, interval = hermite.hermite_value_in_interval(x, y, slopes, probes)
+    assert np.array_equal(value, hermite.hermite_value(x, y, slopes, probes))
+    bisection = _searchsorted_interval(x, probes)
+    moved = interval != bisection
+    assert (interval[moved] == bisection[moved] + 1).all()
+    assert np.array_equal(value[moved], y[interval[moved]])
+
+
+def test_one_node_has_no_interval():
+    """A single node: the value held everywhere, and no interval."""
+    value, interval = hermite.hermite_value_in_interval(np.array([2.0]), np.array([1.5]), np.zeros(1),
+                                                        np.array([0.0, 5.0]))
+    assert interval is None and np.array_equal(value, [1.5, 1.5])
