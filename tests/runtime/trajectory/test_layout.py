@@ -116,7 +116,7 @@ def test_the_old_names_still_import():
 
 
 def test_three_nodes_with_a_grid_make_a_cubic_interpolant_two_a_linear_one():
-    """y = v^2 at speeds 0, 1, 2: the cubic (3 nodes) keeps the nodes and bends between them; 2 nodes are linear."""
+    """With y = v^2 at speeds 0, 1, 2 the cubic (3 nodes) keeps the nodes and bends between them; 2 nodes are linear."""
     grid = np.array([0.0, 1.0, 2.0])
     cubic = Interpolant.of(grid ** 2, grid)
     assert cubic.c2 is not None and cubic.c3 is not None
