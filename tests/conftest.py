@@ -14,6 +14,10 @@
   oldest numpy (tests/runtime/test_wheel.py) leaves these out: what they add to the in-process tests
   is the compiler, the process and the command line's start-up, which numpy does not change; every
   planner, export and controller computation runs there in-process.
+- ``GAITDATA_TEST_CPU=FILE``: each worker appends, per test and phase (setup, call, teardown), the CPU
+  seconds of its own process and of the processes it started and waited for (the CLI, kernels, the
+  wheel's venvs) and the wall seconds, tab-separated, to ``FILE`` -- where a whole run's CPU goes
+  (``--durations`` gives wall time, which waits and a loaded machine inflate).
 - Scheduling (pytest-xdist, ``--dist loadgroup`` in pyproject.toml): the tests of one file run on
   one worker (their module fixtures are built once), the tests that share the report build run
   on one worker, and the longest groups start first (`LONG_FIRST`), so that two workers finish
@@ -27,8 +31,10 @@ import fcntl
 import functools
 import os
 import pickle
+import resource
 import shutil
 import sys
+import time
 import traceback
 from pathlib import Path
 
@@ -131,6 +137,38 @@ def pytest_collection_modifyitems(config, items):
             item.add_marker(pytest.mark.spawns_process)
     # a stable sort: the order within a group, and of the other groups, is the collection's
     items.sort(key=lambda item: rank.get(_group(item), len(rank)))
+
+
+# -- where the CPU goes (GAITDATA_TEST_CPU) ---------------------------------------------------------------
+def _cpu_seconds() -> tuple[float, float]:
+    """(this process, its waited-for children): user + system CPU seconds so far."""
+    own, children = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime, children.ru_utime + children.ru_stime
+
+
+def _recorded(phase: str):
+    """A hook wrapper for ``pytest_runtest_<phase>`` that appends the phase's CPU and wall seconds to the log."""
+
+    @pytest.hookimpl(wrapper=True)
+    def hook(item, *args):
+        log = os.environ.get("GAITDATA_TEST_CPU")
+        if not log:
+            return (yield)
+        (own, children), wall = _cpu_seconds(), time.perf_counter()
+        try:
+            return (yield)
+        finally:
+            (own_after, children_after), wall_after = _cpu_seconds(), time.perf_counter()
+            with open(log, "a", encoding="utf-8") as out:
+                out.write(f"{item.nodeid}\t{phase}\t{own_after - own:.3f}\t{children_after - children:.3f}\t"
+                          f"{wall_after - wall:.3f}\t{os.environ.get('PYTEST_XDIST_WORKER', 'main')}\n")
+
+    return hook
+
+
+pytest_runtest_setup = _recorded("setup")
+pytest_runtest_call = _recorded("call")
+pytest_runtest_teardown = _recorded("teardown")
 
 
 # -- fixtures ---------------------------------------------------------------------------------------------
