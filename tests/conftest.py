@@ -141,7 +141,7 @@ def pytest_collection_modifyitems(config, items):
 
 # -- where the CPU goes (GAITDATA_TEST_CPU) ---------------------------------------------------------------
 def _cpu_seconds() -> tuple[float, float]:
-    """(this process, its waited-for children): user + system CPU seconds so far."""
+    """User + system CPU seconds so far: (this process, the children it waited for)."""
     own, children = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
     return own.ru_utime + own.ru_stime, children.ru_utime + children.ru_stime
 

@@ -272,12 +272,16 @@ def test_an_interrupted_run_keeps_the_previous_build(tmp_path):
 def test_a_successful_run_replaces_the_build_and_only_keeps_the_rest(tmp_path):
     catalogue = tiny_notebooks(tmp_path / "nbs")
     final = previous_build(tmp_path / "build")
+    # the report without its explorer and presets pages (they build lookup tables and plan every preset,
+    # ~35 CPU-s; the shared build writes and checks them: test_browser.py, test_index.py)
     reproduce.run_notebooks(build_dir=final, notebooks_dir=tmp_path / "nbs", catalogue=catalogue,
-                            export=False, validation=False, warm_modules=(), echo=lambda line: None)
+                            export=False, validation=False, report_pages=False, warm_modules=(),
+                            echo=lambda line: None)
     assert (final / "tables" / "ok.csv").exists() and not (final / "tables" / "previous.csv").exists()
     assert (final / "index.html").exists() and (final / "html" / "bad.html").exists()
+    assert not (final / "explorer.html").exists() and not (final / "presets.html").exists()
     # --only: runs the one notebook, keeps the other's outputs from the previous build. (Without the HTML
-    # report, whose pages build lookup tables and plan every preset: the first run checked that it is written.)
+    # report: the first run checked that it is written.)
     (final / "tables" / "ok.csv").write_text("a\n2\n")
     result = reproduce.run_notebooks(["bad"], build_dir=final, notebooks_dir=tmp_path / "nbs",
                                      catalogue=catalogue, export=False, html_report=False, warm_modules=(),

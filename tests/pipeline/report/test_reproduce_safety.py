@@ -166,7 +166,9 @@ def test_a_run_removes_the_leftovers_of_a_killed_run_and_leaves_a_readable_build
     leftover.mkdir()
     previous = os.umask(0o022)
     try:
-        result = reproduce.run_notebooks(export=False, validation=False, warm_modules=(), echo=lambda line: None)
+        # without the explorer and presets pages (~35 CPU-s; the shared build writes and checks them)
+        result = reproduce.run_notebooks(export=False, validation=False, report_pages=False, warm_modules=(),
+                                         echo=lambda line: None)
     finally:
         os.umask(previous)
     assert leftover in result.removed_leftovers and not leftover.exists()

@@ -187,14 +187,15 @@ def _execute_all(runnable: Sequence[str], *, nb_dir: Path, stage: Path, env: dic
 
 
 def _write_html_report(stage: Path, runnable: Sequence[str], catalogue: Sequence[str],
-                       result: ReproduceResult, echo: Callable[[str], None], validation: bool = True) -> None:
-    """Each executed notebook as ``html/<name>.html``, ``index.html``, ``explorer.html``, ``presets.html``."""
+                       result: ReproduceResult, echo: Callable[[str], None], validation: bool = True,
+                       pages: bool = True) -> None:
+    """Each executed notebook as ``html/<name>.html``, ``index.html``; with ``pages`` the explorer and presets."""
     t0 = time.perf_counter()
     convert_notebooks(stage, runnable)
     if validation:
         echo("validation: leave-one-subject-out benchmark for the index ...")
     write_index(stage, seconds=result.seconds, skipped=result.skipped, catalogue=catalogue,
-                export_path=result.export_path, validation=validation)
+                export_path=result.export_path, validation=validation, pages=pages)
     result.html_seconds = time.perf_counter() - t0
     echo(f"html report: {len(runnable)} notebook(s) converted, index.html written "
          f"({result.html_seconds:.1f} s)")
@@ -222,7 +223,7 @@ def run_notebooks(order: Sequence[str] | None = None, *, build_dir: Path | str |
                   catalogue: Sequence[str] = NOTEBOOKS, export: bool = True,
                   export_to: Path | str | None = None, html_report: bool = True,
                   warm_modules: Sequence[str] = WARM_MODULES, validation: bool = True,
-                  echo: Callable[[str], None] = print) -> ReproduceResult:
+                  report_pages: bool = True, echo: Callable[[str], None] = print) -> ReproduceResult:
     """Execute the notebooks in the fixed order, write the report, re-export the JSON.
 
     Parameters
@@ -252,6 +253,10 @@ def run_notebooks(order: Sequence[str] | None = None, *, build_dir: Path | str |
     validation : bool
         Run the validation benchmark for the index's validation section (default True;
         `gaitdata.pipeline.report.validation_summary.compute`).
+    report_pages : bool
+        With the HTML report, also write ``explorer.html``, ``presets.html`` and the lookup tables
+        they offer (default True; about 35 CPU-seconds: they plan every preset and build the
+        tables). False: the index and the notebook pages only (the index still links the two).
     echo : callable
         Receives each progress line (default `print`).
 
@@ -297,7 +302,7 @@ def run_notebooks(order: Sequence[str] | None = None, *, build_dir: Path | str |
         if export:  # first: the report's numbers come from the JSON this run wrote
             _export_coefficients(export_to, result, echo)
         if html_report:
-            _write_html_report(stage, runnable, catalogue, result, echo, validation)
+            _write_html_report(stage, runnable, catalogue, result, echo, validation, pages=report_pages)
         build_directory.swap_into_place(stage, final)
     finally:
         shutil.rmtree(stage, ignore_errors=True)
