@@ -21,7 +21,7 @@ import pytest
 
 REPO = Path(__file__).resolve().parents[2]
 LOCK = REPO / "requirements.lock"
-#: What the venv gets besides the wheel (pinned by the lock): the test runner, nothing of the pipeline;
+#: What the oldest numpy's venv gets besides the wheel (pinned by the lock): the test runner, nothing of the pipeline;
 #: ruckig, the controller limiter's reference in the tests; coverage, which says what the oldest numpy's run executed.
 TEST_TOOLS = ("pytest", "hypothesis", "pytest-xdist", "ruckig", "coverage")
 #: The runtime tests the oldest numpy runs, and the runtime lines no in-process test executes.
@@ -66,18 +66,27 @@ def _constraints(directory: Path, numpy: str | None) -> Path:
     return path
 
 
+#: What each venv runs besides the installed commands: the oldest numpy's runs the tests, the lock's only commands.
+NEEDS_TEST_TOOLS = {"lock": False, "oldest": True}
+
+
 def _venv(run_once, wheel: Path, which: str) -> Path:
-    """A clean venv with the wheel (numpy and its light extras, none of the pipeline) and the test tools; its python."""
+    """A clean venv with the wheel (numpy, its light extras, none of the pipeline), the test tools if it runs tests.
+
+    The venv gets no pip of its own (``--without-pip``; ensurepip costs more CPU than the rest): the
+    running pip installs into it (``pip --python``, which runs pip on the venv's interpreter).
+    """
 
     def make(directory: Path) -> Path:
         venv = directory / "venv"
-        subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True, timeout=300)
+        subprocess.run([sys.executable, "-m", "venv", "--without-pip", str(venv)], check=True, timeout=300)
         python = venv / "bin" / "python"
         numpy = [NUMPY[which]] if NUMPY[which] else []
+        tools = TEST_TOOLS if NEEDS_TEST_TOOLS[which] else ()
         install = subprocess.run(
-            [str(python), "-m", "pip", "install", "-q", "--disable-pip-version-check",
+            [sys.executable, "-m", "pip", "--python", str(python), "install", "-q", "--disable-pip-version-check",
              # the runtime's light optional extras (defusedxml, OSI, MCAP): no pandas, scipy or jsonschema
-             "-c", str(_constraints(directory, NUMPY[which])), f"{wheel}[xosc,osi,mcap]", *numpy, *TEST_TOOLS],
+             "-c", str(_constraints(directory, NUMPY[which])), f"{wheel}[xosc,osi,mcap]", *numpy, *tools],
             capture_output=True, text=True, timeout=900,
         )
         assert install.returncode == 0, install.stderr[-3000:]
