@@ -10,6 +10,7 @@ import pytest
 
 from gaitdata.controller import GaitController, build_table
 from gaitdata.exports import REFERENCE_C, max_error_deg, stride_path, table_metadata, write_table
+from gaitdata.exports import table as table_module
 from gaitdata.exports.c_source import C_FLAGS
 from gaitdata.trajectory import plan_angles
 
@@ -38,13 +39,39 @@ def table(model):
     return build_table(model, population="child", height_cm=115, shoulder_factor=0.8)
 
 
-def test_c_header_compiles_and_reproduces_the_controller(cc, table, tmp_path):
+@pytest.fixture(scope="module")
+def error_deg(table):
+    """The table's largest error against the planner (`max_error_deg`), computed once: 1.5 CPU-s a call."""
+    return max_error_deg(table)
+
+
+def _known_error(table, error_deg):
+    """`max_error_deg` answering ``error_deg`` for ``table`` (what it computed once) and computing any other's."""
+    return lambda asked: error_deg if asked is table else max_error_deg(asked)
+
+
+@pytest.fixture(scope="module")
+def written(table, error_deg, tmp_path_factory):
+    """The table written once as the C pair, the CSV pair and JSON, for the tests that read them.
+
+    Each `write_table` computes the error its files state; here the module's `error_deg` answers (the same call on
+    the same table), which spared five more computations of it.
+    """
+    directory = tmp_path_factory.mktemp("table")
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(table_module, "max_error_deg", _known_error(table, error_deg))
+        return {"directory": directory, "c": write_table(table, directory / "table.h", "c"),
+                "csv": write_table(table, directory / "table.csv", "csv"),
+                "json": write_table(table, directory / "table.json", "json")}
+
+
+def test_c_header_compiles_and_reproduces_the_controller(cc, table, written, tmp_path):
     """Compiled with the export's strict flags (-Wconversion too); within 0.05 deg of GaitController over a sweep."""
-    source, header = write_table(table, tmp_path / "table.h", "c")
+    source, header = written["c"]
     assert (source.name, header.name) == ("table.c", "table.h")
     (tmp_path / "main.c").write_text(MAIN_C)
-    build = subprocess.run([cc.compiler(), *C_FLAGS, "-O2", "-o", str(tmp_path / "gd"), str(tmp_path / "main.c"),
-                            str(source), "-lm"], capture_output=True, text=True, timeout=300)
+    build = subprocess.run([cc.compiler(), *C_FLAGS, "-O2", f"-I{header.parent}", "-o", str(tmp_path / "gd"),
+                            str(tmp_path / "main.c"), str(source), "-lm"], capture_output=True, text=True, timeout=300)
     assert build.returncode == 0 and not build.stderr, build.stderr[-3000:]
     rng = np.random.default_rng(5)
     speeds = np.concatenate([np.linspace(0.0, table.top_speed_mps, 400), rng.uniform(0, table.top_speed_mps, 400),
@@ -72,9 +99,9 @@ def test_c_header_compiles_and_reproduces_the_controller(cc, table, tmp_path):
     assert np.abs(from_c[:, :6] - from_python[:, :6]).max() < 1e-3
 
 
-def test_c_header_states_units_version_and_hash(model, table, tmp_path):
+def test_c_header_states_units_version_and_hash(model, table, written):
     """Both files open with the version, hash and units; the data are defined in the .c, declared in the .h."""
-    source, header = write_table(table, tmp_path / "table.h", "c")
+    source, header = written["c"]
     for path in (source, header):
         text = path.read_text()
         head = text[:text.index("*/")]
@@ -88,9 +115,9 @@ def test_c_header_states_units_version_and_hash(model, table, tmp_path):
     assert len(code_lines) <= 40
 
 
-def test_csv_pair_and_json_hold_the_same_table(table, tmp_path):
-    written = write_table(table, tmp_path / "table.csv", "csv")
-    assert written == [tmp_path / "table.csv", tmp_path / "table.stride.csv"] == [written[0], stride_path(written[0])]
+def test_csv_pair_and_json_hold_the_same_table(table, written):
+    tmp_path, pair = written["directory"], written["csv"]
+    assert pair == [tmp_path / "table.csv", tmp_path / "table.stride.csv"] == [pair[0], stride_path(pair[0])]
     lines = (tmp_path / "table.csv").read_text().splitlines()
     meta = json.loads("\n".join(line[2:] for line in lines[1:] if line.startswith("# ")))
     assert meta["coefficients"]["values_version"] and meta["interpolation"].startswith("angle(speed, phase)")
@@ -104,7 +131,7 @@ def test_csv_pair_and_json_hold_the_same_table(table, tmp_path):
                                atol=1e-9)
     stride = _read(tmp_path / "table.stride.csv")
     np.testing.assert_allclose(stride["stride_frequency_hz"], table.stride_frequency_hz, rtol=1e-8)
-    write_table(table, tmp_path / "table.json", "json")
+    assert written["json"] == [tmp_path / "table.json"]
     document = json.loads((tmp_path / "table.json").read_text())
     np.testing.assert_allclose(document["knee_deg"], table.angles_deg["knee"], atol=1e-8)
     np.testing.assert_allclose(document["stride"]["frequency_hz"], table.stride_frequency_hz, atol=1e-8)
@@ -120,8 +147,8 @@ def _read(path):
     return dict(zip(names, values.T))
 
 
-def test_csv_reads_with_pandas_comment_option(table, tmp_path):
-    write_table(table, tmp_path / "table.csv", "csv")
+def test_csv_reads_with_pandas_comment_option(table, written):
+    tmp_path = written["directory"]
     try:
         import pandas
     except ImportError:  # the runtime needs no pandas: numpy reads it the same way
@@ -133,16 +160,16 @@ def test_csv_reads_with_pandas_comment_option(table, tmp_path):
     assert len(frame) == table.speeds_mps.size * table.phase_points
 
 
-def test_table_is_within_its_stated_error_of_the_planner(table):
-    error = max_error_deg(table)
+def test_table_is_within_its_stated_error_of_the_planner(table, error_deg):
+    error = error_deg    # max_error_deg(table), computed once for the module
     assert 0 < error < 0.01
     meta = table_metadata(table, error_deg=error)
     assert meta["max_error_deg"] == error and meta["table"]["population"] == "child"
 
 
-def test_a_failed_csv_write_leaves_both_previous_files(table, tmp_path, monkeypatch):
-    from gaitdata.exports import table as table_module
-
+def test_a_failed_csv_write_leaves_both_previous_files(table, error_deg, tmp_path, monkeypatch):
+    # the metadata (and the error it states) come before the write that fails: the error computed once answers
+    monkeypatch.setattr(table_module, "max_error_deg", _known_error(table, error_deg))
     (tmp_path / "t.csv").write_text("old\n")
     (tmp_path / "t.stride.csv").write_text("old stride\n")
 
