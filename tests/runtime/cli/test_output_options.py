@@ -44,6 +44,35 @@ def _limited(tmp_path, margin_mib: int, *args, stdout=subprocess.DEVNULL):
     return result, peak
 
 
+def _build_each_table_once(monkeypatch):
+    """Within one test, `gaitdata table` builds each distinct table once, and computes its error once.
+
+    Each command loads the model again, so a build is known by the model's content hash and its keywords; the error
+    by the very table object (held, so its id stays its own). The same inputs build the same table (the export's
+    determinism), so the later commands write what they would have built; the first builds it for real. That
+    spared four of the six tables these tests build (a few CPU-s each) and two of three `max_error_deg` calls.
+    """
+    from gaitdata.cli import table as table_command
+    from gaitdata.exports import table as table_export
+
+    def once(real, key):
+        done = {}
+
+        def built(*args, **kwargs):
+            known = key(*args, **kwargs)
+            if known not in done:
+                done[known] = (args, real(*args, **kwargs))
+            return done[known][1]
+        return built
+
+    def by_model(model, **kwargs):
+        return model.content_sha256, repr(sorted(kwargs.items()))
+
+    for name in ("build_compact_table", "build_table"):
+        monkeypatch.setattr(table_command, name, once(getattr(table_command, name), by_model))
+    monkeypatch.setattr(table_export, "max_error_deg", once(table_export.max_error_deg, lambda table: id(table)))
+
+
 def _one_error_line(stderr: str) -> str:
     lines = [line for line in stderr.splitlines() if line.strip()]
     assert len(lines) == 1 and lines[0].startswith("gaitdata: error: ") and "Traceback" not in stderr, stderr
@@ -134,7 +163,8 @@ def test_osi_bones_from_the_command_line(model, tmp_path, capsys):
                                np.radians(planned["knee_left_deg"]), atol=1e-6)
 
 
-def test_table_command_writes_each_format(model, tmp_path, capsys):
+def test_table_command_writes_each_format(model, tmp_path, capsys, monkeypatch):
+    _build_each_table_once(monkeypatch)     # the three formats of one table: built and checked once
     for name in ("t.csv", "t.json", "t.h"):
         assert main(["table", "--out", str(tmp_path / name), "--population", "child", "--phase-points", "32"]) == 0
     out = capsys.readouterr().out
@@ -156,8 +186,9 @@ def test_table_command_writes_each_format(model, tmp_path, capsys):
         assert fragment in _one_error_line(captured.err)
 
 
-def test_table_command_writes_the_compact_c_pair_by_default(model, tmp_path, capsys):
+def test_table_command_writes_the_compact_c_pair_by_default(model, tmp_path, capsys, monkeypatch):
     """``--out NAME.c`` (or .h) writes NAME.c and NAME.h of the compact table; --phase-points with it is refused."""
+    _build_each_table_once(monkeypatch)     # the .c pair and the JSON of one table: built once
     assert main(["table", "--out", str(tmp_path / "gait.c"), "--population", "child"]) == 0
     out = capsys.readouterr().out
     assert f"wrote {tmp_path / 'gait.c'}, {tmp_path / 'gait.h'}: compact table" in out
