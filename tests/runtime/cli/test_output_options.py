@@ -13,6 +13,8 @@ import pytest
 
 from gaitdata import trajectory as tr
 from gaitdata.cli import main
+from gaitdata.controller import COMPACT_TOLERANCE_DEG
+from gaitdata.trajectory.request import PlanRequest
 
 #: Runs the command line in a child process under an address-space limit of (its size after import + N MiB),
 #: then writes its peak resident memory (KiB) to the file GAITDATA_TEST_RSS names.
@@ -44,19 +46,20 @@ def _limited(tmp_path, margin_mib: int, *args, stdout=subprocess.DEVNULL):
     return result, peak
 
 
-def _build_each_table_once(monkeypatch):
+def _build_each_table_once(monkeypatch, *, compact_built=()):
     """Within one test, `gaitdata table` builds each distinct table once, and computes its error once.
 
     Each command loads the model again, so a build is known by the model's content hash and its keywords; the error
     by the very table object (held, so its id stays its own). The same inputs build the same table (the export's
     determinism), so the later commands write what they would have built; the first builds it for real. That
     spared four of the six tables these tests build (a few CPU-s each) and two of three `max_error_deg` calls.
+    ``compact_built``: ``(model, keywords, table)`` of compact tables the session built already.
     """
     from gaitdata.cli import table as table_command
     from gaitdata.exports import table as table_export
 
-    def once(real, key):
-        done = {}
+    def once(real, key, done=None):
+        done = {} if done is None else done
 
         def built(*args, **kwargs):
             known = key(*args, **kwargs)
@@ -68,8 +71,9 @@ def _build_each_table_once(monkeypatch):
     def by_model(model, **kwargs):
         return model.content_sha256, repr(sorted(kwargs.items()))
 
-    for name in ("build_compact_table", "build_table"):
-        monkeypatch.setattr(table_command, name, once(getattr(table_command, name), by_model))
+    known = {by_model(model, **keywords): ((model,), table) for model, keywords, table in compact_built}
+    monkeypatch.setattr(table_command, "build_compact_table", once(table_command.build_compact_table, by_model, known))
+    monkeypatch.setattr(table_command, "build_table", once(table_command.build_table, by_model))
     monkeypatch.setattr(table_export, "max_error_deg", once(table_export.max_error_deg, lambda table: id(table)))
 
 
@@ -186,9 +190,12 @@ def test_table_command_writes_each_format(model, tmp_path, capsys, monkeypatch):
         assert fragment in _one_error_line(captured.err)
 
 
-def test_table_command_writes_the_compact_c_pair_by_default(model, tmp_path, capsys, monkeypatch):
+def test_table_command_writes_the_compact_c_pair_by_default(model, compact_child, tmp_path, capsys, monkeypatch):
     """``--out NAME.c`` (or .h) writes NAME.c and NAME.h of the compact table; --phase-points with it is refused."""
-    _build_each_table_once(monkeypatch)     # the .c pair and the JSON of one table: built once
+    # `--population child` asks for these keywords: the session's compact_child, the very table
+    # (tests/runtime/test_controller_request.py::test_build_compact_table_takes_a_request_or_its_keywords_alike)
+    child = {"request": PlanRequest(population="child"), "max_speed_mps": None, "tolerance_deg": COMPACT_TOLERANCE_DEG}
+    _build_each_table_once(monkeypatch, compact_built=[(model, child, compact_child)])
     assert main(["table", "--out", str(tmp_path / "gait.c"), "--population", "child"]) == 0
     out = capsys.readouterr().out
     assert f"wrote {tmp_path / 'gait.c'}, {tmp_path / 'gait.h'}: compact table" in out
