@@ -9,7 +9,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from gaitdata.controller import build_compact_table
 from gaitdata.exports import write_table
 from gaitdata.scenarios import presets
 from gaitdata.trajectory import JOINT_RANGE_DEG
@@ -42,10 +41,9 @@ def _run_fuzz(program, seed: int, count: int) -> list:
 
 
 @pytest.fixture(scope="module")
-def tables(model):
+def tables(compact_adult_180cm, compact_child_115cm):
     """Compact tables of the 1.80 m adult and the 1.154 m child (the presets' mannequins)."""
-    return {"adult": build_compact_table(model, population="adult", height_cm=180.0),
-            "child": build_compact_table(model, population="child", height_cm=115.4)}
+    return {"adult": compact_adult_180cm, "child": compact_child_115cm}
 
 
 @pytest.fixture(scope="module")
@@ -146,6 +144,21 @@ def _histories() -> list:
 
 
 HISTORIES = _histories()
+HISTORY_INDEX = {name: index for index, (name, _, _) in enumerate(HISTORIES)}
+assert len(HISTORY_INDEX) == len(HISTORIES), "two histories share a name"
+
+
+@pytest.fixture(scope="module")
+def python_rows(cc, tables, run_once):
+    """``python_rows(name)``: that history's rows through GaitController, one array.
+
+    The Python run does not depend on the C build: it is run once (`run_once`, whichever worker asks first) for
+    both the float32 and the float64 comparison, which took half this file's CPU when each ran it again.
+    """
+    def rows(name: str, population: str, history) -> np.ndarray:
+        return run_once(f"c-controller-python-{HISTORY_INDEX[name]}",
+                        lambda directory: np.array(cc.run_python(tables[population], history)))
+    return rows
 
 
 @pytest.mark.parametrize("double", [False, True], ids=["float32", "float64"])
@@ -163,9 +176,9 @@ def test_there_are_enough_histories():
 
 @pytest.mark.parametrize("double", [True, False], ids=["float64", "float32"])
 @pytest.mark.parametrize("name, population, history", HISTORIES, ids=[h[0] for h in HISTORIES])
-def test_c_controller_follows_the_python_controller(cc, tables, programs, name, population, history, double):
+def test_c_controller_follows_the_python_controller(cc, python_rows, programs, name, population, history, double):
     """Every tick's six setpoints within 0.01 deg (float64) / 0.05 deg (float32); the same flags in float64."""
-    python = np.array(cc.run_python(tables[population], history))
+    python = python_rows(name, population, history)
     c = np.array(cc.run_c(programs[population, double], history))
     assert c.shape == python.shape and (c[:, 0] == 0).all()
     difference = np.abs(c[:, ANGLES] - python[:, ANGLES])

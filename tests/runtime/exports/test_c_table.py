@@ -187,14 +187,12 @@ def test_default_c_table_fits_16_kb_of_flash_and_says_its_error_and_size(cc, whi
     assert header[header.index("*/"):].count("\n") < 160       # a small header (after its comment)
 
 
-def test_the_1_80_m_adult_s_c_table_with_the_feed_forward_fits_16_kb(cc, model, tmp_path):
+def test_the_1_80_m_adult_s_c_table_with_the_feed_forward_fits_16_kb(cc, compact_adult_180cm, tmp_path):
     """The largest default table, the 1.80 m adult's (64 speed nodes), fits 16 KB of flash, float and double.
 
     With its envelope as float32 it was 16,698 / 16,790 B (314 B over); as int16 counts of 1/128 deg 15,957 / 16,053.
     """
-    from gaitdata.controller import build_compact_table
-
-    table = build_compact_table(model, population="adult", height_cm=180.0)
+    table = compact_adult_180cm
     assert table.speeds_mps.size >= 60 and table.info["max_error_deg"] <= 0.06
     for double in (False, True):
         assert _size(cc, table, tmp_path, double=double) <= FLASH_BUDGET
