@@ -153,7 +153,7 @@ def python_rows(cc, tables, run_once):
     """``python_rows(name)``: that history's rows through GaitController, one array.
 
     The Python run does not depend on the C build: it is run once (`run_once`, whichever worker asks first) for
-    both the float32 and the float64 comparison (run by each, the second run was about a sixth of this file's CPU).
+    both the float32 and the float64 comparison (run by each, the second run was about a fifth of this file's CPU).
     """
     def rows(name: str, population: str, history) -> np.ndarray:
         return run_once(f"c-controller-python-{HISTORY_INDEX[name]}",
