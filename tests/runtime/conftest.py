@@ -18,7 +18,7 @@ CHILD_CM = 115.4
 
 @pytest.fixture(scope="session")
 def compact_adult(model, run_once):
-    """The default compact table of the default adult (1.80 m)."""
+    """The default compact table of the default adult."""
     return run_once("compact-adult", lambda directory: build_compact_table(model, population="adult"))
 
 
