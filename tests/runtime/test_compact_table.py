@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from gaitdata.controller import GaitController, build_compact_table, build_table
+from gaitdata.controller import GaitController, build_compact_table
 from gaitdata.controller.compact import ENVELOPE_STEP_DEG, compact_error_deg
 from gaitdata.errors import InputValueError
 from gaitdata.trajectory import plan_angles
@@ -131,10 +131,10 @@ def test_envelope_is_stored_as_16_bit_counts_of_its_step(compact_adult):
     assert (table.envelope_high_deg[:, 1] - high < ENVELOPE_STEP_DEG).all()
 
 
-def test_gait_controller_runs_on_the_compact_table(model, compact_adult):
+def test_gait_controller_runs_on_the_compact_table(compact_adult, lookup_adult):
     """GaitController(table=compact) gives the table's angles at its phase, close to the accurate table's run."""
     compact = GaitController(table=compact_adult, speed_filter_hz=None)
-    accurate = GaitController(table=build_table(model), speed_filter_hz=None)
+    accurate = GaitController(table=lookup_adult, speed_filter_hz=None)     # the session's build_table(model)
     reader = compact_adult.reader()
     worst = 0.0
     for _ in range(3000):     # 3 s at 1 kHz and 5 km/h

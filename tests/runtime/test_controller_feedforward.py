@@ -43,11 +43,41 @@ def _run(controller, speeds) -> tuple[np.ndarray, np.ndarray, np.ndarray, list]:
             np.array([t.accel_dps2 for t in ticks]), ticks)
 
 
+@pytest.fixture(scope="module")
+def start_steady_stop_runs(tables):
+    """``runs[population, kind, kmh]``: `_run` of a default controller on that table through `_start_steady_stop`.
+
+    The velocity and the acceleration tests check the same runs (the compact table's are both's): each is
+    made once, on first use, and read by both (the tests only read the arrays).
+    """
+    made = {}
+
+    def run(population, kind, kmh):
+        if (population, kind, kmh) not in made:
+            made[population, kind, kmh] = _run(GaitController(table=tables[population, kind]), _start_steady_stop(kmh))
+        return made[population, kind, kmh]
+
+    return run
+
+
+@pytest.fixture(scope="module")
+def steady_plans(model):
+    """``steady_plans(speed)``: ``plan_trajectory(model, speed, 1000.0, duration_s=10.0)``, once per speed."""
+    made = {}
+
+    def plan(speed):
+        if speed not in made:
+            made[speed] = tr.plan_trajectory(model, speed, 1000.0, duration_s=10.0)
+        return made[speed]
+
+    return plan
+
+
 @pytest.mark.parametrize("kind", ["lookup", "compact"])
 @pytest.mark.parametrize("population", ["adult", "child"])
 @pytest.mark.parametrize("kmh", [5, 8])
-def test_feed_forward_velocity_is_the_setpoints_derivative_through_start_steady_and_stop(tables, kind, population,
-                                                                                         kmh):
+def test_feed_forward_velocity_is_the_setpoints_derivative_through_start_steady_and_stop(start_steady_stop_runs, kind,
+                                                                                         population, kmh):
     """The velocity within one tick's acceleration of the setpoints' central difference, every tick, every joint.
 
     (The rates are a tick's: a half-tick lag of the speed's rate costs at most ``|accel| dt / 2``; the
@@ -56,8 +86,7 @@ def test_feed_forward_velocity_is_the_setpoints_derivative_through_start_steady_
     velocity within 2 % of the peak velocity (in the band at 8 km/h a causal acceleration lags a tick
     behind a jerk of ~1e8 deg/s^3: up to 16 % over 50 ms, which the next tests bound pointwise).
     """
-    speeds = _start_steady_stop(kmh)
-    angles, velocity, accel, ticks = _run(GaitController(table=tables[population, kind]), speeds)
+    angles, velocity, accel, ticks = start_steady_stop_runs(population, kind, kmh)
     central = (angles[2:] - angles[:-2]) / (2 * DT)
     bound = 1.5 * np.abs(accel).max() * DT
     assert np.abs(velocity[1:-1] - central).max() <= bound
@@ -70,13 +99,13 @@ def test_feed_forward_velocity_is_the_setpoints_derivative_through_start_steady_
 
 @pytest.mark.parametrize("population", ["adult", "child"])
 @pytest.mark.parametrize("kmh", [5, 8])
-def test_feed_forward_acceleration_is_the_setpoints_second_difference_on_the_compact_table(tables, population, kmh):
+def test_feed_forward_acceleration_is_the_setpoints_second_difference_on_the_compact_table(start_steady_stop_runs,
+                                                                                          population, kmh):
     """Compact table (C1 in speed, the C controller's): the acceleration within 2 % of its peak of the setpoints'
     central second difference, beyond the tick-to-tick change of the feed-forward itself (where a rate steps, the
     central difference spreads the step over its three samples).
     """
-    speeds = _start_steady_stop(kmh)
-    angles, _, accel, _ = _run(GaitController(table=tables[population, "compact"]), speeds)
+    angles, _, accel, _ = start_steady_stop_runs(population, "compact", kmh)
     second = (angles[2:] - 2 * angles[1:-1] + angles[:-2]) / DT ** 2
     change = np.abs(np.diff(accel, axis=0))
     local = np.maximum(change[:-1], change[1:])
@@ -87,7 +116,7 @@ def test_feed_forward_acceleration_is_the_setpoints_second_difference_on_the_com
 
 @pytest.mark.parametrize("kind", ["lookup", "compact"])
 @pytest.mark.parametrize("speed", [0.8, KMH[5], KMH[8], 3.0])
-def test_steady_feed_forward_equals_the_planners_derivatives(model, tables, kind, speed):
+def test_steady_feed_forward_equals_the_planners_derivatives(steady_plans, tables, kind, speed):
     """Steady gait (reset at the speed, 10 s): velocity and acceleration as ``trajectory --derivatives`` computes them.
 
     Of the setpoints themselves: within 1e-4 of the peak velocity and 1 % of the peak acceleration
@@ -96,7 +125,7 @@ def test_steady_feed_forward_equals_the_planners_derivatives(model, tables, kind
     error allows (lookup 0.003 deg: 0.5 % and 2 % of the peaks; compact, ``e`` = its measured error:
     ``w e`` and ``w^2 e``, ``w`` = 2 pi x its highest harmonic x the stride frequency).
     """
-    planned = tr.plan_trajectory(model, speed, 1000.0, duration_s=10.0)
+    planned = steady_plans(speed)
     controller = GaitController(table=tables["adult", kind])
     controller.reset(speed_mps=speed)
     angles, velocity, accel, _ = _run(controller, np.full(planned.time_s.size - 1, speed))

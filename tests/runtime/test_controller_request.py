@@ -22,9 +22,15 @@ def _same_lookup(a, b) -> bool:
             and all(np.array_equal(a.angles_deg[j], b.angles_deg[j]) for j in a.angles_deg))
 
 
-def test_build_table_takes_a_request_or_its_keywords_alike(model):
+@pytest.fixture(scope="module")
+def child_by_request(model):
+    """``build_table(model, request=CHILD, **SMALL)``: compared by the first test, handed on by the command's spy."""
+    return build_table(model, request=CHILD, **SMALL)
+
+
+def test_build_table_takes_a_request_or_its_keywords_alike(model, child_by_request):
     """``build_table(request=r)`` is the table of the old keywords; a keyword replaces the request's field."""
-    by_request = build_table(model, request=CHILD, **SMALL)
+    by_request = child_by_request
     by_keywords = build_table(model, population="child", height_cm=120.0, shoulder_factor=0.5, **SMALL)
     assert _same_lookup(by_request, by_keywords) and by_request.info["population"] == "child"
     adult = build_table(model, request=CHILD, population="adult", **SMALL)
@@ -53,14 +59,16 @@ def test_a_table_refuses_what_it_cannot_hold(model, field, value):
         build_table(model, speed_mps=1.0)
 
 
-def test_the_table_command_hands_the_planner_a_request(model, tmp_path, monkeypatch):
+def test_the_table_command_hands_the_planner_a_request(child_by_request, tmp_path, monkeypatch):
     """``gaitdata table`` builds its table from a `PlanRequest` (``plan_request``), as ``trajectory`` does."""
     seen = []
     real = table_command.build_table
+    # the very options of `child_by_request` (the default method and top speed): that table, not a second build
+    expected = {"request": CHILD, "max_speed_mps": None, **SMALL}
 
     def spy(model, **options):
         seen.append(options)
-        return real(model, **options)
+        return child_by_request if options == expected else real(model, **options)
 
     monkeypatch.setattr(table_command, "build_table", spy)
     out = tmp_path / "child.json"

@@ -16,6 +16,7 @@ from gaitdata.controller.limits import follow
 from gaitdata.errors import InputValueError
 from gaitdata.scenarios import presets
 from gaitdata.trajectory.output import JOINTS
+from gaitdata.trajectory.request import PlanRequest
 from gaitdata.trajectory.scurves import motion_profile
 from gaitdata.trajectory.stop import shortest_stop_s, stop_profile
 
@@ -174,9 +175,13 @@ def test_a_held_10_hz_gnss_speed_needs_the_thresholds_its_correlation_asks(table
     held = np.repeat(rng.normal(0.0, 0.1, 600), 100)
     ticks = _feed(GaitController(table=tables["adult"]), speeds=held)
     assert not all(t.standing for t in ticks)
-    for preset in (StandstillThresholds.gnss_10hz(), "gnss-10hz"):
-        ticks = _feed(GaitController(table=tables["adult"], standstill=preset), speeds=held)
-        assert all(t.standing for t in ticks)
+    # the preset by name is the very thresholds of the instance (frozen dataclass: equal fields, equal runs),
+    # so the minute is run once, by name
+    by_instance = GaitController(table=tables["adult"], standstill=StandstillThresholds.gnss_10hz())
+    by_name = GaitController(table=tables["adult"], standstill="gnss-10hz")
+    assert by_name._thresholds == by_instance._thresholds == StandstillThresholds.gnss_10hz()
+    ticks = _feed(by_name, speeds=held)
+    assert all(t.standing for t in ticks)
     start = _feed(GaitController(table=tables["adult"], standstill="gnss-10hz"),
                   speeds=np.repeat(0.5 * np.arange(1, 31) * 0.1, 100))      # a 0.5 m/s^2 ramp, held at 10 Hz
     assert any(t.speed_mps > 0.0 for t in start[:1500])                          # taken within 1.5 s
@@ -307,14 +312,28 @@ def test_a_distance_jump_or_nan_is_a_fault(tables):
 
 
 # -- item 5: the limiter never overshoots, and catches up time-optimally ----------------------------------------
+#: The unlimited runs' peaks per joint pair, by (table id, speed history bytes): each run is made once, however
+#: many shares and cases ask for it (the run is deterministic; the tables are the session's).
+_PEAKS: dict = {}
+
+
+def _peaks(table, speeds) -> tuple[dict, dict]:
+    """The unlimited run's own peak velocity and acceleration per joint pair (deg/s, deg/s^2)."""
+    key = (id(table), np.asarray(speeds, dtype=float).tobytes())
+    if key not in _PEAKS:
+        rows = _angles(_feed(GaitController(table=table), speeds=speeds))
+        velocity = np.abs(np.diff(rows, axis=0)) / DT
+        accel = np.abs(np.diff(rows, 2, axis=0)) / DT ** 2
+        pairs = {"hip": [0, 1], "knee": [2, 3], "shoulder": [4, 5]}
+        _PEAKS[key] = ({p: velocity[:, c].max() for p, c in pairs.items()},
+                       {p: accel[:, c].max() for p, c in pairs.items()})
+    return _PEAKS[key]
+
+
 def _feasible(table, speeds, share):
     """Limits per joint pair at ``share`` x the unlimited run's own peaks (deg/s, deg/s^2)."""
-    rows = _angles(_feed(GaitController(table=table), speeds=speeds))
-    velocity = np.abs(np.diff(rows, axis=0)) / DT
-    accel = np.abs(np.diff(rows, 2, axis=0)) / DT ** 2
-    pairs = {"hip": [0, 1], "knee": [2, 3], "shoulder": [4, 5]}
-    return ({p: share * velocity[:, c].max() for p, c in pairs.items()},
-            {p: share * accel[:, c].max() for p, c in pairs.items()})
+    velocity, accel = _peaks(table, speeds)
+    return {p: share * v for p, v in velocity.items()}, {p: share * a for p, a in accel.items()}
 
 
 LIMITS = [(300.0, 4000.0), (200.0, 2000.0), (400.0, 8000.0), (100.0, 1000.0),
@@ -396,8 +415,26 @@ def test_catch_up_is_as_fast_as_ruckig_within_10_percent(case):
 
 
 # -- item 6: offline and online agree -------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def preset_table(model):
+    """``preset_table(options)``: ``build_table(model, **options)``, built once per distinct request.
+
+    The 11 moving presets ask for 4 distinct tables (adult or child, the shoulder rule); both tests
+    below read them and never change them.
+    """
+    built = {}
+
+    def table(options):
+        key = PlanRequest(**options)
+        if key not in built:
+            built[key] = build_table(model, **options)
+        return built[key]
+
+    return table
+
+
 @pytest.mark.parametrize("name", [p.name for p in presets() if p.moving])
-def test_offline_and_online_agree_through_every_presets_start_and_stop(model, name):
+def test_offline_and_online_agree_through_every_presets_start_and_stop(model, preset_table, name):
     """The preset's speed history at 1 kHz: within 1 deg through start and stop and 0.05 deg in steady gait.
 
     Where the offline planner looks ahead (a crossing of the walk -> run band faster than two
@@ -407,7 +444,7 @@ def test_offline_and_online_agree_through_every_presets_start_and_stop(model, na
     preset = next(p for p in presets() if p.name == name)
     profile, phases = preset.profile()
     options = preset.plan_options()
-    table = build_table(model, **options)
+    table = preset_table(options)
     planned = tr.plan_trajectory(model, profile, 1000.0, duration_s=phases["duration_s"], **options)
     controller = GaitController(table=table)
     ticks = [controller.update(DT if k else 0.0, speed_mps=float(v)) for k, v in enumerate(planned.speed_mps)]
@@ -426,7 +463,8 @@ def test_offline_and_online_agree_through_every_presets_start_and_stop(model, na
 
 
 @pytest.mark.parametrize("name", ["euroncap-cpfa", "fmvss127-crossing-left"])
-def test_at_8_kmh_only_the_look_ahead_and_the_filter_separate_offline_and_online(model, name, monkeypatch):
+def test_at_8_kmh_only_the_look_ahead_and_the_filter_separate_offline_and_online(model, preset_table, name,
+                                                                                   monkeypatch):
     """The 8 km/h presets (0 -> 8 km/h within 1.5 m, ending inside the walk -> run band): 0.05 deg everywhere.
 
     With the planner's constant-speed run weight w(v) (its time window, which looks half a stride
@@ -439,7 +477,7 @@ def test_at_8_kmh_only_the_look_ahead_and_the_filter_separate_offline_and_online
     preset = next(p for p in presets() if p.name == name)
     profile, phases = preset.profile()
     options = preset.plan_options()
-    table = build_table(model, **options)
+    table = preset_table(options)
     monkeypatch.setattr(tr.RunWeightSchedule, "run_weight_at", lambda self, time_s, speeds: None)
     planned = tr.plan_trajectory(model, profile, 1000.0, duration_s=phases["duration_s"], **options)
     assert table.plan.transition_mps[0] < preset.speed_mps < table.plan.transition_mps[1]
