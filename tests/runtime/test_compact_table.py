@@ -56,7 +56,10 @@ def test_too_few_harmonics_miss_the_budget(model, compact_adult):
     """The measurement can fail: the knee with 6 harmonics is far from the planner."""
     table = build_compact_table(model, population="adult", harmonics={"hip": 12, "knee": 6, "shoulder": 12},
                                 tolerance_deg=5.0)
-    assert compact_error_deg(table) > 0.3 > compact_adult.info["max_error_deg"]
+    # the build's own dense measurement (info["max_error_deg"] is `compact_error_deg(table)`, 2.8 CPU-s to repeat);
+    # the function itself, called coarsely (64 phases, the mid-points, 50 even speeds), finds the miss too
+    assert table.info["max_error_deg"] > 0.3 > compact_adult.info["max_error_deg"]
+    assert compact_error_deg(table, phase_points=64, inside=1, even_speeds=50) > 0.3
 
 
 def test_reader_equals_the_vectorised_evaluation_and_stands_exactly(compact_adult):
