@@ -176,8 +176,9 @@ def test_a_held_10_hz_gnss_speed_needs_the_thresholds_its_correlation_asks(table
     """
     rng = np.random.default_rng(4)
     held = np.repeat(rng.normal(0.0, 0.1, 600), 100)
-    ticks = _feed(GaitController(table=tables["adult"]), speeds=held)
-    assert not all(t.standing for t in ticks)
+    defaults = GaitController(table=tables["adult"])
+    # fed tick by tick until the first that does not stand (all() stops there): the later ticks cannot undo it
+    assert not all(defaults.update(DT, speed_mps=float(v)).standing for v in held)
     # the preset by name is the very thresholds of the instance (frozen dataclass: equal fields, equal runs),
     # so the minute is run once, by name
     by_instance = GaitController(table=tables["adult"], standstill=StandstillThresholds.gnss_10hz())
@@ -186,7 +187,7 @@ def test_a_held_10_hz_gnss_speed_needs_the_thresholds_its_correlation_asks(table
     ticks = _feed(by_name, speeds=held)
     assert all(t.standing for t in ticks)
     start = _feed(GaitController(table=tables["adult"], standstill="gnss-10hz"),
-                  speeds=np.repeat(0.5 * np.arange(1, 31) * 0.1, 100))      # a 0.5 m/s^2 ramp, held at 10 Hz
+                  speeds=np.repeat(0.5 * np.arange(1, 31) * 0.1, 100)[:1500])   # a 0.5 m/s^2 ramp, held at 10 Hz
     assert any(t.speed_mps > 0.0 for t in start[:1500])                          # taken within 1.5 s
     with pytest.raises(InputValueError, match="gnss-10hz"):
         StandstillThresholds.of("gnss-1hz")
@@ -362,12 +363,13 @@ def test_limited_setpoints_stay_in_the_gaits_envelope(tables, kmh, velocity, acc
     if (velocity, accel) in SHARES:
         velocity, accel = _feasible(table, speeds, velocity)[0], _feasible(table, speeds, accel)[1]
     controller = GaitController(table=table, max_velocity_dps=velocity, max_accel_dps2=accel)
-    worst = 0.0
-    for tick in _feed(controller, speeds=speeds):
-        low, high = reader.envelope_deg(tick.speed_mps)
-        for joint, value, lo, hi in zip(JOINTS, tick[3:9], low, high):
-            worst = max(worst, lo - value, value - hi)
-            assert tr.JOINT_RANGE_DEG[joint.split("_")[0]][0] <= value <= tr.JOINT_RANGE_DEG[joint.split("_")[0]][1]
+    ticks = _feed(controller, speeds=speeds)
+    rows = _angles(ticks)
+    envelope = np.array([reader.envelope_deg(tick.speed_mps) for tick in ticks])     # tick, (low, high), joint
+    worst = max(0.0, float((envelope[:, 0] - rows).max()), float((rows - envelope[:, 1]).max()))
+    for k, joint in enumerate(JOINTS):    # every tick's setpoint in range, checked per joint over the whole run
+        low, high = tr.JOINT_RANGE_DEG[joint.split("_")[0]]
+        assert ((low <= rows[:, k]) & (rows[:, k] <= high)).all(), joint
     assert worst <= 0.5
 
 
