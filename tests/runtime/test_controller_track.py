@@ -90,10 +90,7 @@ def test_legs_stand_within_0_1_s_of_the_carrier_stopping_at_every_phase(tables, 
     speed = KMH[kmh]
     worst_deviation = worst_velocity = 0.0
     for decel in (1.0, 2.0, 4.0, 6.0, 8.0):
-        # 0.3 s standing after the stop (was 0.7 s): every run here stands within 9 ticks of the carrier's stop,
-        # the checks start 0.1 s after it, and standing on an exact 0 holds every setpoint (the noise tests below
-        # stand a minute)
-        braking = np.maximum(0.0, speed - decel * DT * np.arange(1, int(speed / decel / DT) + 300))
+        braking = np.maximum(0.0, speed - decel * DT * np.arange(1, int(speed / decel / DT) + 700))
         stopped = int(np.argmax(braking == 0.0))
         for phase in np.arange(16) / 16:
             controller = GaitController(table=table, start_phase=float(phase))
