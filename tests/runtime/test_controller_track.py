@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import math
 
 import numpy as np
@@ -88,14 +89,22 @@ def test_legs_stand_within_0_1_s_of_the_carrier_stopping_at_every_phase(tables, 
     """
     table = tables[population]
     speed = KMH[kmh]
+    # each phase's 0.2 s of steady walking (after the reset there) is run once and copied for the five
+    # brakings: the controller is deterministic, and the copy shares only the table and its reader, which
+    # hold no state (`LookupTable.reader`)
+    walking = []
+    for phase in np.arange(16) / 16:
+        controller = GaitController(table=table, start_phase=float(phase))
+        controller.reset(speed_mps=speed)
+        _feed(controller, speeds=np.full(200, speed))
+        walking.append(controller)
+    shared = {id(table): table, id(table.reader()): table.reader()}
     worst_deviation = worst_velocity = 0.0
     for decel in (1.0, 2.0, 4.0, 6.0, 8.0):
         braking = np.maximum(0.0, speed - decel * DT * np.arange(1, int(speed / decel / DT) + 700))
         stopped = int(np.argmax(braking == 0.0))
-        for phase in np.arange(16) / 16:
-            controller = GaitController(table=table, start_phase=float(phase))
-            controller.reset(speed_mps=speed)
-            ticks = _feed(controller, speeds=np.concatenate([np.full(200, speed), braking]))[200:]
+        for warm in walking:
+            ticks = _feed(copy.deepcopy(warm, dict(shared)), speeds=braking)
             rows = _angles(ticks)
             after = rows[stopped + 100:]
             velocity = np.abs(np.diff(rows[stopped + 99:], axis=0)) / DT
