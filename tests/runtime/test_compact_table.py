@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from gaitdata.controller import GaitController, build_compact_table, build_table
+from gaitdata.controller import GaitController, build_compact_table
 from gaitdata.controller.compact import ENVELOPE_STEP_DEG, compact_error_deg
 from gaitdata.errors import InputValueError
 from gaitdata.trajectory import plan_angles
@@ -56,7 +56,10 @@ def test_too_few_harmonics_miss_the_budget(model, compact_adult):
     """The measurement can fail: the knee with 6 harmonics is far from the planner."""
     table = build_compact_table(model, population="adult", harmonics={"hip": 12, "knee": 6, "shoulder": 12},
                                 tolerance_deg=5.0)
-    assert compact_error_deg(table) > 0.3 > compact_adult.info["max_error_deg"]
+    # the build's own dense measurement (info["max_error_deg"] is `compact_error_deg(table)`, 2.8 CPU-s to repeat);
+    # the function itself, called coarsely (64 phases, the mid-points, 50 even speeds), finds the miss too
+    assert table.info["max_error_deg"] > 0.3 > compact_adult.info["max_error_deg"]
+    assert compact_error_deg(table, phase_points=64, inside=1, even_speeds=50) > 0.3
 
 
 def test_reader_equals_the_vectorised_evaluation_and_stands_exactly(compact_adult):
@@ -131,10 +134,10 @@ def test_envelope_is_stored_as_16_bit_counts_of_its_step(compact_adult):
     assert (table.envelope_high_deg[:, 1] - high < ENVELOPE_STEP_DEG).all()
 
 
-def test_gait_controller_runs_on_the_compact_table(model, compact_adult):
+def test_gait_controller_runs_on_the_compact_table(compact_adult, lookup_adult):
     """GaitController(table=compact) gives the table's angles at its phase, close to the accurate table's run."""
     compact = GaitController(table=compact_adult, speed_filter_hz=None)
-    accurate = GaitController(table=build_table(model), speed_filter_hz=None)
+    accurate = GaitController(table=lookup_adult, speed_filter_hz=None)     # the session's build_table(model)
     reader = compact_adult.reader()
     worst = 0.0
     for _ in range(3000):     # 3 s at 1 kHz and 5 km/h

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import math
 
 import numpy as np
@@ -16,6 +17,7 @@ from gaitdata.controller.limits import follow
 from gaitdata.errors import InputValueError
 from gaitdata.scenarios import presets
 from gaitdata.trajectory.output import JOINTS
+from gaitdata.trajectory.request import PlanRequest
 from gaitdata.trajectory.scurves import motion_profile
 from gaitdata.trajectory.stop import shortest_stop_s, stop_profile
 
@@ -87,14 +89,22 @@ def test_legs_stand_within_0_1_s_of_the_carrier_stopping_at_every_phase(tables, 
     """
     table = tables[population]
     speed = KMH[kmh]
+    # each phase's 0.2 s of steady walking (after the reset there) is run once and copied for the five
+    # brakings: the controller is deterministic, and the copy shares only the table and its reader, which
+    # hold no state (`LookupTable.reader`)
+    walking = []
+    for phase in np.arange(16) / 16:
+        controller = GaitController(table=table, start_phase=float(phase))
+        controller.reset(speed_mps=speed)
+        _feed(controller, speeds=np.full(200, speed))
+        walking.append(controller)
+    shared = {id(table): table, id(table.reader()): table.reader()}
     worst_deviation = worst_velocity = 0.0
     for decel in (1.0, 2.0, 4.0, 6.0, 8.0):
         braking = np.maximum(0.0, speed - decel * DT * np.arange(1, int(speed / decel / DT) + 700))
         stopped = int(np.argmax(braking == 0.0))
-        for phase in np.arange(16) / 16:
-            controller = GaitController(table=table, start_phase=float(phase))
-            controller.reset(speed_mps=speed)
-            ticks = _feed(controller, speeds=np.concatenate([np.full(200, speed), braking]))[200:]
+        for warm in walking:
+            ticks = _feed(copy.deepcopy(warm, dict(shared)), speeds=braking)
             rows = _angles(ticks)
             after = rows[stopped + 100:]
             velocity = np.abs(np.diff(rows[stopped + 99:], axis=0)) / DT
@@ -172,13 +182,18 @@ def test_a_held_10_hz_gnss_speed_needs_the_thresholds_its_correlation_asks(table
     """
     rng = np.random.default_rng(4)
     held = np.repeat(rng.normal(0.0, 0.1, 600), 100)
-    ticks = _feed(GaitController(table=tables["adult"]), speeds=held)
-    assert not all(t.standing for t in ticks)
-    for preset in (StandstillThresholds.gnss_10hz(), "gnss-10hz"):
-        ticks = _feed(GaitController(table=tables["adult"], standstill=preset), speeds=held)
-        assert all(t.standing for t in ticks)
+    defaults = GaitController(table=tables["adult"])
+    # fed tick by tick until the first that does not stand (all() stops there): the later ticks cannot undo it
+    assert not all(defaults.update(DT, speed_mps=float(v)).standing for v in held)
+    # the preset by name is the very thresholds of the instance (frozen dataclass: equal fields, equal runs),
+    # so the minute is run once, by name
+    by_instance = GaitController(table=tables["adult"], standstill=StandstillThresholds.gnss_10hz())
+    by_name = GaitController(table=tables["adult"], standstill="gnss-10hz")
+    assert by_name._thresholds == by_instance._thresholds == StandstillThresholds.gnss_10hz()
+    ticks = _feed(by_name, speeds=held)
+    assert all(t.standing for t in ticks)
     start = _feed(GaitController(table=tables["adult"], standstill="gnss-10hz"),
-                  speeds=np.repeat(0.5 * np.arange(1, 31) * 0.1, 100))      # a 0.5 m/s^2 ramp, held at 10 Hz
+                  speeds=np.repeat(0.5 * np.arange(1, 31) * 0.1, 100)[:1500])   # a 0.5 m/s^2 ramp, held at 10 Hz
     assert any(t.speed_mps > 0.0 for t in start[:1500])                          # taken within 1.5 s
     with pytest.raises(InputValueError, match="gnss-10hz"):
         StandstillThresholds.of("gnss-1hz")
@@ -307,14 +322,28 @@ def test_a_distance_jump_or_nan_is_a_fault(tables):
 
 
 # -- item 5: the limiter never overshoots, and catches up time-optimally ----------------------------------------
+#: The unlimited runs' peaks per joint pair, by (table id, speed history bytes): each run is made once, however
+#: many shares and cases ask for it (the run is deterministic; the tables are the session's).
+_PEAKS: dict = {}
+
+
+def _peaks(table, speeds) -> tuple[dict, dict]:
+    """The unlimited run's own peak velocity and acceleration per joint pair (deg/s, deg/s^2)."""
+    key = (id(table), np.asarray(speeds, dtype=float).tobytes())
+    if key not in _PEAKS:
+        rows = _angles(_feed(GaitController(table=table), speeds=speeds))
+        velocity = np.abs(np.diff(rows, axis=0)) / DT
+        accel = np.abs(np.diff(rows, 2, axis=0)) / DT ** 2
+        pairs = {"hip": [0, 1], "knee": [2, 3], "shoulder": [4, 5]}
+        _PEAKS[key] = ({p: velocity[:, c].max() for p, c in pairs.items()},
+                       {p: accel[:, c].max() for p, c in pairs.items()})
+    return _PEAKS[key]
+
+
 def _feasible(table, speeds, share):
     """Limits per joint pair at ``share`` x the unlimited run's own peaks (deg/s, deg/s^2)."""
-    rows = _angles(_feed(GaitController(table=table), speeds=speeds))
-    velocity = np.abs(np.diff(rows, axis=0)) / DT
-    accel = np.abs(np.diff(rows, 2, axis=0)) / DT ** 2
-    pairs = {"hip": [0, 1], "knee": [2, 3], "shoulder": [4, 5]}
-    return ({p: share * velocity[:, c].max() for p, c in pairs.items()},
-            {p: share * accel[:, c].max() for p, c in pairs.items()})
+    velocity, accel = _peaks(table, speeds)
+    return {p: share * v for p, v in velocity.items()}, {p: share * a for p, a in accel.items()}
 
 
 LIMITS = [(300.0, 4000.0), (200.0, 2000.0), (400.0, 8000.0), (100.0, 1000.0),
@@ -340,12 +369,13 @@ def test_limited_setpoints_stay_in_the_gaits_envelope(tables, kmh, velocity, acc
     if (velocity, accel) in SHARES:
         velocity, accel = _feasible(table, speeds, velocity)[0], _feasible(table, speeds, accel)[1]
     controller = GaitController(table=table, max_velocity_dps=velocity, max_accel_dps2=accel)
-    worst = 0.0
-    for tick in _feed(controller, speeds=speeds):
-        low, high = reader.envelope_deg(tick.speed_mps)
-        for joint, value, lo, hi in zip(JOINTS, tick[3:9], low, high):
-            worst = max(worst, lo - value, value - hi)
-            assert tr.JOINT_RANGE_DEG[joint.split("_")[0]][0] <= value <= tr.JOINT_RANGE_DEG[joint.split("_")[0]][1]
+    ticks = _feed(controller, speeds=speeds)
+    rows = _angles(ticks)
+    envelope = np.array([reader.envelope_deg(tick.speed_mps) for tick in ticks])     # tick, (low, high), joint
+    worst = max(0.0, float((envelope[:, 0] - rows).max()), float((rows - envelope[:, 1]).max()))
+    for k, joint in enumerate(JOINTS):    # every tick's setpoint in range, checked per joint over the whole run
+        low, high = tr.JOINT_RANGE_DEG[joint.split("_")[0]]
+        assert ((low <= rows[:, k]) & (rows[:, k] <= high)).all(), joint
     assert worst <= 0.5
 
 
@@ -396,8 +426,26 @@ def test_catch_up_is_as_fast_as_ruckig_within_10_percent(case):
 
 
 # -- item 6: offline and online agree -------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def preset_table(model):
+    """``preset_table(options)``: ``build_table(model, **options)``, built once per distinct request.
+
+    The 11 moving presets ask for 4 distinct tables (adult or child, the shoulder rule); both tests
+    below read them and never change them.
+    """
+    built = {}
+
+    def table(options):
+        key = PlanRequest(**options)
+        if key not in built:
+            built[key] = build_table(model, **options)
+        return built[key]
+
+    return table
+
+
 @pytest.mark.parametrize("name", [p.name for p in presets() if p.moving])
-def test_offline_and_online_agree_through_every_presets_start_and_stop(model, name):
+def test_offline_and_online_agree_through_every_presets_start_and_stop(model, preset_table, name):
     """The preset's speed history at 1 kHz: within 1 deg through start and stop and 0.05 deg in steady gait.
 
     Where the offline planner looks ahead (a crossing of the walk -> run band faster than two
@@ -407,7 +455,7 @@ def test_offline_and_online_agree_through_every_presets_start_and_stop(model, na
     preset = next(p for p in presets() if p.name == name)
     profile, phases = preset.profile()
     options = preset.plan_options()
-    table = build_table(model, **options)
+    table = preset_table(options)
     planned = tr.plan_trajectory(model, profile, 1000.0, duration_s=phases["duration_s"], **options)
     controller = GaitController(table=table)
     ticks = [controller.update(DT if k else 0.0, speed_mps=float(v)) for k, v in enumerate(planned.speed_mps)]
@@ -426,7 +474,8 @@ def test_offline_and_online_agree_through_every_presets_start_and_stop(model, na
 
 
 @pytest.mark.parametrize("name", ["euroncap-cpfa", "fmvss127-crossing-left"])
-def test_at_8_kmh_only_the_look_ahead_and_the_filter_separate_offline_and_online(model, name, monkeypatch):
+def test_at_8_kmh_only_the_look_ahead_and_the_filter_separate_offline_and_online(model, preset_table, name,
+                                                                                   monkeypatch):
     """The 8 km/h presets (0 -> 8 km/h within 1.5 m, ending inside the walk -> run band): 0.05 deg everywhere.
 
     With the planner's constant-speed run weight w(v) (its time window, which looks half a stride
@@ -439,7 +488,7 @@ def test_at_8_kmh_only_the_look_ahead_and_the_filter_separate_offline_and_online
     preset = next(p for p in presets() if p.name == name)
     profile, phases = preset.profile()
     options = preset.plan_options()
-    table = build_table(model, **options)
+    table = preset_table(options)
     monkeypatch.setattr(tr.RunWeightSchedule, "run_weight_at", lambda self, time_s, speeds: None)
     planned = tr.plan_trajectory(model, profile, 1000.0, duration_s=phases["duration_s"], **options)
     assert table.plan.transition_mps[0] < preset.speed_mps < table.plan.transition_mps[1]
