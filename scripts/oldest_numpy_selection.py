@@ -8,8 +8,8 @@ there, under a test's assertions -- not every test: most tests run the same line
 This script measures, per test, the lines of the runtime package (``gaitdata`` without
 ``gaitdata.pipeline``) that each in-process runtime test executes (coverage.py's per-test contexts;
 the same tests as the wheel's run: tests/runtime and tests/test_layers.py, without the
-``spawns_process`` tests and tests/runtime/test_wheel.py's `OLDEST_NUMPY_LEAVES_OUT`), and chooses
-with a greedy weighted set cover (most new lines per second first, then every chosen test that the
+``spawns_process`` tests and `LEFT_OUT`), and chooses with a greedy weighted set cover (most new
+lines per second first, then every chosen test that the
 others make redundant dropped again) the cheapest set of runtime tests whose lines together are all
 of them (tests/test_layers.py, a static walk, runs there whole). It writes the chosen tests and, per
 module, the text of each executable line that no in-process runtime test executes (by text, so that
@@ -42,6 +42,8 @@ REPO = Path(__file__).resolve().parents[1]
 OUT = REPO / "tests" / "runtime" / "oldest_numpy.json"
 #: The tests the wheel's run on the oldest numpy chooses from (as tests/runtime/test_wheel.py runs them).
 SCOPE = ("tests/runtime", "tests/test_layers.py")
+#: Files of SCOPE the wheel's run never runs (tests/runtime/test_wheel.py reads this): the wheel's own tests,
+#: and MDF4 logs, which need asammdf and so pandas (the full suite runs that file).
 LEFT_OUT = ("tests/runtime/test_wheel.py", "tests/runtime/runcheck/test_mdf4.py")
 COVERAGE_RC = """[run]
 branch = False
@@ -52,7 +54,7 @@ data_file = {data}
 
 
 def runtime_module(path: str) -> str | None:
-    """``gaitdata/x/y.py`` of a measured file (checkout or installed), None outside the runtime."""
+    """``gaitdata/x/y.py`` of a measured file (checkout or installed); None outside the runtime."""
     parts = Path(path).parts
     if "gaitdata" not in parts:
         return None

@@ -9,6 +9,7 @@ them; checked here on every run).
 from __future__ import annotations
 
 import collections
+import importlib.util
 import json
 import re
 import subprocess
@@ -137,24 +138,23 @@ def _check_venv(python: Path, which: str) -> None:
     assert version.startswith(wanted.split("==")[1].rstrip("*")), (version, wanted)
 
 
+def _selection_script():
+    """scripts/oldest_numpy_selection.py as a module: the selection's rules are the check's, defined there once."""
+    script = REPO / "scripts" / "oldest_numpy_selection.py"
+    spec = importlib.util.spec_from_file_location(script.stem, script)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+_SELECTION_SCRIPT = _selection_script()
 #: What the wheel's run on the oldest numpy never runs: the tests that start a process (the C
 #: compiler and the programs it builds, ``python -m gaitdata``, a shell; the ``spawns_process``
-#: marker, set by tests/conftest.py), and these files (scripts/oldest_numpy_selection.py chooses
-#: among the rest).
-OLDEST_NUMPY_LEAVES_OUT = (
-    "tests/runtime/test_wheel.py",
-    # MDF4 logs need asammdf, which needs pandas: the full suite runs this one
-    "tests/runtime/runcheck/test_mdf4.py",
-)
-
-
-def _runtime_module(path: str) -> str | None:
-    """``gaitdata/x/y.py`` of an installed file, None outside the runtime (the pipeline, other packages)."""
-    parts = Path(path).parts
-    if "gaitdata" not in parts:
-        return None
-    rel = parts[len(parts) - 1 - parts[::-1].index("gaitdata"):]
-    return None if len(rel) > 1 and rel[1] == "pipeline" else "/".join(rel)
+#: marker, set by tests/conftest.py), and these files (the selection script's ``LEFT_OUT``; it
+#: chooses among the rest).
+OLDEST_NUMPY_LEAVES_OUT = _SELECTION_SCRIPT.LEFT_OUT
+#: ``gaitdata/x/y.py`` of an installed file, None outside the runtime (the pipeline, other packages).
+_runtime_module = _SELECTION_SCRIPT.runtime_module
 
 
 def lines_not_executed(data_file: Path) -> dict[str, collections.Counter]:
