@@ -92,6 +92,8 @@ def check_setpoints(block: np.ndarray, *, what: str = "the planned setpoints") -
     InputValueError
         Naming the column, the time and the value; NaN always counts.
     """
+    if _within_ranges(block):
+        return
     bad = ~np.isfinite(block)
     if bad.any():
         row, column = np.argwhere(bad)[0]
@@ -112,6 +114,25 @@ def check_setpoints(block: np.ndarray, *, what: str = "the planned setpoints") -
                 f"{values[column]:.6g} deg at t = {block[0, column]:.6g} s; nothing is returned or written "
                 "(a shoulder factor or an extrapolation too large?)"
             )
+
+
+def _within_ranges(block: np.ndarray) -> bool:
+    """Whether every value of ``block`` is finite and each angle inside `JOINT_RANGE_DEG`, by reductions alone.
+
+    A NaN makes a row's minimum NaN (no comparison holds) and an infinity its sum or extreme
+    infinite, so a True here is exact; a False sends `check_setpoints` to the value-by-value
+    search, which finds and names the value (or, a sum that only overflowed, passes the block).
+    """
+    with np.errstate(over="ignore", invalid="ignore"):   # a sum past the largest float only means: look closer
+        sums = [float(np.add.reduce(block[row])) for row in range(3)]
+    if not all(math.isfinite(total) for total in sums):
+        return False
+    for row in range(3, len(COLUMNS)):
+        lo, hi = JOINT_RANGE_DEG[COLUMNS[row].split("_")[0]]
+        values = block[row]
+        if not (float(values.min()) >= lo and float(values.max()) <= hi):
+            return False
+    return True
 
 
 def plan_angles(plan: SpeedPlan, phase_cycles, speed_mps, *, shoulder_factor: float = 1.0,
@@ -462,9 +483,13 @@ def _integrate_phase(stride_hz, rate: float, phase_before: float, stride_before:
     Returns the last phase and stride frequency, where the next chunk continues.
     """
     stride = np.broadcast_to(stride_hz, out.shape)
-    np.add(stride[1:], stride[:-1], out=out[1:])
-    out[1:] *= 0.5
-    out[1:] /= rate
+    if np.ndim(stride_hz) == 0:
+        # one stride frequency: (f + f) * 0.5 is f exactly, so each step is f / rate (two passes fewer)
+        out[1:] = float(stride_hz) / rate
+    else:
+        np.add(stride[1:], stride[:-1], out=out[1:])
+        out[1:] *= 0.5
+        out[1:] /= rate
     out[0] = 0.0 if stride_before is None else 0.5 * (stride[0] + stride_before) / rate
     np.cumsum(out, out=out)
     out += phase_before

@@ -88,6 +88,7 @@ class PlanEvaluator:
         self._lookup: dict | None = None
         self._shapes: dict | None = None
         self._corrections: dict = {}
+        self._cycles: dict = {}     # (joint, grid interval, weight, run weight) -> `_cycle_pieces` (constant chunks)
         # The stride frequency only enters the phase through its integral, which is C1 with a
         # linear stride frequency already; the run weight and the template coordinates, which the
         # angles depend on, are evaluated exactly per sample (`_run_weight_at`, `_coordinates`).
@@ -147,6 +148,8 @@ class PlanEvaluator:
         The standing amplitude is 0 only at speed 0; walking's weight is 1 - run weight, running's
         the run weight.
         """
+        if located.constant and speeds.size > 1:   # one speed: its first sample says it
+            return self.gaits_reached(speeds[:1], located)
         moving = speeds > 0
         if not moving.any():
             return set()
@@ -236,7 +239,7 @@ class PlanEvaluator:
 
     def _fill_constant(self, joint: str, located: SpeedIndex, phase, targets: list) -> None:
         """One speed: the cycle as one periodic piecewise cubic in phase, evaluated per (row, shift)."""
-        breaks, coefficients, first = self._cycle_pieces(joint, located)
+        breaks, coefficients, first = self._constant_cycle(joint, located)
         positions = np.arange(breaks.size, dtype=float)
         work, n = self._workspace, phase.size
         for target, shift in targets:
@@ -250,6 +253,22 @@ class PlanEvaluator:
             a, b, c, d = (row.take(piece, out=work.floats(name, n), mode="clip")  # pieces lie in the rows
                           for row, name in zip(coefficients, "abcd"))
             cubic_in_place(a, b, c, d, position, out=target)
+
+    def _constant_cycle(self, joint: str, located: SpeedIndex):
+        """`_cycle_pieces` of the plan's joint at one speed, made once per speed and reused by later chunks.
+
+        A constant speed's chunks all have the same cycle (about 6 % of an hour's planning when
+        rebuilt per chunk); the last few speeds are kept (a profile of constant stretches).
+        """
+        key = (joint, located.index, located.weight, located.run_weight)
+        cycle = self._cycles.get(key)
+        if cycle is None:
+            if len(self._cycles) >= 16:
+                self._cycles.clear()
+            cycle = self._cycles[key] = self._cycle_pieces(joint, located)
+            for array in cycle[:2]:
+                array.flags.writeable = False
+        return cycle
 
     def _cycle_pieces(self, joint: str, located: SpeedIndex, points=None):
         """The cycle at one speed as a piecewise cubic in phase.

@@ -110,15 +110,22 @@ class SpeedProfile(Table):
             self._row_ranges = np.minimum(v[:-1], v[1:]), np.maximum(v[:-1], v[1:])
         value, row = hermite_value_in_interval(self.time_s, self.speed_mps, self.acceleration_mps2, time_s,
                                                self._coefficients)
+        value = np.asarray(value)   # fresh (made by the look-up), so the steps below may work in place
         if self.monotone and row is not None:
+            row = np.asarray(row)
             # the rows around each time (the last row at or before it, as `numpy.searchsorted`): the
             # interval the cubic was evaluated in, or the one before where a time just below a row
             # rounded onto it
             times = np.asarray(time_s, dtype=float)
-            row = np.maximum(row - (times < self.time_s.take(row)), 0)
+            row -= times < self.time_s.take(row)
+            np.maximum(row, 0, out=row)
             lo, hi = self._row_ranges
-            value = np.clip(value, lo.take(row), hi.take(row))
-        return np.maximum(value, 0.0) + 0.0  # + 0.0: never -0.0
+            # `numpy.clip` is maximum then minimum: the same two operations, in place
+            np.maximum(value, lo.take(row), out=value)
+            np.minimum(value, hi.take(row), out=value)
+        np.maximum(value, 0.0, out=value)
+        value += 0.0  # never -0.0
+        return value if value.ndim else value[()]
 
     def acceleration_at(self, time_s) -> np.ndarray:
         """Acceleration at the given times (s), m/s^2 (0 beyond the ends)."""

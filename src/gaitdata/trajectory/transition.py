@@ -97,7 +97,8 @@ class RunWeightSchedule:
             if t[k] > end_s + self.half_width_s or t[k + 1] < -self.half_width_s:
                 continue
             times = np.linspace(t[k], t[k + 1], _SEARCH_SAMPLES)
-            inside = np.flatnonzero((profile.speed_at(times) > lo) & (profile.speed_at(times) < hi))
+            speeds = profile.speed_at(times)
+            inside = np.flatnonzero((speeds > lo) & (speeds < hi))
             if inside.size:
                 step = times[1] - times[0]
                 out.append((times[inside[0]] - step, times[inside[-1]] + step))

@@ -4,6 +4,8 @@ speed and body size, speed profiles, errors, notes, and the stride frequency aga
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
@@ -300,3 +302,44 @@ def test_a_ramp_of_exactly_one_metre_per_second_moves(model):
     run = tr.plan_trajectory(model, ((0.0, 2.0), (0.0, 1.0)), 100, duration_s=3.0)
     assert run.speed_mps[0] == 0.0 and run.speed_mps[-1] == 1.0
     assert np.ptp(run["knee_right_deg"][-100:]) > 10.0
+
+
+def test_constant_chunks_reuse_their_speeds_cycle_bit_for_bit(model):
+    """Constant-speed chunks at speeds met before, in the same grid interval and in others, give exactly the
+    angles of an evaluator that builds each cycle afresh (the cycle kept per joint, grid interval and weight).
+    """
+    from gaitdata.trajectory.kernels import PlanEvaluator
+
+    plan = tr.plan_speed_grid(model, [0.0, 4.5], intervals=[(0.0, 4.5)])
+    grid = plan.grid_mps
+    low, high = grid.size // 5, grid.size // 3                 # both walking (run weight 0)
+    phase = np.linspace(-0.3, 2.7, 997)
+    reused = PlanEvaluator(plan, 0.8)
+    near = reused.locate(np.full(phase.size, 0.5 * (grid[low] + grid[low + 1])))
+    other = reused.locate(np.full(phase.size, grid[low] + 0.75 * (grid[low + 1] - grid[low])))
+    # a speed in another interval with the very same weight and run weight, the first again, one in the walk -> run band
+    cases = [near, other, dataclasses.replace(near, index=high), near, reused.locate(np.full(phase.size, 2.1))]
+    assert near.run_weight == 0.0 and plan.run_weight[high] == plan.run_weight[high + 1] == 0.0
+    for located in cases:
+        assert located.constant
+        block, fresh_block = np.zeros((9, phase.size)), np.zeros((9, phase.size))
+        reused.fill(located, phase, block)
+        fresh = PlanEvaluator(plan, 0.8)
+        fresh._constant_cycle = lambda joint, at, fresh=fresh: fresh._cycle_pieces(joint, at)   # nothing kept
+        fresh.fill(located, phase, fresh_block)
+        assert np.array_equal(block[3:], fresh_block[3:]) and np.ptp(block[5]) > 10.0
+
+
+@pytest.mark.parametrize("stride_hz, rate_hz, start, before", [
+    (0.9, 1000.0, 0.0, None), (1.37, 333.0, 0.0, 1.2), (3e-300, 7.0, 0.0, 0.5), (0.1 + 0.2, 1e4, 0.25, 0.3)])
+def test_a_constant_stride_frequency_integrates_as_the_array_of_it(stride_hz, rate_hz, start, before):
+    """The phase of one stride frequency (a float: constant chunks) has the bits of the same frequency given per
+    sample (at 0.9 Hz and 1 kHz, 0.9 / 1000 and 0.9 x (1 / 1000) differ in their last bit).
+    """
+    from gaitdata.trajectory.evaluate import _integrate_phase
+
+    n = 4097
+    scalar, array = np.empty(n), np.empty(n)
+    ends_scalar = _integrate_phase(stride_hz, rate_hz, start, before, scalar)
+    ends_array = _integrate_phase(np.full(n, stride_hz), rate_hz, start, before, array)
+    assert np.array_equal(scalar, array) and ends_scalar == ends_array and scalar[-1] > start

@@ -118,3 +118,43 @@ def test_check_setpoints_names_column_time_and_value():
     block[tr.COLUMNS.index("hip_right_deg"), 2] = np.nan
     with pytest.raises(InputValueError, match="hip_right_deg is nan at t = 0.2 s"):
         check_setpoints(block)
+
+
+def _refusal(block) -> str:
+    """`check_setpoints`' message for ``block`` ("" if it passes)."""
+    try:
+        check_setpoints(block)
+    except InputValueError as error:
+        return str(error)
+    return ""
+
+
+_BAD_VALUES = ([(row, value) for row in range(len(tr.COLUMNS)) for value in (np.nan, np.inf, -np.inf)]
+               + [(row, side) for row in range(3, len(tr.COLUMNS)) for side in ("below", "above")])
+
+
+@pytest.mark.parametrize("row, value", _BAD_VALUES)
+def test_check_setpoints_refuses_every_bad_value_in_every_row(row, value):
+    """A NaN, an infinity, or (angle rows) a value just outside the joint's range, in any row, is refused
+    naming that column and the sample's time, as the value-by-value search of the message finds it.
+    """
+    block = np.zeros((len(tr.COLUMNS), 5))
+    block[0] = [0.0, 0.1, 0.2, 0.3, 0.4]
+    if isinstance(value, str):
+        lo, hi = tr.JOINT_RANGE_DEG[tr.COLUMNS[row].split("_")[0]]
+        value = np.nextafter(lo, -np.inf) if value == "below" else np.nextafter(hi, np.inf)
+    block[row, 3] = value
+    message = _refusal(block)
+    assert f"{tr.COLUMNS[row]} is " in message and ("at t = 0.3 s" in message or row == 0)
+    block[row, 3] = 0.3 if row == 0 else 0.0
+    assert _refusal(block) == ""
+
+
+def test_check_setpoints_passes_finite_values_whose_sum_overflows():
+    """Finite values are never refused for their sum (the quick check's sum overflowing sends it to the full search)."""
+    block = np.zeros((len(tr.COLUMNS), 4))
+    block[1] = 1.5e308      # phase, cycles: finite, each pair sums past the largest float
+    block[2] = 1e308
+    assert _refusal(block) == ""
+    block[4, 2] = np.inf
+    assert "hip_right_deg is inf at t = 0.0 s" in _refusal(block)
