@@ -12,7 +12,10 @@ which sees NumPy's allocations, i.e. the peak of memory allocated by the call):
    `numpy.interp` of six 101-point templates), measured alternately in one run; the ratios are
    printed (targets: <= 1.5x constant, <= 3x varying). Wall times on a shared machine vary: each
    figure is the best of ``--repeat`` runs, the load average is printed with them, and the ratio of
-   CPU times (`time.process_time`, which does not count the waits for a core) beside it;
+   CPU times (`time.process_time`, which does not count the waits for a core) beside it, with the
+   median and range of each round's own planner / floor CPU ratio (the two run next to each other,
+   in alternating order; on a loaded machine ``--repeat 7`` or more steadies both figures). The
+   floor's time includes planning its stride-frequency table and templates (about 20 ms);
 3. one scalar ``params`` call (mean over many calls);
 4. start-up, each in fresh interpreters, alternately with ``python -c "import numpy"`` (the floor
    any numpy program pays; best of ``--repeat`` x 3 runs): ``gaitdata params --speed 1.39`` in this
@@ -106,24 +109,30 @@ def setpoint_rows(model, repeat: int) -> list[str]:
         "varying": (lambda: trajectory.plan_trajectory(model, varying, SETPOINT_RATE_HZ),
                     lambda: setpoint_floor(model, lambda time: np.interp(time, *varying), n, SETPOINT_RATE_HZ)),
     }
-    best = {(case, kind, clock): float("inf") for case in cases for kind in ("planner", "floor")
-            for clock in ("wall", "cpu")}
-    for _ in range(repeat):  # alternately, so that the machine's load affects both alike
+    times = {(case, kind, clock): [] for case in cases for kind in ("planner", "floor") for clock in ("wall", "cpu")}
+    for round_number in range(repeat):  # alternately, so that the machine's load affects both alike
         for case, (planner, floor) in cases.items():
-            for kind, function in (("planner", planner), ("floor", floor)):
+            # which of the two goes first alternates too: neither always runs on a warmer (or busier) machine
+            order = (("planner", planner), ("floor", floor))
+            for kind, function in order if round_number % 2 == 0 else order[::-1]:
                 start, cpu = time.perf_counter(), time.process_time()
                 result = function()
-                best[case, kind, "wall"] = min(best[case, kind, "wall"], time.perf_counter() - start)
-                best[case, kind, "cpu"] = min(best[case, kind, "cpu"], time.process_time() - cpu)
+                times[case, kind, "wall"].append(time.perf_counter() - start)
+                times[case, kind, "cpu"].append(time.process_time() - cpu)
                 del result
+    best = {key: min(values) for key, values in times.items()}
     rows = []
     for case, label in (("constant", "constant 5 km/h"), ("varying", "varying 1-4.5 m/s walk/run")):
         _, peak = measure(cases[case][0], 1)
         ratio, cpu_ratio = (best[case, "planner", c] / best[case, "floor", c] for c in ("wall", "cpu"))
+        # each round's planner / floor CPU time: the two ran next to each other, under about the same load
+        paired = sorted(p / f for p, f in zip(times[case, "planner", "cpu"], times[case, "floor", "cpu"]))
         # CPU time too: on a shared machine the wall time also counts the waits for a core
         rows.append(f"{'trajectory, 1 h at 1 kHz, ' + label:<58} {best[case, 'planner', 'wall']:9.3f} {peak:9.1f}"
                     f"   floor {best[case, 'floor', 'wall']:.3f} s, ratio {ratio:.2f} (CPU time: "
-                    f"{best[case, 'planner', 'cpu']:.3f} / {best[case, 'floor', 'cpu']:.3f} s, ratio {cpu_ratio:.2f})")
+                    f"{best[case, 'planner', 'cpu']:.3f} / {best[case, 'floor', 'cpu']:.3f} s, ratio {cpu_ratio:.2f};"
+                    f" per round {statistics.median(paired):.2f} median, {paired[0]:.2f}-{paired[-1]:.2f} over "
+                    f"{len(paired)})")
     return rows
 
 
