@@ -248,8 +248,7 @@ class PlanEvaluator:
             position = np.interp(rel, breaks, positions)
             piece = work.ints("piece", n)
             np.copyto(piece, position, casting="unsafe")  # truncation: position >= 0
-            np.minimum(piece, breaks.size - 2, out=piece)
-            position -= piece
+            position -= piece    # at the cycle's end (position K m) the terminal piece, at 0 (`_constant_cycle`)
             a, b, c, d = (row.take(piece, out=work.floats(name, n), mode="clip")  # pieces lie in the rows
                           for row, name in zip(coefficients, "abcd"))
             cubic_in_place(a, b, c, d, position, out=target)
@@ -258,14 +257,21 @@ class PlanEvaluator:
         """`_cycle_pieces` of the plan's joint at one speed, made once per speed and reused by later chunks.
 
         A constant speed's chunks all have the same cycle (about 6 % of an hour's planning when
-        rebuilt per chunk); the last few speeds are kept (a profile of constant stretches).
+        rebuilt per chunk); the last few speeds are kept (a profile of constant stretches). The
+        coefficients get one terminal piece, the constant value of the last piece at its end
+        (Horner's ``((d + c) + b) + a`` at tau = 1, the same operations): a sample at the cycle's end
+        (position K m) takes it at tau = 0 and gets those bits, as the last piece at tau = 1 gave
+        them, so that its piece needs no clipping.
         """
         key = (joint, located.index, located.weight, located.run_weight)
         cycle = self._cycles.get(key)
         if cycle is None:
             if len(self._cycles) >= 16:
                 self._cycles.clear()
-            cycle = self._cycles[key] = self._cycle_pieces(joint, located)
+            breaks, coefficients, first = self._cycle_pieces(joint, located)
+            a, b, c, d = (float(row[-1]) for row in coefficients)
+            terminal = np.array([[((d + c) + b) + a], [0.0], [0.0], [0.0]])
+            cycle = self._cycles[key] = (breaks, np.concatenate([coefficients, terminal], axis=1), first)
             for array in cycle[:2]:
                 array.flags.writeable = False
         return cycle

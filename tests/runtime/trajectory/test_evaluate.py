@@ -5,6 +5,7 @@ speed and body size, speed profiles, errors, notes, and the stride frequency aga
 from __future__ import annotations
 
 import dataclasses
+import itertools
 
 import numpy as np
 import pytest
@@ -325,9 +326,41 @@ def test_constant_chunks_reuse_their_speeds_cycle_bit_for_bit(model):
         block, fresh_block = np.zeros((9, phase.size)), np.zeros((9, phase.size))
         reused.fill(located, phase, block)
         fresh = PlanEvaluator(plan, 0.8)
-        fresh._constant_cycle = lambda joint, at, fresh=fresh: fresh._cycle_pieces(joint, at)   # nothing kept
+        fresh._cycles = _KeepsNothing()
         fresh.fill(located, phase, fresh_block)
         assert np.array_equal(block[3:], fresh_block[3:]) and np.ptp(block[5]) > 10.0
+
+
+class _KeepsNothing(dict):
+    """A dict that stores nothing: an evaluator with it builds every constant-speed cycle afresh."""
+
+    def __setitem__(self, key, value):
+        pass
+
+
+def test_a_sample_at_the_end_of_the_constant_cycle_has_the_last_pieces_end_value(model):
+    """Samples whose place in the cycle rounds to exactly 1 (a hair before the first control point) get the
+    last cubic piece at its end, bit for bit, as from the piece clipped to the last one.
+    """
+    from gaitdata.trajectory.kernels import PlanEvaluator
+    from gaitdata.trajectory.shapes import cubic_in_place
+
+    plan = tr.plan_speed_grid(model, [0.0, 4.5], intervals=[(0.0, 4.5)])
+    evaluator = PlanEvaluator(plan, 1.0)
+    for speed, joint in itertools.product((0.4, 1.3, 2.1, 3.7), ("hip", "knee")):
+        located = evaluator.locate(np.full(6, speed))
+        breaks, coefficients, first = evaluator._cycle_pieces(joint, located)
+        # shifted by the first control point: the place in the cycle is the phase's fraction, -1e-17 -> 1.0
+        phase = np.array([-1e-17, -5e-17, 1.0, 0.5, 1.0 - 2.0 ** -52, 0.0])
+        rel = phase - np.floor(phase)
+        assert (rel == 1.0).sum() == 2
+        position = np.interp(rel, breaks, np.arange(breaks.size, dtype=float))
+        piece = np.minimum(position.astype(np.int64), breaks.size - 2)   # clipped to the last piece
+        a, b, c, d = (row[piece] for row in coefficients)
+        expected = cubic_in_place(a, b, c.copy(), d.copy(), position - piece)
+        got = np.empty(phase.size)
+        evaluator._fill_constant(joint, located, phase, [(got, first)])
+        assert np.array_equal(got, expected)
 
 
 @pytest.mark.parametrize("stride_hz, rate_hz, start, before", [
