@@ -31,11 +31,12 @@ from __future__ import annotations
 
 import argparse
 import collections
+import dataclasses
 import json
+import os
 import subprocess
 import sys
 import tempfile
-import xml.etree.ElementTree as ET
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
@@ -51,6 +52,8 @@ source_pkgs = gaitdata
 omit = */gaitdata/pipeline/*
 data_file = {data}
 """
+#: The pytest plugin (scripts/oldest_numpy_costs.py) that measures what tests cost.
+COSTS_PLUGIN = "oldest_numpy_costs"
 
 
 def runtime_module(path: str) -> str | None:
@@ -63,29 +66,61 @@ def runtime_module(path: str) -> str | None:
 
 
 def measure(directory: Path) -> None:
-    """Run the in-process runtime tests under coverage with per-test contexts into ``directory``."""
+    """Run the in-process runtime tests under coverage with per-test contexts and their costs into ``directory``.
+
+    Coverage (runtime.coverage) says which lines each test executes; scripts/oldest_numpy_costs.py
+    (costs-*.jsonl) what each test, shared fixture and file costs in CPU seconds, measured under
+    coverage as the wheel's run is.
+    """
     rc = directory / "coveragerc"
     rc.write_text(COVERAGE_RC.format(data=directory / "runtime.coverage"), encoding="utf-8")
     deselect = [a for name in LEFT_OUT for a in ("--deselect", name)]
     command = [sys.executable, "-m", "pytest", *SCOPE, "-m", "not spawns_process", *deselect, "-q",
-               "-p", "no:cacheprovider", "--cov", f"--cov-config={rc}", "--cov-context=test", "--cov-report=",
-               f"--junitxml={directory / 'runtime.xml'}"]
-    subprocess.run(command, cwd=REPO, check=True)
+               "-p", "no:cacheprovider", "-p", COSTS_PLUGIN, "--cov", f"--cov-config={rc}", "--cov-context=test",
+               "--cov-report="]
+    python_path = os.pathsep.join(filter(None, [str(REPO / "scripts"), os.environ.get("PYTHONPATH")]))
+    env = {**os.environ, "PYTHONPATH": python_path, "GAITDATA_SELECTION_COSTS": str(directory)}
+    subprocess.run(command, cwd=REPO, check=True, env=env)
 
 
-def test_costs(junit: Path) -> dict[str, float]:
-    """Seconds per test (setup, call and teardown) of the measured run, by node id."""
-    costs = {}
-    for case in ET.parse(junit).iter("testcase"):
-        module = case.get("classname", "").split(".")
-        # classname tests.runtime.test_x[.Class] -> tests/runtime/test_x.py[::Class]
-        for cut in range(len(module), 0, -1):
-            path = REPO.joinpath(*module[:cut]).with_suffix(".py")
-            if path.is_file():
-                nodeid = "::".join(["/".join(module[:cut]) + ".py", *module[cut:], case.get("name")])
-                costs[nodeid] = float(case.get("time", 0.0))
-                break
-    return costs
+@dataclasses.dataclass(frozen=True)
+class Costs:
+    """CPU seconds of the measured run (scripts/oldest_numpy_costs.py wrote them).
+
+    ``own``: per test, its setup, call and teardown without the shared fixtures set up in them;
+    ``shared``: per shared fixture instance and per test file (its collection), the seconds it
+    costs once; ``needs``: per test, the shared fixtures and the file it cannot run without.
+    """
+
+    own: dict[str, float]
+    shared: dict[str, float]
+    needs: dict[str, frozenset]
+
+    def of(self, tests) -> float:
+        """CPU seconds of running ``tests`` together: their own, and each shared thing they need once."""
+        tests = list(tests)
+        needed = set().union(*(self.needs.get(t, frozenset()) for t in tests))
+        return sum(self.own.get(t, 0.0) for t in tests) + sum(self.shared.get(k, 0.0) for k in needed)
+
+
+def read_costs(directory: Path) -> Costs:
+    """`Costs` from the plugin's files in ``directory`` (one per pytest-xdist worker)."""
+    own, fixtures, files, needs = {}, collections.defaultdict(list), collections.defaultdict(list), {}
+    for path in sorted(directory.glob("costs-*.jsonl")):
+        for line in path.read_text(encoding="utf-8").splitlines():
+            record = json.loads(line)
+            if record["kind"] == "test":
+                own[record["test"]] = record["cpu_s"]
+                needs[record["test"]] = frozenset(["file|" + record["file"], *record["fixtures"]])
+            elif record["kind"] == "fixture":
+                fixtures[record["key"]].append(record["cpu_s"])
+            else:
+                files["file|" + record["key"]].append(record["cpu_s"])
+    # a session fixture built once per run (`run_once`) is read from its pickle by the other workers: the
+    # build is its cost; every worker imports each file it collects: their mean
+    shared = {key: max(seconds) for key, seconds in fixtures.items()}
+    shared.update({key: sum(seconds) / len(seconds) for key, seconds in files.items()})
+    return Costs(own=own, shared=shared, needs=needs)
 
 
 def lines_per_test(data_file: Path) -> tuple[dict[str, set], dict[str, set]]:
@@ -108,19 +143,87 @@ def lines_per_test(data_file: Path) -> tuple[dict[str, set], dict[str, set]]:
     return per_test, executed
 
 
-def choose(per_test: dict[str, set], costs: dict[str, float], wanted: set) -> list[str]:
-    """The cheapest tests (greedy weighted set cover) whose lines together are ``wanted``."""
-    left, chosen = set(wanted), []
+#: Seconds added to each test's own cost in the choice: a test that costs nothing measurable still
+#: costs its report, so that of two covers otherwise equal the one of fewer tests wins.
+PER_TEST_S = 0.002
+#: How long the exact choice may search (seconds); it says when it stopped short of the optimum.
+TIME_LIMIT_S = 300
+
+
+def _distinct_rows(candidates: dict[str, set], wanted: set) -> list[frozenset]:
+    """The sets of tests that execute each wanted line, once each and without the dominated ones.
+
+    Lines executed by the same tests need one constraint; a line executed by a superset of the tests
+    of another line is covered whenever that one is.
+    """
+    by_line = collections.defaultdict(set)
+    for test, lines in candidates.items():
+        for line in lines:
+            by_line[line].add(test)
+    rows = sorted({frozenset(by_line[line]) for line in wanted}, key=lambda r: (len(r), sorted(r)))
+    kept: list[frozenset] = []
+    for row in rows:  # smallest first: a row is dropped when a kept (smaller or equal) one lies within it
+        if not any(small <= row for small in kept):
+            kept.append(row)
+    return kept
+
+
+def choose(per_test: dict[str, set], costs: Costs, wanted: set) -> tuple[list[str], dict]:
+    """The cheapest tests whose lines together are ``wanted``: an exact weighted set cover (scipy's MILP).
+
+    Minimises the tests' own CPU seconds plus, once each, the shared fixtures and files they need
+    (a binary variable per test and per shared thing, a test only with what it needs), subject to
+    every wanted line executed by a chosen test. Returns the tests and how the search ended.
+    """
+    import numpy as np
+    from scipy import sparse
+    from scipy.optimize import Bounds, LinearConstraint, milp
+
+    candidates = {t: lines & wanted for t, lines in sorted(per_test.items()) if lines & wanted}
+    tests = sorted(candidates)
+    shared = sorted(set().union(*(costs.needs.get(t, frozenset()) for t in tests)))
+    column = {name: i for i, name in enumerate(tests + shared)}
+    rows = _distinct_rows(candidates, wanted)
+    cover = sparse.coo_array(
+        (np.ones(sum(len(r) for r in rows)),
+         ([i for i, row in enumerate(rows) for _ in row], [column[t] for row in rows for t in sorted(row)])),
+        shape=(len(rows), len(column)))
+    links = [(t, k) for t in tests for k in sorted(costs.needs.get(t, frozenset()))]
+    # x_test - y_shared <= 0: a chosen test pays for what it needs
+    link = sparse.coo_array(
+        (np.tile([1.0, -1.0], len(links)),
+         ([i for i in range(len(links)) for _ in (0, 1)], [column[n] for pair in links for n in pair])),
+        shape=(len(links), len(column)))
+    objective = np.array([costs.own.get(t, 1.0) + PER_TEST_S for t in tests]
+                         + [costs.shared.get(k, 0.0) for k in shared])
+    result = milp(objective, integrality=np.ones(len(column)), bounds=Bounds(0, 1),
+                  constraints=[LinearConstraint(cover.tocsr(), lb=1), LinearConstraint(link.tocsr(), ub=0)],
+                  options={"time_limit": TIME_LIMIT_S})
+    if result.x is None:
+        raise SystemExit(f"oldest_numpy_selection: the exact choice found no cover: {result.message}")
+    chosen = sorted(t for t in tests if result.x[column[t]] > 0.5)
+    left = wanted - set().union(*(candidates[t] for t in chosen))
+    assert not left, f"the chosen tests miss {len(left)} lines"
+    search = {"optimal": bool(result.status == 0), "message": result.message,
+              "gap": float(getattr(result, "mip_gap", 0.0) or 0.0), "constraints": len(rows) + len(links)}
+    return chosen, search
+
+
+def choose_greedily(per_test: dict[str, set], costs: Costs, wanted: set) -> list[str]:
+    """The greedy weighted set cover the exact choice replaced (most new lines per second), for comparison."""
+    left, chosen, paid = set(wanted), [], set()
     candidates = {t: lines & wanted for t, lines in per_test.items() if lines & wanted}
+
+    def price(test: str) -> float:
+        return costs.own.get(test, 1.0) + PER_TEST_S + sum(costs.shared.get(k, 0.0)
+                                                            for k in costs.needs.get(test, frozenset()) - paid)
+
     while left:
-        best = max(candidates, key=lambda t: (len(candidates[t] & left) / (costs.get(t, 1.0) + 0.05), t))
-        gained = candidates[best] & left
-        if not gained:
-            break
+        best = max(candidates, key=lambda t: (len(candidates[t] & left) / price(t), t))
         chosen.append(best)
-        left -= gained
-    # drop again what the others cover (the most expensive first)
-    for test in sorted(chosen, key=lambda t: -costs.get(t, 1.0)):
+        paid |= costs.needs.get(best, frozenset())
+        left -= candidates[best]
+    for test in sorted(chosen, key=lambda t: -costs.own.get(t, 1.0)):  # drop again what the others cover
         others = set().union(*(candidates[t] for t in chosen if t != test))
         if candidates[test] <= others:
             chosen.remove(test)
@@ -152,27 +255,33 @@ def _previous() -> dict:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--data", type=Path, help="a directory holding runtime.coverage and runtime.xml already")
+    parser.add_argument("--data", type=Path, help="a directory holding runtime.coverage and costs-*.jsonl already")
+    parser.add_argument("--keep", type=Path, help="measure into this directory (kept) rather than a temporary one")
     args = parser.parse_args(argv)
     with tempfile.TemporaryDirectory() as scratch:
-        directory = args.data or Path(scratch)
+        directory = args.data or args.keep or Path(scratch)
         if args.data is None:
+            directory.mkdir(parents=True, exist_ok=True)
             measure(directory)
         per_test, executed = lines_per_test(directory / "runtime.coverage")
-        costs = test_costs(directory / "runtime.xml")
+        costs = read_costs(directory)
     # the layer test runs whole there (a static walk of the package); the choice is among the runtime tests
     per_test = {t: lines for t, lines in per_test.items() if t.startswith("tests/runtime/")}
     wanted = set().union(*per_test.values())
-    chosen = choose(per_test, costs, wanted)
+    chosen, search = choose(per_test, costs, wanted)
+    greedy = choose_greedily(per_test, costs, wanted)
     import numpy
 
     document = {
         "about": "The runtime tests that the wheel's run on the oldest numpy runs (scripts/oldest_numpy_selection.py "
                  "chose them: together they execute every runtime line that the in-process runtime tests execute), "
                  "and per module the executable lines that no in-process runtime test executes.",
-        "measured": {"tests": len(costs), "numpy": numpy.__version__,
-                     "seconds_all": round(sum(costs.values()), 1),
-                     "seconds_chosen": round(sum(costs.get(t, 0.0) for t in chosen), 1),
+        # CPU seconds under coverage: the tests' own, each shared fixture and file once (scripts/oldest_numpy_costs.py)
+        "measured": {"tests": len(costs.own), "numpy": numpy.__version__,
+                     "seconds_all": round(costs.of(costs.own), 1),
+                     "seconds_chosen": round(costs.of(chosen), 1),
+                     "seconds_greedy_choice": round(costs.of(greedy), 1),
+                     "choice_optimal": search["optimal"],
                      "lines_executed": len(wanted)},
         "tests": chosen,
         "lines_no_test_executes": never_executed(executed, REPO / "src" / "gaitdata"),
@@ -180,8 +289,10 @@ def main(argv: list[str] | None = None) -> int:
         "lines_only_outside_the_wheel": _previous().get("lines_only_outside_the_wheel", {}),
     }
     OUT.write_text(json.dumps(document, indent=1, sort_keys=True) + "\n", encoding="utf-8")
-    print(f"{len(chosen)} of {len(costs)} tests ({document['measured']['seconds_chosen']} of "
-          f"{document['measured']['seconds_all']} s measured) execute all {len(wanted)} runtime lines -> {OUT}")
+    measured = document["measured"]
+    print(f"{len(chosen)} of {len(costs.own)} tests ({measured['seconds_chosen']} of {measured['seconds_all']} CPU-s "
+          f"measured; the greedy cover {measured['seconds_greedy_choice']} CPU-s with {len(greedy)} tests; "
+          f"{search['message']}) execute all {len(wanted)} runtime lines -> {OUT}")
     return 0
 
 

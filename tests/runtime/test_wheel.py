@@ -11,6 +11,7 @@ from __future__ import annotations
 import collections
 import importlib.util
 import json
+import os
 import re
 import subprocess
 import sys
@@ -143,6 +144,7 @@ def _selection_script():
     script = REPO / "scripts" / "oldest_numpy_selection.py"
     spec = importlib.util.spec_from_file_location(script.stem, script)
     module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module  # registered first, as an import would: its dataclass looks itself up there
     spec.loader.exec_module(module)
     return module
 
@@ -247,6 +249,60 @@ def test_the_oldest_numpy_selection_check_finds_a_line_no_chosen_test_runs(tmp_p
     assert _runtime_module("/v/site-packages/gaitdata/trajectory/arm.py") == "gaitdata/trajectory/arm.py"
     assert _runtime_module("/v/site-packages/gaitdata/pipeline/export.py") is None
     assert _runtime_module("/v/site-packages/numpy/core.py") is None
+
+
+def _costs(own: dict, shared: dict, needs: dict):
+    return _SELECTION_SCRIPT.Costs(own=own, shared=shared, needs={t: frozenset(n) for t, n in needs.items()})
+
+
+def test_the_oldest_numpy_selection_is_the_cheapest_cover_where_the_greedy_one_is_not():
+    """Two tests sharing a fixture cover the lines for less than the one test of most lines per second.
+
+    The greedy cover takes ``whole`` (4 lines for 9 s beats 2 lines for 1 s plus the 4 s fixture);
+    the exact cover pays the fixture once for ``first`` and ``second``: 6 s. When the fixture costs
+    more, ``whole`` is the cheapest, and the exact cover takes it.
+    """
+    per_test = {"whole": {1, 2, 3, 4}, "first": {1, 2}, "second": {3, 4}, "part": {2, 3}}
+    needs = {"first": {"fixture"}, "second": {"fixture"}, "part": {"fixture"}}
+    costs = _costs({"whole": 9.0, "first": 1.0, "second": 1.0, "part": 0.5}, {"fixture": 4.0}, needs)
+    chosen, search = _SELECTION_SCRIPT.choose(per_test, costs, {1, 2, 3, 4})
+    assert chosen == ["first", "second"] and search["optimal"]
+    assert costs.of(chosen) == pytest.approx(6.0) and costs.of(["whole"]) == pytest.approx(9.0)
+    assert _SELECTION_SCRIPT.choose_greedily(per_test, costs, {1, 2, 3, 4}) == ["whole"]
+    dear = _costs(costs.own, {"fixture": 8.0}, needs)
+    assert _SELECTION_SCRIPT.choose(per_test, dear, {1, 2, 3, 4})[0] == ["whole"]
+    # a line no candidate executes is no constraint it could meet: the choice covers what is wanted
+    assert _SELECTION_SCRIPT.choose(per_test, costs, {1, 2})[0] == ["first"]
+
+
+def test_the_selection_costs_count_a_shared_fixture_once_and_apart(tmp_path):
+    """scripts/oldest_numpy_costs.py: a module fixture's setup is its own cost, not its first test's; both tests need it.
+
+    The probe's clock is the plugin's: the fixture advances it by 5 s, each test by 1 s or 2 s, so the
+    recorded seconds are exact.
+    """
+    (tmp_path / "pytest.ini").write_text("[pytest]\n", encoding="utf-8")
+    (tmp_path / "conftest.py").write_text(
+        "import oldest_numpy_costs\nCLOCK = [0.0]\noldest_numpy_costs.cpu_seconds = lambda: CLOCK[0]\n",
+        encoding="utf-8")
+    (tmp_path / "test_probe.py").write_text(
+        "import pytest\nfrom conftest import CLOCK\n\n"
+        "@pytest.fixture(scope='module')\ndef slow():\n    CLOCK[0] += 5.0\n\n"
+        "def test_first(slow):\n    CLOCK[0] += 1.0\n\n"
+        "def test_second(slow, tmp_path):\n    CLOCK[0] += 2.0\n", encoding="utf-8")
+    env = {**os.environ, "PYTHONPATH": str(REPO / "scripts"), "GAITDATA_SELECTION_COSTS": str(tmp_path)}
+    run = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-p", "no:xdist",
+                          "-p", _SELECTION_SCRIPT.COSTS_PLUGIN, "test_probe.py"],
+                         cwd=tmp_path, env=env, capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0, run.stdout + run.stderr
+    costs = _SELECTION_SCRIPT.read_costs(tmp_path)
+    key = "module|test_probe.py|slow|"
+    assert costs.own == {"test_probe.py::test_first": 1.0, "test_probe.py::test_second": 2.0}
+    assert costs.shared[key] == 5.0 and costs.shared["file|test_probe.py"] == 0.0
+    # tmp_path is made by the session's tmp_path_factory: a shared fixture too
+    assert costs.needs["test_probe.py::test_first"] == {key, "file|test_probe.py"}
+    assert costs.needs["test_probe.py::test_second"] == {key, "file|test_probe.py", "session||tmp_path_factory|"}
+    assert costs.of(["test_probe.py::test_second"]) == costs.of(["test_probe.py::test_first"]) + 1.0 == 7.0
 
 
 def test_the_oldest_numpy_selection_is_of_in_process_runtime_tests():
