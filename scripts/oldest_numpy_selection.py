@@ -8,10 +8,12 @@ there, under a test's assertions -- not every test: most tests run the same line
 This script measures, per test, the lines of the runtime package (``gaitdata`` without
 ``gaitdata.pipeline``) that each in-process runtime test executes (coverage.py's per-test contexts;
 the same tests as the wheel's run: tests/runtime and tests/test_layers.py, without the
-``spawns_process`` tests and `LEFT_OUT`), and chooses with a greedy weighted set cover (most new
-lines per second first, then every chosen test that the
-others make redundant dropped again) the cheapest set of runtime tests whose lines together are all
-of them (tests/test_layers.py, a static walk, runs there whole). It writes the chosen tests and, per
+``spawns_process`` tests and `LEFT_OUT`) and what each costs in CPU seconds under coverage, as that
+run pays it (scripts/oldest_numpy_costs.py: a test's own seconds, and apart, once each, the shared
+fixtures it needs and its file's import). It chooses the cheapest set of runtime tests whose lines
+together are all of them: an exact weighted set cover (`choose`, scipy's MILP; the greedy cover it
+replaced is printed beside it; tests/test_layers.py, a static walk, runs there whole). It writes the
+chosen tests and, per
 module, the text of each executable line that no in-process runtime test executes (by text, so that
 the check survives edits elsewhere in the file). It keeps the file's ``lines_only_outside_the_wheel``:
 lines that run in the checkout only, where pandas, jsonschema and the pipeline are installed
@@ -20,11 +22,12 @@ which the outer run executes on the lock's numpy.
 
 tests/runtime/test_wheel.py runs the chosen tests on the oldest numpy under coverage and fails when a
 runtime line is neither executed there nor listed here: new runtime code without a chosen test, or a
-stale choice. Then run this script again (about 10 minutes on a quiet 2-core machine) and commit
-tests/runtime/oldest_numpy.json::
+stale choice. Then run this script again (about 10 minutes on a quiet 2-core machine, 35 under a
+load of 8; the choice itself a few seconds) and commit tests/runtime/oldest_numpy.json::
 
-    .venv/bin/python scripts/oldest_numpy_selection.py            # measure and choose
-    .venv/bin/python scripts/oldest_numpy_selection.py --data DIR # choose from a measurement in DIR
+    nice .venv/bin/python scripts/oldest_numpy_selection.py             # measure and choose
+    nice .venv/bin/python scripts/oldest_numpy_selection.py --keep DIR  # the same, keeping the measurement
+    .venv/bin/python scripts/oldest_numpy_selection.py --data DIR       # choose again from a kept one
 """
 
 from __future__ import annotations

@@ -46,8 +46,11 @@ NUMPY = {"lock": None, "oldest": oldest_numpy()}
 @pytest.fixture(scope="session")
 def wheel(run_once) -> Path:
     def make(out: Path) -> Path:
+        # with the test environment's hatchling (the test extra, pinned by the lock): an isolated build would
+        # install the backend into a fresh environment first, three times the CPU of the build itself
         result = subprocess.run(
-            [sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w", str(out), str(REPO)],
+            [sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-q", "-w", str(out),
+             str(REPO)],
             capture_output=True, text=True, timeout=300,
         )
         assert result.returncode == 0, result.stderr
@@ -76,7 +79,9 @@ def _venv(run_once, wheel: Path, which: str) -> Path:
     """A clean venv with the wheel (numpy, its light extras, none of the pipeline), the test tools if it runs tests.
 
     The venv gets no pip of its own (``--without-pip``; ensurepip costs more CPU than the rest): the
-    running pip installs into it (``pip --python``, which runs pip on the venv's interpreter).
+    running pip installs into it (``pip --python``, which runs pip on the venv's interpreter). Nothing is
+    compiled to bytecode at install (``--no-compile``: half of pip's CPU here); the modules the tests import
+    are compiled as they are first imported (bytecode caching is on in the tests' processes).
     """
 
     def make(directory: Path) -> Path:
@@ -87,6 +92,7 @@ def _venv(run_once, wheel: Path, which: str) -> Path:
         tools = TEST_TOOLS if NEEDS_TEST_TOOLS[which] else ()
         install = subprocess.run(
             [sys.executable, "-m", "pip", "--python", str(python), "install", "-q", "--disable-pip-version-check",
+             "--no-compile",
              # the runtime's light optional extras (defusedxml, OSI, MCAP): no pandas, scipy or jsonschema
              "-c", str(_constraints(directory, NUMPY[which])), f"{wheel}[xosc,osi,mcap]", *numpy, *tools],
             capture_output=True, text=True, timeout=900,
@@ -276,7 +282,7 @@ def test_the_oldest_numpy_selection_is_the_cheapest_cover_where_the_greedy_one_i
 
 
 def test_the_selection_costs_count_a_shared_fixture_once_and_apart(tmp_path):
-    """scripts/oldest_numpy_costs.py: a module fixture's setup is its own cost, not its first test's; both tests need it.
+    """scripts/oldest_numpy_costs.py: a module fixture's setup is its own cost, not its first test's; both need it.
 
     The probe's clock is the plugin's: the fixture advances it by 5 s, each test by 1 s or 2 s, so the
     recorded seconds are exact.
