@@ -64,3 +64,14 @@ def test_missing_extra_is_one_line(capsys, monkeypatch):
                         else real(name, *a))
     code, _, err = _run(capsys, "scenario", "from-xosc", CPNA_VARIATION)
     assert code == 1 and err.strip().count("\n") == 0 and "pip install 'gaitdata[xosc]'" in err
+
+
+@pytest.mark.parametrize("args, words", [
+    (["--metadata", "header"], "--metadata shapes the files --out DIR writes; give --out DIR"),
+    (["--units", "rad", "--derivatives"], "--units, --derivatives shape the files --out DIR writes"),
+])
+def test_output_options_without_an_output_directory_are_refused(capsys, args, words):
+    """Options that shape the written files, without ``--out DIR``: one line naming them, before the file is read."""
+    assert main(["scenario", "from-xosc", "/nonexistent.xosc", *args]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("gaitdata: error: ") and words in err and len(err.strip().splitlines()) == 1, err

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import pytest
 
+from gaitdata.controller import GaitController
 from gaitdata.controller.limits import MotorLimiter
 from gaitdata.trajectory.output import JOINTS
 
@@ -53,3 +54,11 @@ def test_a_target_at_exactly_a_limit_is_followed_not_limited(u, target, target_v
     # dt = 0.5 s, v_max = 10 deg/s, A = 2 deg/s^2 (A dt = 1 deg/s): every figure exact in binary
     y, velocity, limited = follow(0.0, u, target, target_velocity, 10.0, 2.0, 0.5, -100.0, 100.0)
     assert (y, velocity, limited) == (target, target / 0.5, False)
+
+
+def test_without_motor_limits_a_stop_is_not_delayed(lookup_adult):
+    """A controller without limits brakes from 1.4 m/s at 4 m/s^2 to standing: ``limits_delay_s`` is 0."""
+    controller, dt = GaitController(table=lookup_adult), 0.001
+    controller.reset(speed_mps=1.4)
+    ticks = [controller.update(dt, speed_mps=max(0.0, 1.4 - 4.0 * k * dt)) for k in range(1, 1001)]
+    assert ticks[-1].standing and controller.standing and controller.limits_delay_s == 0.0

@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import pytest
+
 from gaitdata.controller import StandstillDetector, StandstillThresholds
+from gaitdata.errors import InputValueError
 
 
 def test_exact_zeros_stop_a_moving_detector_after_the_zero_dwell():
@@ -36,3 +39,12 @@ def test_a_sensor_that_stops_moving_without_exact_zeros_stops_after_the_stop_cus
     detector.reset(moving=True)
     ticks = [detector.update(1e-6, False, 1e-3) for _ in range(110)]
     assert ticks.index(True) == 105 and not detector.moving       # 106 x (0.02 mm - 1 um) >= 2 mm > 105 x ...
+
+
+def test_thresholds_of_a_preset_name_or_an_instance():
+    """``of`` takes an instance as it is and a preset by name; an unknown name is refused naming the known ones."""
+    own = StandstillThresholds(start_distance_m=0.5)
+    assert StandstillThresholds.of(own) is own
+    assert StandstillThresholds.of("gnss-10hz") == StandstillThresholds.gnss_10hz() != StandstillThresholds()
+    with pytest.raises(InputValueError, match="standstill preset 'gps' is not known; use gnss-10hz"):
+        StandstillThresholds.of("gps")

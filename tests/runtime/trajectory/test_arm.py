@@ -174,3 +174,21 @@ def test_the_trajectory_command_writes_the_rule_asked_for(tmp_path):
     data, paper = (np.genfromtxt(paths[r], delimiter=",", names=True) for r in ("data", "paper"))
     np.testing.assert_allclose(paper["shoulder_left_deg"], 0.8 * paper["hip_right_deg"], atol=1e-6)
     assert np.abs(data["shoulder_left_deg"] - paper["shoulder_left_deg"]).max() > 5.0
+
+
+def test_a_changing_speed_in_several_chunks_is_the_arm_of_one_chunk(model, monkeypatch):
+    """A shoulder factor other than 1 along a changing speed, evaluated 100 samples at a time: the setpoints
+    of one chunk to rounding (the phase is summed chunk by chunk; the arm's centre tables, made for the first
+    chunk, serve the others).
+    """
+    from gaitdata.trajectory import evaluate
+
+    # a narrow speed range (1.0-1.2 m/s) at 200 Hz: the centre tables are one cycle mean per grid node
+    # it spans, most of the plan's cost; the property does not depend on the range or the rate
+    profile = tr.as_speed_profile(([0, 1, 2], [1.0, 1.2, 1.1]))
+    whole = tr.plan_trajectory(model, profile, 200.0, shoulder_factor=0.5)
+    monkeypatch.setattr(evaluate, "CHUNK_SAMPLES", 100)
+    chunked = tr.plan_trajectory(model, profile, 200.0, shoulder_factor=0.5)
+    assert len(whole) > 3 * 100 and chunked.columns == whole.columns
+    for name in whole.columns:
+        np.testing.assert_allclose(chunked[name], whole[name], rtol=0, atol=1e-9, err_msg=name)
