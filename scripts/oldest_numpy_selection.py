@@ -109,7 +109,11 @@ class Costs:
 def read_costs(directory: Path) -> Costs:
     """`Costs` from the plugin's files in ``directory`` (one per pytest-xdist worker)."""
     own, fixtures, files, needs = {}, collections.defaultdict(list), collections.defaultdict(list), {}
-    for path in sorted(directory.glob("costs-*.jsonl")):
+    paths = sorted(directory.glob("costs-*.jsonl"))
+    if not paths:
+        raise SystemExit(f"oldest_numpy_selection: {directory} holds no costs-*.jsonl (a measurement of this "
+                         "script's, with scripts/oldest_numpy_costs.py): measure again")
+    for path in paths:
         for line in path.read_text(encoding="utf-8").splitlines():
             record = json.loads(line)
             if record["kind"] == "test":
