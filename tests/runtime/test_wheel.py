@@ -47,10 +47,11 @@ NUMPY = {"lock": None, "oldest": oldest_numpy()}
 def wheel(run_once) -> Path:
     def make(out: Path) -> Path:
         # with the test environment's hatchling (the test extra, pinned by the lock): an isolated build would
-        # install the backend into a fresh environment first, three times the CPU of the build itself
+        # install the backend into a fresh environment first, three times the CPU of the build itself. An
+        # environment made before hatchling joined the test extra builds the same wheel the isolated way.
+        isolation = [] if importlib.util.find_spec("hatchling") is None else ["--no-build-isolation"]
         result = subprocess.run(
-            [sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-q", "-w", str(out),
-             str(REPO)],
+            [sys.executable, "-m", "pip", "wheel", "--no-deps", *isolation, "-q", "-w", str(out), str(REPO)],
             capture_output=True, text=True, timeout=300,
         )
         assert result.returncode == 0, result.stderr
