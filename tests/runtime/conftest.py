@@ -1,4 +1,4 @@
-"""Fixtures of the runtime tests: the controller's default tables.
+"""Fixtures of the runtime tests: the controller's default tables, and any table built once per run.
 
 Each is built once per test run, by whichever pytest-xdist worker asks first (`run_once`: a few
 CPU-seconds each, 13.5 for the four, which every worker would otherwise build again), and read
@@ -7,6 +7,8 @@ from its pickle by the others: the very arrays and info of ``build_compact_table
 """
 
 from __future__ import annotations
+
+import hashlib
 
 import pytest
 
@@ -38,3 +40,21 @@ def lookup_adult(model, run_once):
 def lookup_child(model, run_once):
     """The default lookup table of the 1.154 m child (`CHILD_CM`)."""
     return run_once("lookup-child", lambda directory: build_table(model, population="child", height_cm=CHILD_CM))
+
+
+@pytest.fixture(scope="session")
+def built_once(run_once):
+    """``built_once(build)``: ``build`` (`build_table`, `build_compact_table`) making each distinct table once per run.
+
+    A table is known by its builder, the model's content hash and the keywords (a `PlanRequest` by its repr: a
+    frozen dataclass of plain values); the same inputs build the same table (the export's determinism), so a
+    later call reads the first one's (`run_once`, shared by every worker). What it does not repeat is a build's
+    warnings: patch it in only where no test counts them.
+    """
+    def wrap(real):
+        def built(model, **keywords):
+            key = f"{real.__name__} {model.content_sha256} {sorted(keywords.items())!r}"
+            name = f"{real.__name__}-{hashlib.sha256(key.encode()).hexdigest()[:20]}"
+            return run_once(name, lambda directory: real(model, **keywords))
+        return built
+    return wrap

@@ -18,9 +18,27 @@ def model():
     return GaitModel.load()
 
 
-@pytest.fixture
+@pytest.fixture(scope="module", autouse=True)
+def tables_built_once(built_once):
+    """Each `GaitController(model, ...)` here (a log's, and `check_recorded_run`'s replay of it) builds its table once.
+
+    The logs' controller and the check's replay ask for the same preset's table: built each time, that was 12
+    builds of three tables in test_checks.py alone. Both files ignore the builds' ExtrapolationWarning.
+    """
+    from gaitdata.controller import loop
+
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(loop, "build_table", built_once(loop.build_table))
+        yield
+
+
+@pytest.fixture(scope="module")
 def controller_log(model):
-    """``controller_log(name)``: the carrier's speed and the joints a `GaitController` (filter off) commands, 100 Hz."""
+    """``controller_log(name)``: the carrier's speed and the joints a `GaitController` (filter off) commands, 100 Hz.
+
+    Each preset's log is made once per module; every call gets its own copy (the tests inject faults in place).
+    """
+    made = {}
 
     def make(name: str) -> dict:
         preset = sc.get_preset(name)
@@ -36,4 +54,9 @@ def controller_log(model):
         log.update({f"{j}_deg": np.array([getattr(r, f"{j}_deg") for r in rows]) for j in JOINTS})
         return log
 
-    return make
+    def copied(name: str) -> dict:
+        if name not in made:
+            made[name] = make(name)
+        return {key: values.copy() for key, values in made[name].items()}
+
+    return copied
