@@ -1,4 +1,4 @@
-"""Fixtures of the runtime tests: the controller's default tables, and any table built once per run.
+"""Fixtures of the runtime tests: the controller's default tables, the presets' mannequins', any table once per run.
 
 Each is built once per test run, by whichever pytest-xdist worker asks first (`run_once`: a few
 CPU-seconds each, 13.5 for the four, which every worker would otherwise build again), and read
@@ -40,6 +40,20 @@ def lookup_adult(model, run_once):
 def lookup_child(model, run_once):
     """The default lookup table of the 1.154 m child (`CHILD_CM`)."""
     return run_once("lookup-child", lambda directory: build_table(model, population="child", height_cm=CHILD_CM))
+
+
+@pytest.fixture(scope="session")
+def compact_adult_180cm(model, run_once):
+    """The compact table of the 1.80 m adult (the presets' adult mannequin; not the default adult's height)."""
+    return run_once("compact-adult-180cm",
+                    lambda directory: build_compact_table(model, population="adult", height_cm=180.0))
+
+
+@pytest.fixture(scope="session")
+def compact_child_115cm(model, run_once):
+    """The compact table of the 1.154 m child (the presets' child mannequin)."""
+    return run_once("compact-child-115cm",
+                    lambda directory: build_compact_table(model, population="child", height_cm=CHILD_CM))
 
 
 @pytest.fixture(scope="session")

@@ -43,9 +43,14 @@ def test_default_compact_table_is_within_a_tenth_of_a_degree_of_the_planner(whic
 
 
 @pytest.mark.parametrize("population, height_cm", [("adult", 180.0), ("child", 115.4)])
-def test_compact_table_at_the_mannequin_heights(model, population, height_cm):
-    """The 1.80 m adult and 1.154 m child mannequins: within 0.1 deg, and about 10 KB of data."""
-    table = build_compact_table(model, population=population, height_cm=height_cm)
+def test_compact_table_at_the_mannequin_heights(request, population, height_cm):
+    """The 1.80 m adult and 1.154 m child mannequins: within 0.1 deg, and about 10 KB of data.
+
+    The tables are the session's (tests/runtime/conftest.py: ``build_compact_table(model, population=...,
+    height_cm=...)``, which the C tests compile too), not built again here.
+    """
+    table = request.getfixturevalue(f"compact_{population}_{height_cm:.0f}cm")
+    assert (table.info["population"], table.info["height_cm"]) == (population, height_cm)
     assert table.info["max_error_deg"] <= BUDGET_DEG
     assert table.data_bytes <= 14_000
     error, _ = _random_error(table, np.random.default_rng(3), count=2000)

@@ -1,7 +1,7 @@
 """Compiling the generated C in tests (fixture ``cc``): the system compiler, installed from Debian when missing.
 
-Also the compact tables of the presets' mannequins (``compact_adult_180cm``, ``compact_child_115cm``): the C
-controller and C table tests read the same ones, built once per test run (`run_once`, a few CPU-seconds each).
+The compact tables of the presets' mannequins (``compact_adult_180cm``, ``compact_child_115cm``), which the C
+controller and C table tests read, are tests/runtime/conftest.py's (test_compact_table.py checks them too).
 """
 
 from __future__ import annotations
@@ -56,24 +56,6 @@ def run(executable: Path, text: str = "", *, timeout: float = 120) -> str:
     result = subprocess.run([str(executable)], input=text, capture_output=True, text=True, timeout=timeout)
     assert result.returncode == 0 and not result.stderr.strip(), result.stderr[-4000:]
     return result.stdout
-
-
-@pytest.fixture(scope="session")
-def compact_adult_180cm(model, run_once):
-    """The compact table of the 1.80 m adult (the presets' adult mannequin; not the default adult's height)."""
-    from gaitdata.controller import build_compact_table
-
-    return run_once("compact-adult-180cm",
-                    lambda directory: build_compact_table(model, population="adult", height_cm=180.0))
-
-
-@pytest.fixture(scope="session")
-def compact_child_115cm(model, run_once):
-    """The compact table of the 1.154 m child (the presets' child mannequin)."""
-    from gaitdata.controller import build_compact_table
-
-    return run_once("compact-child-115cm",
-                    lambda directory: build_compact_table(model, population="child", height_cm=115.4))
 
 
 @pytest.fixture(scope="session")
