@@ -83,16 +83,35 @@ def _one_error_line(stderr: str) -> str:
     return lines[0]
 
 
-def test_largest_trajectory_streams_under_a_memory_limit(tmp_path):
+def test_largest_trajectory_streams_under_a_memory_limit(tmp_path, monkeypatch):
     """50 M samples (the most one call allows; one array of them is 3.4 GiB) in 300 MiB more than start-up.
 
-    Written as .npz to stdout (discarded), the fastest format; the CSV path shares the block writer.
+    Shown without writing all 50 M (that was 21.7 CPU-s, the longest runtime test), in two parts. The command takes
+    the largest call and hands the writer a `SetpointStream` of all its samples (made block by block as written,
+    nothing of them yet). Writing that stream as .npz to stdout (discarded; the fastest format, and the CSV path
+    shares the block writer) takes the same memory at 1 M and 7 M samples (16 and 107 blocks of `CHUNK_SAMPLES`),
+    each in the 300 MiB: the writer's loop is all that changes with the length, and what grows with it shows in the
+    difference -- one float32 value per sample would add 23 MiB, a float64 one 46 MiB, 225 KiB kept per block
+    20 MiB (at 50 M samples, in the 300 MiB, the whole run caught 6.3 B per sample and about 400 KiB per block).
     """
-    samples = tr.MAX_SAMPLES
-    result, peak = _limited(tmp_path, 300, "trajectory", "--speed", "1.4", "--duration", str(samples // 1000),
-                            "--rate", "1000", "--format", "npz")
-    assert result.returncode == 0, result.stderr
-    assert peak is not None and peak < 300 * 1024
+    from gaitdata.cli import trajectory as trajectory_command
+
+    handed = []
+    monkeypatch.setattr(trajectory_command, "write_output",
+                        lambda args, source, options, **keywords: handed.append((source, args.format)))
+    largest = ["trajectory", "--speed", "1.4", "--duration", str(tr.MAX_SAMPLES // 1000), "--rate", "1000",
+               "--format", "npz"]
+    assert main(largest) == 0
+    (stream, fmt), = handed
+    assert isinstance(stream, tr.SetpointStream) and len(stream) == tr.MAX_SAMPLES and fmt == "npz"
+    peaks = []
+    for duration in ("1000", "7000"):
+        result, peak = _limited(tmp_path, 300, "trajectory", "--speed", "1.4", "--duration", duration, "--rate",
+                                "1000", "--format", "npz")
+        assert result.returncode == 0, result.stderr
+        assert peak is not None and peak < 300 * 1024
+        peaks.append(peak)
+    assert peaks[1] - peaks[0] < 20 * 1024, peaks
 
 
 def test_csv_memory_is_flat_in_the_duration(tmp_path):
