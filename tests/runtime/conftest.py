@@ -9,10 +9,12 @@ from its pickle by the others: the very arrays and info of ``build_compact_table
 from __future__ import annotations
 
 import hashlib
+import inspect
 
 import pytest
 
 from gaitdata.controller import build_compact_table, build_table
+from gaitdata.trajectory.request import PlanRequest
 
 #: The child of the track tests, cm (the 1.154 m child of the protocols' child targets).
 CHILD_CM = 115.4
@@ -60,14 +62,24 @@ def compact_child_115cm(model, run_once):
 def built_once(run_once):
     """``built_once(build)``: ``build`` (`build_table`, `build_compact_table`) making each distinct table once per run.
 
-    A table is known by its builder, the model's content hash and the keywords (a `PlanRequest` by its repr: a
-    frozen dataclass of plain values); the same inputs build the same table (the export's determinism), so a
-    later call reads the first one's (`run_once`, shared by every worker). What it does not repeat is a build's
-    warnings: patch it in only where no test counts them.
+    A table is known by its builder, the model's content hash and its inputs as the builder reads them: the
+    `PlanRequest` of ``request`` and the field keywords (``PlanRequest.of``, a frozen dataclass of plain values, by
+    its repr) and every other argument with its default, so ``build_table(model, **options)`` and
+    ``GaitController``'s ``build_table(model, request=..., phase_points=...)`` of the same options are one table.
+    The same inputs build the same table (the export's determinism), so a later call reads the first one's
+    (`run_once`, shared by every worker). What it does not repeat is a build's warnings: patch it in only where no
+    test counts them.
     """
     def wrap(real):
+        signature = inspect.signature(real)
+
         def built(model, **keywords):
-            key = f"{real.__name__} {model.content_sha256} {sorted(keywords.items())!r}"
+            bound = signature.bind(model, **keywords)
+            bound.apply_defaults()
+            arguments = {name: value for name, value in bound.arguments.items() if name != "model"}
+            fields = arguments.pop(next(name for name, p in signature.parameters.items() if p.kind is p.VAR_KEYWORD))
+            request = PlanRequest.of(arguments.pop("request"), **fields)
+            key = f"{real.__name__} {model.content_sha256} {request!r} {sorted(arguments.items())!r}"
             name = f"{real.__name__}-{hashlib.sha256(key.encode()).hexdigest()[:20]}"
             return run_once(name, lambda directory: real(model, **keywords))
         return built

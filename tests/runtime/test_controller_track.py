@@ -17,7 +17,6 @@ from gaitdata.controller.limits import follow
 from gaitdata.errors import InputValueError
 from gaitdata.scenarios import presets
 from gaitdata.trajectory.output import JOINTS
-from gaitdata.trajectory.request import PlanRequest
 from gaitdata.trajectory.scurves import motion_profile
 from gaitdata.trajectory.stop import shortest_stop_s, stop_profile
 
@@ -427,21 +426,15 @@ def test_catch_up_is_as_fast_as_ruckig_within_10_percent(case):
 
 # -- item 6: offline and online agree -------------------------------------------------------------------------
 @pytest.fixture(scope="module")
-def preset_table(model):
-    """``preset_table(options)``: ``build_table(model, **options)``, built once per distinct request.
+def preset_table(model, built_once):
+    """``preset_table(options)``: ``build_table(model, **options)``, built once per distinct request in the run.
 
     The 11 moving presets ask for 4 distinct tables (adult or child, the shoulder rule); both tests
-    below read them and never change them.
+    below read them and never change them; the run-check tests' controllers ask for the same ones
+    (`built_once`). No test here counts the builds' warnings.
     """
-    built = {}
-
-    def table(options):
-        key = PlanRequest(**options)
-        if key not in built:
-            built[key] = build_table(model, **options)
-        return built[key]
-
-    return table
+    build = built_once(build_table)
+    return lambda options: build(model, **options)
 
 
 @pytest.mark.parametrize("name", [p.name for p in presets() if p.moving])
