@@ -12,6 +12,7 @@ import subprocess
 from pathlib import Path
 from types import SimpleNamespace
 
+import numpy as np
 import pytest
 
 from gaitdata.exports.c_source import C_FLAGS
@@ -116,11 +117,12 @@ def run_python(table, history) -> list:
     return rows
 
 
-def run_c(program: Path, history) -> list:
-    """The history through the compiled driver: one row per tick (status first)."""
-    rows = []
-    for line in run(program, history_text(history), timeout=600).splitlines():
-        parts = line.split()
-        if parts and parts[0].lstrip("-").isdigit():
-            rows.append([float(p) for p in parts])
-    return rows
+def run_c(program: Path, history) -> np.ndarray:
+    """The history through the compiled driver: one row per tick (status first), as an array.
+
+    The tick lines are those whose first word is an integer (the status); numpy's parser reads them (a Python
+    ``float`` per number took about 4 CPU-s over the 200,000 ticks of the C controller's histories, per build).
+    """
+    lines = [line for line in run(program, history_text(history), timeout=600).splitlines()
+             if line.split(None, 1)[:1] and line.split(None, 1)[0].lstrip("-").isdigit()]
+    return np.loadtxt(lines, ndmin=2)
