@@ -13,7 +13,10 @@ from gaitdata.controller import build_compact_table, build_table
 from gaitdata.errors import InputValueError
 from gaitdata.trajectory.request import PlanRequest
 
-CHILD = PlanRequest(population="child", height_cm=120.0, shoulder_factor=0.5)
+#: The paper's shoulder rule (shoulder = factor x opposite hip): what these tests check, that a request and its keywords
+#: build one table, does not depend on the rule, and the measured arm's centre tables are ~90 % of a build's CPU
+#: (measured: 4.5 -> 0.49 CPU-s a table); the rule is one more field the request carries.
+CHILD = PlanRequest(population="child", height_cm=120.0, shoulder_factor=0.5, shoulder="paper")
 SMALL = {"phase_points": 32, "tolerance_deg": 0.05}
 
 
@@ -31,10 +34,12 @@ def child_by_request(model):
 def test_build_table_takes_a_request_or_its_keywords_alike(model, child_by_request):
     """``build_table(request=r)`` is the table of the old keywords; a keyword replaces the request's field."""
     by_request = child_by_request
-    by_keywords = build_table(model, population="child", height_cm=120.0, shoulder_factor=0.5, **SMALL)
+    by_keywords = build_table(model, population="child", height_cm=120.0, shoulder_factor=0.5, shoulder="paper",
+                              **SMALL)
     assert _same_lookup(by_request, by_keywords) and by_request.info["population"] == "child"
     adult = build_table(model, request=CHILD, population="adult", **SMALL)
     assert adult.info["population"] == "adult" and adult.info["height_cm"] == 120.0 and adult.shoulder_factor == 0.5
+    assert by_request.info["shoulder"] == adult.info["shoulder"] == "paper"
 
 
 def test_build_compact_table_takes_a_request_or_its_keywords_alike(model, compact_child):
@@ -72,8 +77,8 @@ def test_the_table_command_hands_the_planner_a_request(child_by_request, tmp_pat
 
     monkeypatch.setattr(table_command, "build_table", spy)
     out = tmp_path / "child.json"
-    assert main(["table", "--out", str(out), "--population", "child", "--height-cm", "120",
-                 "--shoulder-factor", "0.5", "--phase-points", "32", "--tolerance-deg", "0.05"]) == 0
+    assert main(["table", "--out", str(out), "--population", "child", "--height-cm", "120", "--shoulder-factor",
+                 "0.5", "--shoulder", "paper", "--phase-points", "32", "--tolerance-deg", "0.05"]) == 0
     (options,) = seen
     assert options["request"] == CHILD.replace(method="template")
     assert set(options) == {"request", "max_speed_mps", "tolerance_deg", "phase_points"}
