@@ -64,15 +64,20 @@ def test_table_samples_the_planner(model, table):
 
 
 def test_the_table_is_the_plan_of_every_option(model):
-    """A child of 115 cm: the table's plan is plan_speed_grid with the same options."""
-    table = build_table(model, population="child", height_cm=115, shoulder_factor=0.5, phase_points=64)
+    """A child of 115 cm: the table's plan is plan_speed_grid with the same options.
+
+    With the paper's shoulder rule (one more option; the measured arm's centre tables were ~90 % of this test's
+    CPU, and the default tables check that rule against the planner: test_table_samples_the_planner).
+    """
+    table = build_table(model, population="child", height_cm=115, shoulder_factor=0.5, shoulder="paper",
+                        phase_points=64)
     plan = tr.plan_speed_grid(model, [0.0, table.top_speed_mps], population="child", height_cm=115,
                               intervals=[(0.0, table.top_speed_mps)])
-    assert table.phase_points == 64 and table.shoulder_factor == 0.5
+    assert table.phase_points == 64 and table.shoulder_factor == 0.5 and table.info["shoulder"] == "paper"
     assert table.info["leg_length_m"] == plan.info["leg_length_m"]
     assert table.info["coefficients"]["values_version"] == model.values_version
     assert table.info["coefficients"]["content_sha256"] == model.content_sha256
-    exact = tr.plan_angles(plan, [0.3, 0.3], [1.1, 1.1], shoulder_factor=0.5)
+    exact = tr.plan_angles(plan, [0.3, 0.3], [1.1, 1.1], shoulder_factor=0.5, shoulder="paper")
     got = GaitController(table=table).angles_at(1.1, 0.3)
     for name in ANGLES:
         assert got[name] == pytest.approx(exact[name][0], abs=0.01)
