@@ -13,6 +13,10 @@ from gaitdata.trajectory.scurves import motion_profile
 
 DT = 0.001
 KMH = {5: 5 / 3.6, 8: 8 / 3.6}
+#: Steady gait's length in the steady test, s: at least three strides at 0.8 m/s (the slowest: 0.77 Hz), so every
+#: phase node of the tables is passed more than twice; at a constant speed nothing else changes with the length (it
+#: was 10 s: 80,000 controller ticks, ~60 % of this file's CPU).
+STEADY_S = 4.0
 
 
 @pytest.fixture(scope="module")
@@ -62,12 +66,12 @@ def start_steady_stop_runs(tables):
 
 @pytest.fixture(scope="module")
 def steady_plans(model):
-    """``steady_plans(speed)``: ``plan_trajectory(model, speed, 1000.0, duration_s=10.0)``, once per speed."""
+    """``steady_plans(speed)``: ``plan_trajectory(model, speed, 1000.0, duration_s=STEADY_S)``, once per speed."""
     made = {}
 
     def plan(speed):
         if speed not in made:
-            made[speed] = tr.plan_trajectory(model, speed, 1000.0, duration_s=10.0)
+            made[speed] = tr.plan_trajectory(model, speed, 1000.0, duration_s=STEADY_S)
         return made[speed]
 
     return plan
@@ -117,7 +121,7 @@ def test_feed_forward_acceleration_is_the_setpoints_second_difference_on_the_com
 @pytest.mark.parametrize("kind", ["lookup", "compact"])
 @pytest.mark.parametrize("speed", [0.8, KMH[5], KMH[8], 3.0])
 def test_steady_feed_forward_equals_the_planners_derivatives(steady_plans, tables, kind, speed):
-    """Steady gait (reset at the speed, 10 s): velocity and acceleration as ``trajectory --derivatives`` computes them.
+    """Steady gait (reset at the speed, `STEADY_S`): velocity and acceleration as ``trajectory --derivatives`` has them.
 
     Of the setpoints themselves: within 1e-4 of the peak velocity and 1 % of the peak acceleration
     (the lookup table's cubic in phase has a curvature that steps at its phase nodes; the compact
