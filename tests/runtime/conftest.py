@@ -67,9 +67,12 @@ def built_once(run_once):
     its repr) and every other argument with its default, so ``build_table(model, **options)`` and
     ``GaitController``'s ``build_table(model, request=..., phase_points=...)`` of the same options are one table.
     The same inputs build the same table (the export's determinism), so a later call reads the first one's
-    (`run_once`, shared by every worker). What it does not repeat is a build's warnings: patch it in only where no
-    test counts them.
+    (`run_once`, shared by every worker), and a worker keeps what it read (a default table's pickle is 5 MB, 0.2
+    CPU-s to read; no test changes a table). What it does not repeat is a build's warnings: patch it in only where
+    no test counts them.
     """
+    kept = {}
+
     def wrap(real):
         signature = inspect.signature(real)
 
@@ -80,7 +83,9 @@ def built_once(run_once):
             fields = arguments.pop(next(name for name, p in signature.parameters.items() if p.kind is p.VAR_KEYWORD))
             request = PlanRequest.of(arguments.pop("request"), **fields)
             key = f"{real.__name__} {model.content_sha256} {request!r} {sorted(arguments.items())!r}"
-            name = f"{real.__name__}-{hashlib.sha256(key.encode()).hexdigest()[:20]}"
-            return run_once(name, lambda directory: real(model, **keywords))
+            if key not in kept:
+                name = f"{real.__name__}-{hashlib.sha256(key.encode()).hexdigest()[:20]}"
+                kept[key] = run_once(name, lambda directory: real(model, **keywords))
+            return kept[key]
         return built
     return wrap
