@@ -320,6 +320,8 @@ def test_constant_chunks_reuse_their_speeds_cycle_bit_for_bit(model):
     other = reused.locate(np.full(phase.size, grid[low] + 0.75 * (grid[low + 1] - grid[low])))
     # a speed in another interval with the very same weight and run weight, the first again, one in the walk -> run band
     cases = [near, other, dataclasses.replace(near, index=high), near, reused.locate(np.full(phase.size, 2.1))]
+    # then more speeds than the evaluator keeps cycles for (two joints each): the store starts over, bounded
+    cases += [reused.locate(np.full(phase.size, speed)) for speed in np.linspace(0.3, 4.2, 9)] + [near]
     assert near.run_weight == 0.0 and plan.run_weight[high] == plan.run_weight[high + 1] == 0.0
     for located in cases:
         assert located.constant
@@ -329,6 +331,7 @@ def test_constant_chunks_reuse_their_speeds_cycle_bit_for_bit(model):
         fresh._cycles = _KeepsNothing()
         fresh.fill(located, phase, fresh_block)
         assert np.array_equal(block[3:], fresh_block[3:]) and np.ptp(block[5]) > 10.0
+        assert 2 <= len(reused._cycles) <= 16
 
 
 class _KeepsNothing(dict):
