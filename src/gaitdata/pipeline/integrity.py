@@ -7,7 +7,9 @@ The manifest uses the ``sha256sum`` format (``<hex>  <path relative to data/raw>
 from __future__ import annotations
 
 import hashlib
+import os
 import re
+import stat
 from pathlib import Path, PurePosixPath
 
 from ..errors import RawDataIntegrityError
@@ -34,30 +36,50 @@ def read_manifest(path: Path | None = None) -> dict[str, str]:
         raise RawDataIntegrityError(
             f"{path} is not UTF-8 text (byte {exc.start}); the manifest is a sha256sum listing") from None
     entries: dict[str, str] = {}
+    root = paths.raw_dir().resolve()  # once per manifest, not once per entry: every load reads the manifest
     for number, line in enumerate(text.splitlines(), start=1):
         if not line.strip() or line.startswith("#"):
             continue
         digest, sep, rel = line.partition("  ")
         if not sep or not _HEX64.match(digest):
             raise RawDataIntegrityError(f"{path}:{number}: expected '<sha256>  <path>', got {line[:120]!r}")
-        entries[_inside_raw(rel.strip(), f"{path}:{number}")] = digest
+        entries[_inside_raw(rel.strip(), f"{path}:{number}", root=root)] = digest
     return entries
 
 
 _HEX64 = re.compile(r"^[0-9a-f]{64}$")
 
 
-def _inside_raw(relative: str, where: str) -> str:
-    """``relative`` if it names a file below data/raw (no absolute path, no ``..``, no link leading out)."""
+def _inside_raw(relative: str, where: str, *, root: Path | None = None) -> str:
+    """``relative`` if it names a file below data/raw (no absolute path, no ``..``, no link leading out).
+
+    ``root``: data/raw already resolved (`read_manifest` resolves it once for all its entries).
+    """
     pure = PurePosixPath(relative)
-    root = paths.raw_dir().resolve()
+    root = paths.raw_dir().resolve() if root is None else root
     if pure.is_absolute() or ".." in pure.parts or not relative:
         raise RawDataIntegrityError(
             f"{where}: {relative!r} is not a path below data/raw; the manifest lists raw files only")
-    resolved = (root / relative).resolve()
-    if root not in resolved.parents:
+    if not pure.parts or (_has_link_below(root, pure.parts) and root not in (root / relative).resolve().parents):
         raise RawDataIntegrityError(f"{where}: {relative!r} leads outside data/raw; the manifest lists raw files only")
     return relative
+
+
+def _has_link_below(root: Path, parts: tuple[str, ...]) -> bool:
+    """Whether a component of ``root / parts`` below the resolved ``root`` is a symbolic link.
+
+    Without one, ``root / parts`` (no ``..``, checked first) resolves to itself, inside ``root``:
+    a few ``lstat`` calls instead of resolving every component from ``/`` for every entry.
+    """
+    current = str(root)
+    for part in parts:
+        current = os.path.join(current, part)
+        try:
+            if stat.S_ISLNK(os.lstat(current).st_mode):
+                return True
+        except OSError:  # missing: the rest of the path is taken as written, as `Path.resolve` does
+            return False
+    return False
 
 
 def verify_raw_file(relative: str, *, manifest: dict[str, str] | None = None) -> Path:

@@ -237,6 +237,8 @@ def subject_curves(source: str) -> list[SubjectCurves]:
     module, curves_of, steps_of, second = _SUBJECT_SOURCES[source]
     curves, steps = getattr(module, curves_of)(), getattr(module, steps_of)().set_index(["subject", second])
     heights = (hamner2013_ik.subjects().set_index("subject")["height_m"] if source == "hamner2013" else None)
+    # The adult rule once for every subject (`adult_leg_length_m` derives it from Snyder 1977 per call).
+    ratio = anthropometry.leg_length_to_height_ratio().ratio
     out = []
     for (subject, key), d in curves.groupby(["subject", second], sort=True):
         d = d.sort_values("cycle_pct")
@@ -247,7 +249,7 @@ def subject_curves(source: str) -> list[SubjectCurves]:
         arm = d["arm_contra_to_vertical_deg"].to_numpy(float) if "arm_contra_to_vertical_deg" in d else None
         out.append(SubjectCurves(
             source, str(subject), f"{key:g}" if second == "speed_mps" else str(key), speed, height,
-            adult_leg_length_m(height),
+            anthropometry.leg_length_from_height(height, ratio),
             d["cycle_pct"].to_numpy(float), d["thigh_to_vertical_deg"].to_numpy(float),
             d["knee_flexion_deg"].to_numpy(float), arm,
             {"n_strides": int(s["n_strides"]), "stance_pct": float(s["stance_pct"]),

@@ -39,7 +39,7 @@ __all__ = [
     "dimensional_coefficients", "step_params", "STEP_ROW_SPEEDS_MPS", "steps_published_vs_refit",
     "steps_published_vs_group_quadratic",
     "published_fit_to_adult_groups",
-    "TABLE1_RANGES", "OBERG1994_VARIABLES", "TIMING_ROWS", "published_walk_parameter",
+    "TABLE1_RANGES", "OBERG1994_VARIABLES", "TIMING_ROWS", "published_walk_parameter", "published_walk_parameters",
     "oberg1993_mean_normal_speed", "schwartz_extrema", "joint_rows_table",
 ]
 
@@ -235,9 +235,25 @@ OBERG1994_VARIABLES = {
 TIMING_ROWS = tuple(name for name in EXTREMA_PARAMETERS if name.endswith("_pct"))
 
 
-def published_walk_parameter(name: str, speeds_mps) -> np.ndarray:
-    """A Table 1 row (X in m/s after the unit corrections of `gaitdata.published`)."""
-    spec = published.model_set()["populations"]["adult"]["walk"]["parameters"][name]
+def published_walk_parameters() -> dict:
+    """Table 1's rows as the published model set gives them: parameter name -> its JSON entry."""
+    return published.model_set()["populations"]["adult"]["walk"]["parameters"]
+
+
+def published_walk_parameter(name: str, speeds_mps, *, parameters: dict | None = None) -> np.ndarray:
+    """A Table 1 row (X in m/s after the unit corrections of `gaitdata.published`).
+
+    Parameters
+    ----------
+    name : str
+        Parameter name, e.g. ``"knee_swing_range_deg"``.
+    speeds_mps : float or array_like
+        Walking speeds, m/s.
+    parameters : dict, optional
+        `published_walk_parameters` read once by a caller that needs many rows (building the
+        published set reads and parses the transcription); default: read here.
+    """
+    spec = (published_walk_parameters() if parameters is None else parameters)[name]
     return polyval(spec["coefficients"], speeds_mps)
 
 
@@ -306,7 +322,10 @@ def joint_rows_table() -> pd.DataFrame:
     ``derived`` (what in the row is derived), ``note``.
     """
     extremes = schwartz_extrema("hip")
-    return pd.DataFrame(_oberg1994_rows() + _mean_curve_rows(extremes) + _anova_rows(extremes) + _schreiber_rows())
+    table1 = published_walk_parameters()  # read once for the table's ~200 rows
+    speed_basis = _scaled_speed()
+    return pd.DataFrame(_oberg1994_rows(table1) + _mean_curve_rows(extremes, table1, speed_basis)
+                        + _anova_rows(extremes, table1, speed_basis) + _schreiber_rows(table1))
 
 
 def _scaled_speed() -> str:
@@ -315,7 +334,7 @@ def _scaled_speed() -> str:
             f"({published.REFERENCE_HEIGHT_M * 100:g} cm adult)")
 
 
-def _schreiber_rows() -> list[dict]:
+def _schreiber_rows(table1: dict) -> list[dict]:
     """Table 1's knee ranges and every timing row against each Schreiber 2019 adult at his own speeds."""
     from ...parameters import RANGES
     from ..measured import subject_extrema
@@ -327,7 +346,7 @@ def _schreiber_rows() -> list[dict]:
                   if name in TABLE1_RANGES}
         values.update({name: float(getattr(row, name)) for name in TIMING_ROWS})
         for quantity, measured in values.items():
-            pub = float(published_walk_parameter(quantity, v))
+            pub = float(published_walk_parameter(quantity, v, parameters=table1))
             unit = "deg" if quantity.endswith("_deg") else "%cycle"
             difference = pub - measured
             if unit == "%cycle":
@@ -345,7 +364,7 @@ def _schreiber_rows() -> list[dict]:
     return rows
 
 
-def _oberg1994_rows() -> list[dict]:
+def _oberg1994_rows(table1: dict) -> list[dict]:
     """Öberg 1994 pooled normal-speed angles at the Öberg 1993 mean normal speed of each sex."""
     rows = []
     speeds = oberg1993_mean_normal_speed()
@@ -353,7 +372,7 @@ def _oberg1994_rows() -> list[dict]:
     for quantity, variable in OBERG1994_VARIABLES.items():
         for row in pooled[pooled["variable"] == variable].itertuples(index=False):
             v = speeds[str(row.sex)]
-            pub = float(published_walk_parameter(quantity, v))
+            pub = float(published_walk_parameter(quantity, v, parameters=table1))
             rows.append({
                 "quantity": quantity, "unit": "deg", "source": "oberg1994",
                 "group": f"{row.sex} {row.side}", "speed_mps": v,
@@ -366,21 +385,21 @@ def _oberg1994_rows() -> list[dict]:
     return rows
 
 
-def _mean_curve_rows(extremes: pd.DataFrame) -> list[dict]:
+def _mean_curve_rows(extremes: pd.DataFrame, table1: dict, speed_basis: str) -> list[dict]:
     """Table 1 ranges and timings against the extrema of the Schwartz 2008 group-mean curves."""
     rows = []
     for row in extremes.itertuples(index=False):
         v = row.speed_mps_adult
         for quantity in TABLE1_RANGES + TIMING_ROWS:
             measured = float(getattr(row, quantity))
-            pub = float(published_walk_parameter(quantity, v))
+            pub = float(published_walk_parameter(quantity, v, parameters=table1))
             unit = "deg" if quantity.endswith("_deg") else "%cycle"
             difference = pub - measured
             if unit == "%cycle":  # timing is circular: the nearer way round
                 difference = (difference + 50.0) % 100.0 - 50.0
             rows.append({
                 "quantity": quantity, "unit": unit, "source": "schwartz2008_mean_curve",
-                "group": row.speed_group, "speed_mps": v, "speed_basis": _scaled_speed(),
+                "group": row.speed_group, "speed_mps": v, "speed_basis": speed_basis,
                 "measured": measured, "measured_sd": float("nan"),
                 "published": pub, "published_minus_measured": difference,
                 "derived": "speed scaled; extrema of the mean curve"
@@ -391,7 +410,7 @@ def _mean_curve_rows(extremes: pd.DataFrame) -> list[dict]:
     return rows
 
 
-def _anova_rows(extremes: pd.DataFrame) -> list[dict]:
+def _anova_rows(extremes: pd.DataFrame, table1: dict, speed_basis: str) -> list[dict]:
     """Table 1's knee swing range against the ANOVA sheet's means of per-child values."""
     anova = schwartz2008.kinematic_parameters().set_index(["quantity", "speed_group"])
     rows = []
@@ -399,10 +418,10 @@ def _anova_rows(extremes: pd.DataFrame) -> list[dict]:
         flexion = anova.loc[("knee_flexion_maximum_swing", row.speed_group), "mean"]
         extension = anova.loc[("knee_extension_maximum", row.speed_group), "mean"]
         measured = float(flexion - extension)
-        pub = float(published_walk_parameter("knee_swing_range_deg", row.speed_mps_adult))
+        pub = float(published_walk_parameter("knee_swing_range_deg", row.speed_mps_adult, parameters=table1))
         rows.append({
             "quantity": "knee_swing_range_deg", "unit": "deg", "source": "schwartz2008_anova",
-            "group": row.speed_group, "speed_mps": row.speed_mps_adult, "speed_basis": _scaled_speed(),
+            "group": row.speed_group, "speed_mps": row.speed_mps_adult, "speed_basis": speed_basis,
             "measured": measured, "measured_sd": float("nan"),
             "published": pub, "published_minus_measured": pub - measured,
             "derived": "speed scaled; difference of two measured group means",
