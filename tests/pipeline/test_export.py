@@ -32,8 +32,20 @@ def _same_up_to_last_digits(fresh, committed, where="") -> list[str]:
 
 @pytest.fixture(scope="module")
 def fresh_export(tmp_path_factory):
-    """One `gaitdata export` of data/raw today, with its schema beside it (a build takes tens of seconds)."""
-    return export.export(tmp_path_factory.mktemp("fresh") / "gaitdata-coefficients.json")
+    """One export of data/raw today, with its schema and the presets' data beside it (a build takes seconds).
+
+    Made by `gaitdata reproduce`'s export step (`reproduce._export_coefficients`, which calls
+    `export.export`), so that one build serves both: the tests of `gaitdata export`
+    (`test_two_exports_are_byte_identical` compares it with a direct `export.export`) and
+    `test_reproduce_re_exports_the_presets_data`.
+    """
+    from gaitdata.pipeline.report import reproduce
+
+    target = tmp_path_factory.mktemp("fresh") / "gaitdata-coefficients.json"
+    result = reproduce.ReproduceResult(build_dir=tmp_path_factory.mktemp("build"))
+    reproduce._export_coefficients(target, result, lambda line: None)
+    assert result.export_path == target
+    return target
 
 
 def test_committed_file_equals_a_fresh_export(fresh_export, coefficients_path):
@@ -123,18 +135,17 @@ def test_export_refuses_two_of_its_files_at_one_path(tmp_path, name):
     assert all(p.read_text() == "previous\n" for p in tmp_path.iterdir())
 
 
-def test_reproduce_re_exports_the_presets_data(tmp_path):
+def test_reproduce_re_exports_the_presets_data(fresh_export, tmp_path):
     """Issue 16 item 22: reproduce's export writes gaitdata-scenarios.json beside the coefficients (and its schema).
 
     So a changed data/raw/protocols reaches the presets page; the bytes are those of `export_scenarios`.
+    The export is the module's (`fresh_export`, reproduce's export step into a directory of its own).
     """
     from gaitdata.pipeline import presets
-    from gaitdata.pipeline.report import reproduce
 
-    result = reproduce.ReproduceResult(build_dir=tmp_path / "build")
-    reproduce._export_coefficients(tmp_path / "c.json", result, lambda line: None)
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["c.json", "gaitdata-coefficients.schema.json",
-                                                           "gaitdata-scenarios.json"]
-    (tmp_path / "expected").mkdir()
-    expected = presets.export_scenarios(tmp_path / "expected" / presets.SCENARIOS_FILENAME)
-    assert (tmp_path / "gaitdata-scenarios.json").read_bytes() == expected.read_bytes()
+    written = fresh_export.parent
+    assert sorted(p.name for p in written.iterdir()) == ["gaitdata-coefficients.json",
+                                                          "gaitdata-coefficients.schema.json",
+                                                          "gaitdata-scenarios.json"]
+    expected = presets.export_scenarios(tmp_path / presets.SCENARIOS_FILENAME)
+    assert (written / "gaitdata-scenarios.json").read_bytes() == expected.read_bytes()

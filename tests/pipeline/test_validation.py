@@ -2,11 +2,17 @@
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 
+from gaitdata import GaitModel
 from gaitdata.pipeline import validation
 from gaitdata.pipeline.sources import schreiber2019, schwartz2008
+
+# On test_validation_incremental's worker: both read the held-out documents (`held_out_document`) built once.
+pytestmark = pytest.mark.xdist_group("held-out-documents")
 
 
 def test_cycle_rmse_finds_a_known_shift():
@@ -41,9 +47,9 @@ def test_held_out_drops_the_unit_from_every_loader_and_restores_them():
     ("schwartz2008", "child", "walk", "knee_swing_flexion_deg", 4),
     ("oberg1993", "adult", "walk", "step_length_m", 42),
 ])
-def test_a_model_without_a_unit_is_fitted_without_its_points(dataset, population, gait, name, n):
-    unit = validation.units(dataset)[0]
-    model = validation.model_without(unit)
+def test_a_model_without_a_unit_is_fitted_without_its_points(held_out_document, dataset, population, gait, name, n):
+    """`validation.model_without` the study's first unit (built once per session) fits one point fewer."""
+    model = GaitModel(json.loads(held_out_document(dataset)), allow_unreleased_values=True)
     spec = model.document["models"]["refit"]["populations"][population][gait]["parameters"][name]
     assert spec["statistics"]["n"] == n
 

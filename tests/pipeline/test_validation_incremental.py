@@ -13,6 +13,10 @@ from gaitdata.pipeline.export import build_document
 from gaitdata.pipeline.sources import hamner2013_ik, schreiber2019
 from gaitdata.pipeline.validation import incremental
 
+# On test_validation's worker: its held-out documents (`held_out_document`, built from scratch) are the
+# `scratch` ones here.
+pytestmark = pytest.mark.xdist_group("held-out-documents")
+
 #: One unit of each kind of study: an adult walker (adult walking, the arm, the children's arm), a
 #: runner (running, its arm, the running templates), a children's group (a patched constant, the templates).
 STUDIES = ("schreiber2019", "hamner2013_ik", "schwartz2008")
@@ -24,10 +28,10 @@ def _document(unit) -> bytes:
 
 
 @pytest.fixture(scope="module")
-def documents():
+def documents(held_out_document):
     """For each study's first unit: the document built from scratch and the one built incrementally."""
     units = {study: validation.units(study)[0] for study in STUDIES}
-    scratch = {study: _document(unit) for study, unit in units.items()}
+    scratch = {study: held_out_document(study) for study in STUDIES}  # `model_without`, from scratch
     with incremental.IncrementalBuilds() as builds:
         everything = document.canonical_bytes(build_document())
         built = {study: _document(unit) for study, unit in units.items()}
