@@ -25,7 +25,7 @@ from ..extrema import unwrap_note
 from ..fitting import CANDIDATE_FORMS, PopulationFit, fit_pooled_or_population_term
 from ..measured import ADULT_LEG_RULE, WALKING_SUBJECTS_BASE, fit_column, subject_extrema, walking_extrema
 from ..sources import hollman2011, oberg1993, schwartz2008
-from . import arm
+from . import arm, published
 from .published import REFERENCE_HEIGHT_M
 from .reference import adult_leg_length_m
 from .specs import fit_unit, parameter_spec, published_beside
@@ -249,6 +249,7 @@ def adult_walk_parameters(arm_specs: dict | None = None, *, sensitivity: dict | 
     if sensitivity is not None:
         sensitivity.update(landmark_sensitivity(fits, points))
     adult_range = adult_speed_range(points["steps"])
+    published_set = published.model_set()  # once for every entry's published_yi2013
     parameters = {}
     for name, fit in fits.items():
         data = _STEP_DATA if name in STEP_PARAMETERS else _EXTREMA_DATA
@@ -265,7 +266,7 @@ def adult_walk_parameters(arm_specs: dict | None = None, *, sensitivity: dict | 
         spec["children_support"] = children_support_text(fit, adult_range, fit_unit(name))
         if fit.offset_test is not None:
             spec["children_offset"] = fit.offset_test.to_json()
-        beside = published_beside("walk", name)
+        beside = published_beside("walk", name, published_set=published_set)
         if beside is not None:
             spec["published_yi2013"] = beside
         parameters[name] = spec

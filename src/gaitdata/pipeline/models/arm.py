@@ -84,10 +84,22 @@ def offset_and_gain(curve: SubjectCurves, lag_pct: float, *, thigh_deg=None) -> 
     return float(offset), float(gain), rmse
 
 
-def _best_lag(curves: list[SubjectCurves]) -> float:
-    """Grid search of the lag minimising the summed squared error, coarse then fine (`_LAG_STEPS_PCT`)."""
+def _best_lag(curves: list[SubjectCurves], *, rmse_memo: dict | None = None) -> float:
+    """Grid search of the lag minimising the summed squared error, coarse then fine (`_LAG_STEPS_PCT`).
+
+    ``rmse_memo``: ``{(id(curve), lag): RMSE}`` shared by the searches of one table (`arm_table`):
+    each curve's own search tries the coarse lags of the common one, the same numbers, computed once.
+    """
+    memo = {} if rmse_memo is None else rmse_memo
+
+    def rmse(curve, lag):
+        key = (id(curve), lag)
+        if key not in memo:
+            memo[key] = offset_and_gain(curve, lag)[2]
+        return memo[key]
+
     def best_of(lags):
-        return lags[int(np.argmin([sum(offset_and_gain(c, lag)[2] ** 2 for c in curves) for lag in lags]))]
+        return lags[int(np.argmin([sum(rmse(c, lag) ** 2 for c in curves) for lag in lags]))]
 
     coarse, fine = _LAG_STEPS_PCT
     best = best_of(np.arange(LAG_SEARCH_PCT[0], LAG_SEARCH_PCT[1] + coarse / 2, coarse))
@@ -99,8 +111,8 @@ def common_lag_pct(curves: list[SubjectCurves]) -> float:
     return _best_lag(curves)
 
 
-def _own_lag(curve: SubjectCurves) -> float:
-    return _best_lag([curve])
+def _own_lag(curve: SubjectCurves, *, rmse_memo: dict | None = None) -> float:
+    return _best_lag([curve], rmse_memo=rmse_memo)
 
 
 def arm_table(gait: str, *, exclude_subjects=(), lag_pct: float | None = None) -> pd.DataFrame:
@@ -114,13 +126,15 @@ def arm_table(gait: str, *, exclude_subjects=(), lag_pct: float | None = None) -
         ``rmse_deg`` (of the form at the common lag, own thigh). ``attrs["lag_pct"]``.
     """
     curves = arm_curves(gait, exclude_subjects=exclude_subjects)
-    lag = common_lag_pct(curves) if lag_pct is None else float(lag_pct)
+    rmse_memo: dict = {}  # the common and the own-lag searches try the same coarse lags (`_best_lag`)
+    lag = _best_lag(curves, rmse_memo=rmse_memo) if lag_pct is None else float(lag_pct)
     rows = []
     for c in curves:
         offset, gain, rmse = offset_and_gain(c, lag)
         rows.append({"subject": c.subject, "condition": c.condition, "speed_mps": c.speed_mps,
                      "speed_hat": c.speed_hat, "height_m": c.height_m, "shoulder_offset_deg": offset,
-                     "shoulder_gain_ratio": gain, "shoulder_lag_pct": lag, "own_lag_pct": _own_lag(c),
+                     "shoulder_gain_ratio": gain, "shoulder_lag_pct": lag,
+                     "own_lag_pct": _own_lag(c, rmse_memo=rmse_memo),
                      "rmse_deg": rmse})
     out = pd.DataFrame(rows)
     out.attrs["lag_pct"] = lag

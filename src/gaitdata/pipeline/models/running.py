@@ -324,12 +324,13 @@ def running_refit_parameters(measured: pd.DataFrame | None = None) -> dict:
     data = measured_extrema(measured)
     fits = fit_running(data)
     summary = contradiction_summary(compare_with_published(data))
+    published_set = published.model_set()  # once for every entry's published_yi2013
     out = {}
     for name in PARAMETERS:
         cv = fits[name].cv
         spec = parameter_spec(name, cv.fit, sources=[hamner2013_ik.SOURCE_ID], data=_data_text(name),
                               prediction=cv.prediction, selection=cv.selection_text())
-        spec["published_yi2013"] = published_beside("run", name)
+        spec["published_yi2013"] = published_beside("run", name, published_set=published_set)
         spec["reason"] = _reason(name, summary, fits[name])
         out[name] = spec
     out.update(arm.arm_parameter_specs("run"))

@@ -110,7 +110,7 @@ def parameter_spec(name: str, fit: PolynomialFit, *, sources, data: str, predict
     return spec
 
 
-def published_beside(gait: str, name: str) -> dict | None:
+def published_beside(gait: str, name: str, *, published_set: dict | None = None) -> dict | None:
     """The adult yi2013 equation of the same parameter (variable, coefficients, as printed), or None.
 
     Parameters
@@ -118,8 +118,12 @@ def published_beside(gait: str, name: str) -> dict | None:
     gait : {"walk", "run"}
     name : str
         Parameter name.
+    published_set : dict, optional
+        `gaitdata.pipeline.models.published.model_set`, made once by a caller that asks for every
+        parameter of a block (it reads and parses Yi et al.'s transcription); default: made here.
     """
-    spec = published.model_set()["populations"]["adult"].get(gait, {}).get("parameters", {}).get(name)
+    published_set = published.model_set() if published_set is None else published_set
+    spec = published_set["populations"]["adult"].get(gait, {}).get("parameters", {}).get(name)
     if spec is None:
         return None
     return {"variable": spec["variable"], "coefficients": spec["coefficients"],

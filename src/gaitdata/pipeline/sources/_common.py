@@ -4,11 +4,20 @@ from __future__ import annotations
 
 import pandas as pd
 
-from ..integrity import verify_raw_file
+from ..integrity import read_manifest, verify_raw_file
+
+#: Parsed raw CSV files by (sha256 of the bytes, read options): a load checks the file's sha256
+#: against the manifest every time, and bytes already parsed with the same options are not parsed
+#: again (a document build reads some files dozens of times). Bounded by the raw data (< 1 MB).
+_PARSED: dict[tuple[str, str], pd.DataFrame] = {}
 
 
 def read_raw_csv(relative: str, **read_csv_kwargs) -> pd.DataFrame:
     """Read a raw CSV after checking its sha256; ``#`` lines are provenance comments.
+
+    Every call checks the file against the manifest (`gaitdata.pipeline.integrity.verify_raw_file`);
+    a file whose verified bytes were parsed before with the same options is served as a copy of
+    that parse (the caller's to change).
 
     Parameters
     ----------
@@ -17,9 +26,13 @@ def read_raw_csv(relative: str, **read_csv_kwargs) -> pd.DataFrame:
     **read_csv_kwargs
         Passed on to `pandas.read_csv` (``comment="#"`` is the default).
     """
-    path = verify_raw_file(relative)
+    manifest = read_manifest()
+    path = verify_raw_file(relative, manifest=manifest)
     read_csv_kwargs.setdefault("comment", "#")
-    return pd.read_csv(path, **read_csv_kwargs)
+    key = (manifest[relative], repr(sorted(read_csv_kwargs.items())))
+    if key not in _PARSED:
+        _PARSED[key] = pd.read_csv(path, **read_csv_kwargs)
+    return _PARSED[key].copy(deep=True)
 
 
 def read_raw_text(relative: str) -> str:
