@@ -149,3 +149,22 @@ def test_reproduce_re_exports_the_presets_data(fresh_export, tmp_path):
                                                           "gaitdata-scenarios.json"]
     expected = presets.export_scenarios(tmp_path / presets.SCENARIOS_FILENAME)
     assert (written / "gaitdata-scenarios.json").read_bytes() == expected.read_bytes()
+
+
+@pytest.mark.parametrize("key, value", [("definition", 5), ("sources", "x"), ("coefficient_order", "descending")])
+def test_a_document_off_the_schema_is_refused_where_jsonschema_says(document, key, value):
+    """`validate_with_schema` (the schema checked once per process) names the place and the message of
+    `jsonschema.validate`'s best match, in one line; the committed document passes."""
+    from gaitdata.errors import CoefficientFileError
+
+    export.validate_with_schema(document)
+    document["models"]["refit"]["populations"]["adult"]["walk"]["parameters"]["step_length_m"][key] = value
+    document["content_sha256"] = coefficient_file.content_hash(document)  # past the runtime's own checks
+    with pytest.raises(jsonschema.ValidationError) as expected:
+        jsonschema.validate(document, export.SCHEMA)
+    where = "/".join(str(p) for p in expected.value.absolute_path)
+    with pytest.raises(CoefficientFileError) as refused:
+        export.validate_with_schema(document, path="c.json", allow_unreleased_values=True)
+    assert str(refused.value) == (f"c.json: does not match the coefficient schema at {where}: "
+                                  f"{expected.value.message}")
+    assert where.endswith(f"step_length_m/{key}") and "\n" not in str(refused.value)

@@ -7,6 +7,7 @@ Schema (draft 2020-12), checked with jsonschema by `validate_with_schema`.
 
 from __future__ import annotations
 
+import functools
 from pathlib import Path
 
 from .. import document as _document
@@ -112,14 +113,25 @@ def validate_with_schema(document, *, path: Path | str = "<document>", allow_unr
     CoefficientFileError
         Naming where in the document the problem is.
     """
-    import jsonschema  # imported here: it is slow to import and only this check needs it
-
     _document.validate(document, path=path, allow_unreleased_values=allow_unreleased_values)
-    try:
-        jsonschema.validate(document, SCHEMA)
-    except jsonschema.ValidationError as exc:
+    # What `jsonschema.validate` does, with the schema checked against its meta-schema once per process
+    # (half the time of a check) rather than once per document.
+    from jsonschema.exceptions import best_match
+
+    exc = best_match(_schema_validator().iter_errors(document))
+    if exc is not None:
         where = "/".join(str(p) for p in exc.absolute_path) or "(top level)"
         raise CoefficientFileError(f"{path}: does not match the coefficient schema at {where}: {exc.message}") from None
+
+
+@functools.cache
+def _schema_validator():
+    """The jsonschema validator of `SCHEMA` (its draft), the schema checked against the meta-schema first."""
+    import jsonschema  # imported here: it is slow to import and only this check needs it
+
+    cls = jsonschema.validators.validator_for(SCHEMA)
+    cls.check_schema(SCHEMA)
+    return cls(SCHEMA)
 
 
 _NUMBER_OR_NULL = {"type": ["number", "null"]}
