@@ -153,8 +153,7 @@ def test_reproduce_re_exports_the_presets_data(fresh_export, tmp_path):
 
 @pytest.mark.parametrize("key, value", [("definition", 5), ("sources", "x"), ("coefficient_order", "descending")])
 def test_a_document_off_the_schema_is_refused_where_jsonschema_says(document, key, value):
-    """`validate_with_schema` (the schema checked once per process) names the place and the message of
-    `jsonschema.validate`'s best match, in one line; the committed document passes."""
+    """`validate_with_schema` (schema checked once per process) refuses as `jsonschema.validate` would, in one line."""
     from gaitdata.errors import CoefficientFileError
 
     export.validate_with_schema(document)
