@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import collections
 import contextlib
-import copy
 import io
 import json
 import math
@@ -42,7 +41,8 @@ from gaitdata.trajectory import JOINT_RANGE_DEG
 REPO = Path(__file__).resolve().parents[1]
 COEFFICIENTS = REPO / "data" / "fitted" / "gaitdata-coefficients.json"
 EXAMPLES = int(os.environ.get("GAITDATA_FUZZ_EXAMPLES", "40"))
-DOCUMENT = json.loads(COEFFICIENTS.read_text(encoding="utf-8"))
+DOCUMENT_TEXT = COEFFICIENTS.read_text(encoding="utf-8")
+DOCUMENT = json.loads(DOCUMENT_TEXT)
 MODEL = GaitModel(DOCUMENT, path=COEFFICIENTS)
 
 
@@ -367,7 +367,7 @@ def test_coefficient_files(tmp_path, kind, valid_where, relative, layout, where,
     """A coefficient file changed slightly (rehashed, loaded with --allow-unreleased-values) or laid out anew
     answers `params`, `trajectory` and `validate`; one with a value replaced answers or gives one line.
     """
-    document = copy.deepcopy(DOCUMENT)
+    document = json.loads(DOCUMENT_TEXT)  # a fresh copy of DOCUMENT, a few times faster than copy.deepcopy
     if kind == "valid":
         allow = relative != 0.0
         if allow:
