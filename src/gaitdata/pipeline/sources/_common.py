@@ -35,6 +35,17 @@ def read_raw_csv(relative: str, **read_csv_kwargs) -> pd.DataFrame:
     return _PARSED[key].copy(deep=True)
 
 
+def verified_sha256(relative: str) -> str:
+    """The sha256 of a raw file, after checking the file against the manifest.
+
+    The key of a result derived from the file alone (`gaitdata.pipeline.sources.snyder1977.leg_proportions`):
+    the same verified bytes give the same result.
+    """
+    manifest = read_manifest()
+    verify_raw_file(relative, manifest=manifest)
+    return manifest[relative]
+
+
 def read_raw_text(relative: str) -> str:
     """Read a raw text file after checking its sha256."""
     return verify_raw_file(relative).read_text(encoding="utf-8")

@@ -17,7 +17,7 @@ from __future__ import annotations
 import pandas as pd
 
 from ...errors import RawDataIntegrityError
-from ._common import read_raw_csv
+from ._common import read_raw_csv, verified_sha256
 
 __all__ = [
     "CITATION",
@@ -126,7 +126,19 @@ def leg_proportions() -> pd.DataFrame:
     RawDataIntegrityError
         If a measure is missing for some sex x age group, or given twice.
     """
-    long = group_means()
+    # Asked for dozens of times per document build (the adult leg rule): derived once per verified file.
+    digest = verified_sha256(RAW_FILE)
+    if digest not in _PROPORTIONS:
+        _PROPORTIONS[digest] = _leg_proportions(group_means())
+    return _PROPORTIONS[digest].copy(deep=True)
+
+
+#: `leg_proportions` by the sha256 of `RAW_FILE` (checked against the manifest at every call).
+_PROPORTIONS: dict[str, pd.DataFrame] = {}
+
+
+def _leg_proportions(long: pd.DataFrame) -> pd.DataFrame:
+    """`leg_proportions` of the table `group_means` read."""
     keys = ["sex", "age_years_mid"]
     if long.duplicated(["measure", *keys]).any():
         raise RawDataIntegrityError(
