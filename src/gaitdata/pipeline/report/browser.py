@@ -311,8 +311,9 @@ def _machine_roots(build: Path) -> list[Path]:
 def _screenshot(driver, view: View, height: int, path: Path) -> Path:
     clip = {"x": 0, "y": 0, "width": view.width_px, "height": min(max(height, 1), SCREENSHOT_MAX_HEIGHT_PX),
             "scale": 1}
+    # optimizeForSpeed: a faster PNG encoding (a larger file, the same pixels)
     shot = driver.execute_cdp_cmd("Page.captureScreenshot", {"format": "png", "captureBeyondViewport": True,
-                                                             "clip": clip})
+                                                             "clip": clip, "optimizeForSpeed": True})
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_bytes(base64.b64decode(shot["data"]))
     return path
@@ -385,13 +386,19 @@ def _check_page(driver, page: Path, build: Path, screenshots: Path | None, views
     t0 = time.perf_counter()
     report = PageReport(str(page.relative_to(build)))
     for number, view in enumerate(views):
-        _apply_view(driver, view)
-        driver.get_log("browser"), driver.get_log("performance")  # drop what the previous load left
-        driver.get(page.resolve().as_uri())
         if number == 0:
+            # The page is loaded once, in the first view: the others lay the loaded page out again at their
+            # width and media (as a resized window or a print preview does); a blank page first, so that the
+            # view is not applied to the previous (often long) page for nothing.
+            driver.get("about:blank")
+            _apply_view(driver, view)
+            driver.get_log("browser"), driver.get_log("performance")  # drop what the previous load left
+            driver.get(page.resolve().as_uri())
             _static_checks(driver, report, page, build)
             if axe is not None:
                 _accessibility(driver, report, axe)
+        else:
+            _apply_view(driver, view)
         _layout(driver, report, view)
         if screenshots is not None:
             name = page.stem if page.parent == build else f"{page.parent.name}_{page.stem}"
