@@ -214,14 +214,20 @@ def test_the_tidy_check_finds_lists_and_missing_units():
                                         ["step_frequency_steps_per_s"])
 
 
-def test_the_validation_section_is_the_benchmark(tmp_path, page_tables):
+def test_the_validation_section_is_the_benchmark(tmp_path, page_tables, monkeypatch):
     """On one data set (the whole benchmark takes minutes): the CSV, the counts and every row are the package's."""
     from gaitdata.pipeline import validation
     from gaitdata.pipeline.report import validation_summary
 
+    # the package's rows as compute() got them from validation_rows (computed once: they take seconds)
+    calls, validation_rows = [], validation.validation_rows
+    monkeypatch.setattr(validation, "validation_rows",
+                        lambda *args, **kwargs: calls.append((args, kwargs, validation_rows(*args, **kwargs)))
+                        or calls[-1][2])
     summary, error = validation_summary.compute(tmp_path, datasets=["oberg1994"])
     assert error is None
-    expected = validation.summary_table(validation.validation_rows(["oberg1994"]))
+    assert [(args, kwargs) for args, kwargs, _ in calls] == [((["oberg1994"],), {})]
+    expected = validation.summary_table(calls[0][2])
     assert len(summary) == len(expected) > 0
     written = list(csv.DictReader((tmp_path / "tables" / "validation_summary.csv").open(encoding="utf-8")))
     assert [r["quantity"] for r in written] == expected["quantity"].tolist()
