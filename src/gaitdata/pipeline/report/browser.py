@@ -4,7 +4,8 @@
 every notebook page (``html/*.html``) in Debian's Chromium through its ChromeDriver (Selenium),
 with no network (every host name resolves to nothing and every connection goes to a closed
 proxy), in each of `VIEWS` -- a desktop window (1280 px), a phone (390 px, mobile emulation) and
-print media at the printable width of A4 paper -- and reports for each page:
+print media at the printable width of A4 paper; a page is loaded once, in the first view, and laid
+out again in each other one (as a resized window or a print preview does) -- and reports for each page:
 
 - a link that does not resolve (a missing file of the build, a missing ``#anchor``, or any
   link off the build: the report must work offline);
