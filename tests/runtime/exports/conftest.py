@@ -1,7 +1,7 @@
 """Compiling the generated C in tests (fixture ``cc``): the system compiler, installed from Debian when missing.
 
-Also the compact tables of the presets' mannequins (``compact_adult_180cm``, ``compact_child_115cm``): the C
-controller and C table tests read the same ones, built once per test run (`run_once`, a few CPU-seconds each).
+The compact tables of the presets' mannequins (``compact_adult_180cm``, ``compact_child_115cm``), which the C
+controller and C table tests read, are tests/runtime/conftest.py's (test_compact_table.py checks them too).
 """
 
 from __future__ import annotations
@@ -12,6 +12,7 @@ import subprocess
 from pathlib import Path
 from types import SimpleNamespace
 
+import numpy as np
 import pytest
 
 from gaitdata.exports.c_source import C_FLAGS
@@ -56,24 +57,6 @@ def run(executable: Path, text: str = "", *, timeout: float = 120) -> str:
     result = subprocess.run([str(executable)], input=text, capture_output=True, text=True, timeout=timeout)
     assert result.returncode == 0 and not result.stderr.strip(), result.stderr[-4000:]
     return result.stdout
-
-
-@pytest.fixture(scope="session")
-def compact_adult_180cm(model, run_once):
-    """The compact table of the 1.80 m adult (the presets' adult mannequin; not the default adult's height)."""
-    from gaitdata.controller import build_compact_table
-
-    return run_once("compact-adult-180cm",
-                    lambda directory: build_compact_table(model, population="adult", height_cm=180.0))
-
-
-@pytest.fixture(scope="session")
-def compact_child_115cm(model, run_once):
-    """The compact table of the 1.154 m child (the presets' child mannequin)."""
-    from gaitdata.controller import build_compact_table
-
-    return run_once("compact-child-115cm",
-                    lambda directory: build_compact_table(model, population="child", height_cm=115.4))
 
 
 @pytest.fixture(scope="session")
@@ -134,11 +117,12 @@ def run_python(table, history) -> list:
     return rows
 
 
-def run_c(program: Path, history) -> list:
-    """The history through the compiled driver: one row per tick (status first)."""
-    rows = []
-    for line in run(program, history_text(history), timeout=600).splitlines():
-        parts = line.split()
-        if parts and parts[0].lstrip("-").isdigit():
-            rows.append([float(p) for p in parts])
-    return rows
+def run_c(program: Path, history) -> np.ndarray:
+    """The history through the compiled driver: one row per tick (status first), as an array.
+
+    The tick lines are those whose first word is an integer (the status); numpy's parser reads them (a Python
+    ``float`` per number took about 4 CPU-s over the 200,000 ticks of the C controller's histories, per build).
+    """
+    lines = [line for line in run(program, history_text(history), timeout=600).splitlines()
+             if line.split(None, 1)[:1] and line.split(None, 1)[0].lstrip("-").isdigit()]
+    return np.loadtxt(lines, ndmin=2)
