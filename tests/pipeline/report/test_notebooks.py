@@ -249,7 +249,9 @@ def test_a_failing_cell_is_named_and_the_previous_build_is_kept(tmp_path):
     assert error.notebook == "bad.ipynb" and error.cell_index == 2
     assert error.first_line == "# a comment first"
     assert "bad.ipynb" in str(error) and "cell 2" in str(error) and "ValueError: broken on purpose" in str(error)
-    assert lines[0].startswith("[1/2] ok.ipynb") and "FAILED" in lines[1]
+    # a dead run's kernel directory in the machine's temporary directory is removed with a note first
+    progress = [line for line in lines if not line.startswith("note: removed ")]
+    assert progress[0].startswith("[1/2] ok.ipynb") and "FAILED" in progress[1]
     assert (final / "tables" / "previous.csv").read_text() == "kept\n"
     assert not (final / "tables" / "ok.csv").exists()
     assert leftovers(tmp_path) == []
