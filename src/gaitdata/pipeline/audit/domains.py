@@ -87,10 +87,20 @@ def knee_at_events_table() -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def domain_findings(eqs: pd.DataFrame) -> list[Finding]:
-    """``domains.table1.cycle_pct_reads`` and ``assumptions.table1.knee_zero_at_contact_and_heel_off``."""
-    slopes = cycle_pct_slope_table(eqs)
-    knee = knee_at_events_table()
+def domain_findings(eqs: pd.DataFrame, *, slopes: pd.DataFrame | None = None,
+                    knee: pd.DataFrame | None = None) -> list[Finding]:
+    """``domains.table1.cycle_pct_reads`` and ``assumptions.table1.knee_zero_at_contact_and_heel_off``.
+
+    Parameters
+    ----------
+    eqs : pandas.DataFrame
+        The published equations (`gaitdata.pipeline.audit._shared.equations`).
+    slopes, knee : pandas.DataFrame, optional
+        `cycle_pct_slope_table` ``(eqs)`` and `knee_at_events_table` ``()`` when the caller has them
+        (the audit shows both as evidence; computed here otherwise).
+    """
+    slopes = cycle_pct_slope_table(eqs) if slopes is None else slopes
+    knee = knee_at_events_table() if knee is None else knee
     names = ", ".join(slopes["parameter"])
     reads = Finding(
         "domains.table1.cycle_pct_reads", "warning", f"Table 1 / {names}",

@@ -143,13 +143,15 @@ def _compute(include_recovery: bool) -> AuditResult:
     violations, domains = physical.physical_tables(eqs, recovery)
     coefficient_rows, values = coefficients.coefficient_tables(eqs, model, recovery, walk)
     running_tables = running.running_tables(run)
+    # once for the findings and the evidence tables: the slopes refit the adults' walking (~1 CPU-s)
+    slopes, knee = read_domains.cycle_pct_slope_table(eqs), read_domains.knee_at_events_table()
     findings = (units.unit_findings(unit_tables, eqs)
                 + walking.walking_findings(walking_tables, recovery)
                 + physical.physical_findings(violations, domains)
                 + running.running_findings(running_tables, eqs, recovery, walk)
                 + recovery_findings.recovery_findings(recovery, note)
                 + recovery_findings.walking_read_findings(recovery, eqs, walk, leg)
-                + read_domains.domain_findings(eqs)
+                + read_domains.domain_findings(eqs, slopes=slopes, knee=knee)
                 + timing.timing_findings(timing_offsets := timing.timing_offsets_table())
                 + claims.claim_findings(hip_reversals := claims.hip_reversals_table()))
     ids = [f.id for f in findings]
@@ -158,8 +160,8 @@ def _compute(include_recovery: bool) -> AuditResult:
     tables = {
         "coefficients": coefficient_rows, "values": values, **unit_tables,
         "walking_extrema": walk, **walking_tables, "physical": violations, "domains": domains,
-        **running_tables, "table1_cycle_pct_slopes": read_domains.cycle_pct_slope_table(eqs),
-        "knee_at_events": read_domains.knee_at_events_table(), "walking_timing_offsets": timing_offsets,
+        **running_tables, "table1_cycle_pct_slopes": slopes,
+        "knee_at_events": knee, "walking_timing_offsets": timing_offsets,
         "hip_reversals": hip_reversals,
     }
     if recovery is not None:

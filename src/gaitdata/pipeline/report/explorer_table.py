@@ -23,6 +23,7 @@ parameter (the page prints it).
 
 from __future__ import annotations
 
+import math
 import warnings
 
 import numpy as np
@@ -61,10 +62,10 @@ RUN_WEIGHT = "run_weight"
 
 
 def _round(values) -> list:
-    out = []
-    for v in np.asarray(values, dtype=float).ravel().tolist():
-        out.append(None if not np.isfinite(v) else float(f"{v:.{SIGNIFICANT_DIGITS}g}"))
-    return out
+    # math.isfinite on the Python floats: np.isfinite per scalar was half of the explorer page's build
+    form = f".{SIGNIFICANT_DIGITS}g"
+    return [float(format(v, form)) if math.isfinite(v) else None
+            for v in np.asarray(values, dtype=float).ravel().tolist()]
 
 
 def _params(model, speeds, **options):
