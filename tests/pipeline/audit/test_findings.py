@@ -304,6 +304,17 @@ def test_table1_cycle_pct_and_knee_zero_are_flagged(result):
     assert knee.severity == "warning" and (at_contact > 2).all()  # nobody's knee is straight at heel contact
 
 
+def test_domain_findings_are_made_from_the_evidence_tables_the_audit_shows(result):
+    """The two domain findings are those `domain_findings` makes from the slope and knee tables in the result."""
+    from gaitdata.pipeline.audit import _shared, domains
+
+    made = domains.domain_findings(_shared.equations(), slopes=result.table1_cycle_pct_slopes,
+                                   knee=result.knee_at_events)
+    assert made == [result.finding(f.id) for f in made]
+    assert [f.id for f in made] == ["domains.table1.cycle_pct_reads",
+                                    "assumptions.table1.knee_zero_at_contact_and_heel_off"]
+
+
 def test_children_s_extrema_are_later_than_adults_but_their_foot_off_is_not(result):
     offsets = result.walking_timing_offsets.set_index("parameter")
     extrema = offsets.drop(index="foot_off_pct")
