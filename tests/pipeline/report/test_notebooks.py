@@ -312,6 +312,20 @@ def test_every_warm_module_imports():
         importlib.import_module(name)
 
 
+def test_a_kernel_skips_only_the_warm_modules_its_notebook_does_not_import():
+    """`NOT_WARMED` names notebooks and warm-up modules that exist; the other notebooks warm every module."""
+    from gaitdata.pipeline.report import kernels
+
+    assert set(kernels.NOT_WARMED) <= set(reproduce.NOTEBOOKS)
+    for name, skipped in kernels.NOT_WARMED.items():
+        assert skipped and set(skipped) <= set(reproduce.WARM_MODULES)
+        assert kernels.warm_modules_for(name) == tuple(m for m in reproduce.WARM_MODULES if m not in skipped)
+        assert kernels.warm_modules_for(f"notebooks/{name}", ()) == ()
+    warmed_in_full = [n for n in reproduce.NOTEBOOKS if n not in kernels.NOT_WARMED]
+    assert warmed_in_full and all(kernels.warm_modules_for(n) == reproduce.WARM_MODULES for n in warmed_in_full)
+    assert kernels.warm_modules_for("trajectories.ipynb", ("numpy", "scipy.stats")) == ("numpy",)
+
+
 def test_cli_unknown_notebook_is_one_line(capsys):
     from gaitdata import cli
 

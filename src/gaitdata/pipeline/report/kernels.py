@@ -20,7 +20,8 @@ from pathlib import Path
 
 from ...errors import NotebookExecutionError
 
-__all__ = ["KERNEL_NAME", "WARM_MODULES", "Kernel", "execute_notebook", "cancel_pending_tasks"]
+__all__ = ["KERNEL_NAME", "WARM_MODULES", "NOT_WARMED", "warm_modules_for", "Kernel", "execute_notebook",
+           "cancel_pending_tasks"]
 
 KERNEL_NAME = "python3"
 
@@ -32,6 +33,24 @@ WARM_MODULES: tuple[str, ...] = (
     "gaitdata", "gaitdata.pipeline.report.figures.style", "gaitdata.pipeline.report.tables",
     "gaitdata.pipeline.models.walking",
 )
+
+#: Warm-up modules a notebook does not import (checked by running its code): its kernel skips them,
+#: since a module imported for nothing is CPU spent for nothing (``scipy.stats`` alone ~0.75 CPU-s).
+NOT_WARMED: dict[str, tuple[str, ...]] = {
+    "figures3_4_5_extrema_on_curves.ipynb": ("scipy.stats",),
+    "table1_joint_rows.ipynb": ("scipy.stats",),
+    "trajectories.ipynb": ("scipy.stats", "gaitdata.pipeline.report.tables"),
+}
+
+
+def warm_modules_for(notebook: str, warm_modules: Sequence[str] = WARM_MODULES) -> tuple[str, ...]:
+    """The modules of ``warm_modules`` the kernel of ``notebook`` (a file name) imports at start-up.
+
+    Every one, in order, but those `NOT_WARMED` lists for that notebook.
+    """
+    skipped = set(NOT_WARMED.get(Path(notebook).name, ()))
+    return tuple(m for m in warm_modules if m not in skipped)
+
 
 _ANSI = re.compile(r"\x1b\[[0-9;]*[A-Za-z]")
 

@@ -46,7 +46,7 @@ from ...errors import NotebookExecutionError, ReproduceError
 from .. import paths
 from . import build_directory
 from .index import write_index
-from .kernels import KERNEL_NAME, WARM_MODULES, Kernel, execute_notebook
+from .kernels import KERNEL_NAME, WARM_MODULES, Kernel, execute_notebook, warm_modules_for
 from .pages import convert_notebooks
 
 __all__ = [
@@ -156,8 +156,9 @@ def _execute_all(runnable: Sequence[str], *, nb_dir: Path, stage: Path, env: dic
     def start(number: int) -> Kernel | None:
         if number >= len(runnable):
             return None
+        # listed before it starts: stopped on any exit
         kernels.append(Kernel(env=env, cwd=nb_dir, socket_dir=socket_dir, number=number,
-                              warm_modules=warm_modules))  # listed before it starts: stopped on any exit
+                              warm_modules=warm_modules_for(runnable[number], warm_modules)))
         return kernels[-1].start()
 
     try:
@@ -249,7 +250,8 @@ def run_notebooks(order: Sequence[str] | None = None, *, build_dir: Path | str |
     html_report : bool
         Convert the executed notebooks to HTML and write ``index.html`` (default True).
     warm_modules : sequence of str
-        Modules each kernel imports at start-up, in a private namespace (`WARM_MODULES`).
+        Modules each kernel imports at start-up, in a private namespace (`WARM_MODULES`), but those a
+        notebook does not import (`gaitdata.pipeline.report.kernels.NOT_WARMED`).
     validation : bool
         Run the validation benchmark for the index's validation section (default True;
         `gaitdata.pipeline.report.validation_summary.compute`).
