@@ -102,6 +102,23 @@ class _Terminated(BaseException):
 
 #: Signals that end a run cleanly (temporary files removed, old files kept), with their exit status
 #: (128 + the signal's number, as the shell reports a process killed by it) and what the message says.
+#: Commands that check documents with jsonschema (``reproduce`` through nbformat too).
+_JSONSCHEMA_COMMANDS = frozenset({"validate", "export", "reproduce"})
+
+
+def _prepare_own_process(command: str | None) -> None:
+    """What only a process that is this command may do: jsonschema without its IRI grammar (~2.4 CPU-s).
+
+    See `gaitdata.pipeline._jsonschema`; a caller of `main` in its own process keeps its jsonschema.
+    """
+    if command in _JSONSCHEMA_COMMANDS:
+        try:
+            from ..pipeline._jsonschema import import_for_a_command
+        except ImportError:  # an install without the pipeline: no jsonschema to import
+            return
+        import_for_a_command()
+
+
 _ENDING_SIGNALS = {signal.SIGTERM: (143, "terminated"), signal.SIGHUP: (129, "hung up")}
 
 
@@ -152,6 +169,8 @@ def main(argv: list[str] | None = None) -> int:
     _tolerant_streams()
     try:
         words = sys.argv[1:] if argv is None else argv
+        if argv is None:  # this process's own command line (the console script, ``python -m gaitdata``)
+            _prepare_own_process(command_of(words))
         # Only the command that runs is imported; without one (`--help`, a typo) every command is listed.
         parser = build_parser(command=command_of(words))
         args = parser.parse_args(words)
