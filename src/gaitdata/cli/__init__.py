@@ -114,7 +114,7 @@ def _prepare_own_process(command: str | None) -> None:
     if command in _JSONSCHEMA_COMMANDS:
         try:
             from ..pipeline._jsonschema import import_for_a_command
-        except ImportError:  # an install without the pipeline: no jsonschema to import
+        except (ImportError, PipelineUnavailableError):  # no pipeline here: the command checks without jsonschema
             return
         import_for_a_command()
 
