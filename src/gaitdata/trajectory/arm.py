@@ -93,13 +93,14 @@ class ArmSwing:
     hip_cycle_mean : callable
         ``hip_cycle_mean(located)``: the hip's cycle mean (deg) at one speed (a constant-speed
         `SpeedIndex`), as the planner evaluates the hip there.
-    constant_index : callable
-        ``constant_index(node)``: the constant-speed `SpeedIndex` of a grid node.
+    node_cycle_means : callable
+        ``node_cycle_means(gait)``: the hip's cycle mean before the standing amplitude (deg) at
+        every grid node, (G,), of that gait (None: the plan's blended hip).
     """
 
-    def __init__(self, plan, factor: float, hip_cycle_mean, constant_index):
+    def __init__(self, plan, factor: float, hip_cycle_mean, node_cycle_means):
         self.plan, self.factor = plan, factor
-        self._hip_cycle_mean, self._constant_index = hip_cycle_mean, constant_index
+        self._hip_cycle_mean, self._node_cycle_means = hip_cycle_mean, node_cycle_means
         grid, breaks = plan.grid_mps, plan.break_nodes
         self._values = plan.gait_arm or {None: plan.arm}
         self._tables = {g: {name: _table(values[name], grid, breaks) for name in ARM_PARAMETERS}
@@ -186,11 +187,9 @@ class ArmSwing:
     def _make_centre_tables(self) -> tuple[dict, Interpolant | float | None]:
         """Each gait's centre table (gait -> interpolant) and the two-gait ``defect`` (None for one gait)."""
         plan = self.plan
-        nodes = [self._constant_index(i) for i in range(plan.grid_mps.size)]
 
         def centre(values, gait):
-            means = np.array([self._hip_cycle_mean(node, gait, raw=True) for node in nodes])
-            return values["shoulder_offset_deg"] + values["shoulder_gain_ratio"] * means
+            return values["shoulder_offset_deg"] + values["shoulder_gain_ratio"] * self._node_cycle_means(gait)
 
         own = {gait: centre(values, gait) for gait, values in self._values.items()}
         defect = None

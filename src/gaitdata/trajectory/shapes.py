@@ -317,10 +317,13 @@ def curvature_corrections(pieces, widths, rises) -> tuple[np.ndarray, np.ndarray
 
 
 def corrected_pieces(coefficients, a0, a1) -> np.ndarray:
-    """Cubic pieces in deg (4, K, m) with the curvature corrections ``A0 p + A1 q`` of each segment added."""
-    basis = correction_basis()
-    return (np.asarray(coefficients, dtype=float) + np.asarray(a0)[None, :, None] * basis[0][:, None, :]
-            + np.asarray(a1)[None, :, None] * basis[1][:, None, :])
+    """Cubic pieces in deg (4, ..., K, m) with the curvature corrections ``A0 p + A1 q`` of each segment added.
+
+    ``a0``, ``a1``: (..., K), as `curvature_corrections` gives them (leading axes: independent cycles).
+    """
+    a0, a1 = np.asarray(a0), np.asarray(a1)
+    basis = correction_basis().reshape((2, 4) + (1,) * a0.ndim + (-1,))
+    return np.asarray(coefficients, dtype=float) + a0[None, ..., None] * basis[0] + a1[None, ..., None] * basis[1]
 
 
 def chain_pieces(chain: "ShapeChain", joint: str, coordinate, rotation: int) -> np.ndarray:
