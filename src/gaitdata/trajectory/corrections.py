@@ -18,7 +18,7 @@ import numpy as np
 from .layout import FusedInterpolant, Interpolant
 from .shapes import curvature_corrections
 
-__all__ = ["BLOCK_NODES", "CorrectionBlocks"]
+__all__ = ["BLOCK_NODES", "CorrectionBlocks", "ChainSteps"]
 
 #: Grid nodes computed at once (the memory of one block's pieces: 4 x 512 x K x 50 floats).
 BLOCK_NODES = 512
@@ -55,7 +55,7 @@ class CorrectionBlocks:
         self.table = np.zeros((len(self.terms) * 2, nodes * count))
         self.fused = FusedInterpolant.over(self.table, len(self.terms), 2)
         self.done = np.zeros(-(-nodes // BLOCK_NODES), dtype=bool)
-        self._chains = {g: _ChainSteps(plan.gaits[g], joint) for g in self.weights}
+        self._chains = {g: ChainSteps(plan.gaits[g], joint) for g in self.weights}
 
     def covering(self, index) -> FusedInterpolant:
         """(A0, A1) with every node of the grid intervals ``index`` (int or array) computed."""
@@ -86,7 +86,7 @@ class CorrectionBlocks:
         self.done[start // BLOCK_NODES:-(-stop // BLOCK_NODES)] = True
 
 
-class _ChainSteps:
+class ChainSteps:
     """One gait's shape pieces of one joint along its chain, rotated to the targets: `shapes.chain_pieces` by look-up.
 
     ``chain_pieces`` rotates the chain's table and takes the templates k and k + 1 of every node

@@ -22,7 +22,7 @@ import numpy as np
 from ..scaling import G_MPS2
 from .arm import ArmSwing, check_shoulder
 from .control_points import STANDING_POSE_DEG
-from .corrections import CorrectionBlocks
+from .corrections import ChainSteps, CorrectionBlocks
 from .layout import (
     PIECES,
     Chunk,
@@ -39,7 +39,6 @@ from .output import COLUMNS
 from .planner import SpeedPlan, lerp
 from .shapes import (
     blend_weight,
-    chain_pieces,
     corrected_pieces,
     correction_basis,
     cubic_in_place,
@@ -57,8 +56,8 @@ _SHOULDER_ROWS = (COLUMNS.index("shoulder_left_deg"), COLUMNS.index("shoulder_ri
 _MAX_GAIT_RUNS = 32
 #: `correction_basis` as rows (p's four coefficients, then q's) of the pieces, for one look-up per sample.
 _CORRECTION_BASIS = np.ascontiguousarray(correction_basis().reshape(8, PIECES))
-#: Grid nodes whose cycles are evaluated together (`PlanEvaluator.node_hip_cycle_means_deg`): about 6 MB a block.
-_NODE_BLOCK = 1024
+#: Grid nodes whose cycles are evaluated together (`PlanEvaluator.node_hip_cycle_means_deg`): 4 x 512 x K x 50 floats.
+_NODE_BLOCK = 512
 
 
 class PlanEvaluator:
@@ -92,6 +91,7 @@ class PlanEvaluator:
         self._lookup: dict | None = None
         self._shapes: dict | None = None
         self._corrections: dict = {}
+        self._chain_steps: dict = {}   # (gait, joint) -> `ChainSteps` (`_blended_pieces_at`)
         self._cycles: dict = {}     # (joint, grid interval, weight, run weight) -> `_cycle_pieces` (constant chunks)
         # The stride frequency only enters the phase through its integral, which is C1 with a
         # linear stride frequency already; the run weight and the template coordinates, which the
@@ -346,10 +346,10 @@ class PlanEvaluator:
             reached = w_g > 0.0
             if g not in plan.gaits or not reached.any():
                 continue
-            tables = plan.gaits[g]
-            coord = lerp(tables.coordinate, index, weight)
-            # target segment i <- template (i + r)
-            pieces = chain_pieces(tables.chain, joint, coord, tables.rotation[joint])
+            chain = self._chain_steps.get((g, joint))
+            if chain is None:
+                chain = self._chain_steps[g, joint] = ChainSteps(plan.gaits[g], joint)
+            pieces = chain.pieces(lerp(plan.gaits[g].coordinate, index, weight))   # target segment order
             pieces *= w_g[:, None, None]
             np.add(total, pieces, out=total, where=reached[:, None, None])
         return total
