@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from gaitdata import trajectory as tr
-from gaitdata.trajectory.corrections import BLOCK_NODES, CorrectionBlocks, _ChainSteps
+from gaitdata.trajectory.corrections import BLOCK_NODES, CorrectionBlocks, ChainSteps
 from gaitdata.trajectory.kernels import PlanEvaluator
 from gaitdata.trajectory.layout import Interpolant
 from gaitdata.trajectory.shapes import chain_pieces, correction_basis, cubic_in_place, curvature_corrections
@@ -93,8 +93,8 @@ def test_the_fused_corrections_add_the_separate_look_ups_bit_for_bit(plan):
 @pytest.mark.parametrize("gait", ["walk", "run"])
 @pytest.mark.parametrize("joint", ["hip", "knee"])
 def test_the_chain_s_table_and_steps_give_chain_pieces_bit_for_bit(plan, joint, gait):
-    """`_ChainSteps.pieces` (gathered from a table and its steps made once) is `chain_pieces` at every node."""
+    """`ChainSteps.pieces` (gathered from a table and its steps made once) is `chain_pieces` at every node."""
     tables = plan.gaits[gait]
     coordinate = np.concatenate([tables.coordinate, [0.0, 0.5, tables.chain.speed_hat.size - 1.0]])
     expected = chain_pieces(tables.chain, joint, coordinate, tables.rotation[joint])
-    assert np.array_equal(_ChainSteps(tables, joint).pieces(coordinate), expected)
+    assert np.array_equal(ChainSteps(tables, joint).pieces(coordinate), expected)
