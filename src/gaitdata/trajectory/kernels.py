@@ -56,6 +56,8 @@ _SHOULDER_ROWS = (COLUMNS.index("shoulder_left_deg"), COLUMNS.index("shoulder_ri
 _MAX_GAIT_RUNS = 32
 #: `correction_basis` as rows (p's four coefficients, then q's) of the pieces, for one look-up per sample.
 _CORRECTION_BASIS = np.ascontiguousarray(correction_basis().reshape(8, PIECES))
+#: Where a plan keeps its `CorrectionBlocks` (gait, joint -> blocks), shared by its evaluators.
+_CORRECTIONS_ATTRIBUTE = "_correction_blocks"
 #: Grid nodes whose cycles are evaluated together (`PlanEvaluator.node_hip_cycle_means_deg`): 4 x 512 x K x 50 floats.
 _NODE_BLOCK = 512
 
@@ -90,7 +92,10 @@ class PlanEvaluator:
         self._gait_joints: dict | None = None
         self._lookup: dict | None = None
         self._shapes: dict | None = None
-        self._corrections: dict = {}
+        # The corrections depend on the plan alone, and a table build evaluates one plan a few dozen
+        # times (its fits and checks, one evaluator each): they are kept on the plan, as the arm's
+        # centre tables are (`gaitdata.trajectory.arm`), each block computed once.
+        self._corrections: dict = vars(plan).setdefault(_CORRECTIONS_ATTRIBUTE, {})
         self._chain_steps: dict = {}   # (gait, joint) -> `ChainSteps` (`_blended_pieces_at`)
         self._cycles: dict = {}     # (joint, grid interval, weight, run weight) -> `_cycle_pieces` (constant chunks)
         # The stride frequency only enters the phase through its integral, which is C1 with a
