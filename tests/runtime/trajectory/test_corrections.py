@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from gaitdata import trajectory as tr
-from gaitdata.trajectory.corrections import BLOCK_NODES, CorrectionBlocks, ChainSteps
+from gaitdata.trajectory.corrections import BLOCK_NODES, ChainSteps, CorrectionBlocks
 from gaitdata.trajectory.kernels import PlanEvaluator
 from gaitdata.trajectory.layout import Interpolant
 from gaitdata.trajectory.shapes import chain_pieces, correction_basis, cubic_in_place, curvature_corrections
