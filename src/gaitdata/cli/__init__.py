@@ -100,8 +100,6 @@ class _Terminated(BaseException):
         self.signum = signum
 
 
-#: Signals that end a run cleanly (temporary files removed, old files kept), with their exit status
-#: (128 + the signal's number, as the shell reports a process killed by it) and what the message says.
 #: Commands that check documents with jsonschema (``reproduce`` through nbformat too).
 _JSONSCHEMA_COMMANDS = frozenset({"validate", "export", "reproduce"})
 
@@ -119,6 +117,8 @@ def _prepare_own_process(command: str | None) -> None:
         import_for_a_command()
 
 
+#: Signals that end a run cleanly (temporary files removed, old files kept), with their exit status
+#: (128 + the signal's number, as the shell reports a process killed by it) and what the message says.
 _ENDING_SIGNALS = {signal.SIGTERM: (143, "terminated"), signal.SIGHUP: (129, "hung up")}
 
 
