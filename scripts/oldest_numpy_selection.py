@@ -18,7 +18,9 @@ module, the text of each executable line that no in-process runtime test execute
 the check survives edits elsewhere in the file). It keeps the file's ``lines_only_outside_the_wheel``:
 lines that run in the checkout only, where pandas, jsonschema and the pipeline are installed
 (``to_frame``, ``validate``'s schema check, the pipeline's commands, the checkout's data/fitted path),
-which the outer run executes on the lock's numpy.
+which the outer run executes on the lock's numpy; it chooses no test for those (`outside_the_wheel`).
+It prints the chosen tests that add the most CPU seconds and the lines only they execute (`dearest`):
+where a small test of the same lines would pay most.
 
 tests/runtime/test_wheel.py runs the chosen tests on the oldest numpy under coverage and fails when a
 runtime line is neither executed there nor listed here: new runtime code without a chosen test, or a
@@ -255,6 +257,42 @@ def never_executed(executed: dict[str, set], source_root: Path) -> dict[str, lis
     return out
 
 
+def outside_the_wheel(listed: dict[str, list[str]], source_root: Path) -> set:
+    """The (module, line) of each line whose text ``lines_only_outside_the_wheel`` lists for its module.
+
+    The wheel's venv cannot run them (pandas, jsonschema, the pipeline, the checkout), so no chosen test
+    need execute them: choosing a test for them would pay for what the oldest numpy's run skips. Matched
+    by text, as the check counts them; a text listed for lines that the wheel does run is still caught
+    there (the check allows each listed text only as often as it is listed).
+    """
+    out = set()
+    for module, texts in listed.items():
+        path = source_root / Path(module).relative_to("gaitdata")
+        if path.is_file():
+            wanted = set(texts)
+            for number, text in enumerate(path.read_text(encoding="utf-8").splitlines(), start=1):
+                if text.strip() in wanted:
+                    out.add((module, number))
+    return out
+
+
+def dearest(chosen: list[str], per_test: dict[str, set], costs: Costs, wanted: set, count: int = 12) -> list:
+    """The chosen tests that add the most CPU seconds, each with the wanted lines no other chosen test executes.
+
+    (seconds the test adds to the chosen set -- its own and the shared things only it needs --, test,
+    [(module, line)]), dearest first: where a small test of the same lines would pay most.
+    """
+    total, by_line = costs.of(chosen), collections.defaultdict(set)
+    for test in chosen:
+        for line in per_test[test] & wanted:
+            by_line[line].add(test)
+    rows = []
+    for test in chosen:
+        alone = sorted(line for line in per_test[test] & wanted if by_line[line] == {test})
+        rows.append((total - costs.of([t for t in chosen if t != test]), test, alone))
+    return sorted(rows, key=lambda row: (-row[0], row[1]))[:count]
+
+
 def _previous() -> dict:
     """The committed file (empty when there is none)."""
     return json.loads(OUT.read_text(encoding="utf-8")) if OUT.is_file() else {}
@@ -274,7 +312,8 @@ def main(argv: list[str] | None = None) -> int:
         costs = read_costs(directory)
     # the layer test runs whole there (a static walk of the package); the choice is among the runtime tests
     per_test = {t: lines for t, lines in per_test.items() if t.startswith("tests/runtime/")}
-    wanted = set().union(*per_test.values())
+    kept = _previous().get("lines_only_outside_the_wheel", {})
+    wanted = set().union(*per_test.values()) - outside_the_wheel(kept, REPO / "src" / "gaitdata")
     chosen, search = choose(per_test, costs, wanted)
     greedy = choose_greedily(per_test, costs, wanted)
     import numpy
@@ -293,13 +332,17 @@ def main(argv: list[str] | None = None) -> int:
         "tests": chosen,
         "lines_no_test_executes": never_executed(executed, REPO / "src" / "gaitdata"),
         # kept from the file: what the wheel's venv cannot run (tests/runtime/test_wheel.py says when one is missing)
-        "lines_only_outside_the_wheel": _previous().get("lines_only_outside_the_wheel", {}),
+        "lines_only_outside_the_wheel": kept,
     }
     OUT.write_text(json.dumps(document, indent=1, sort_keys=True) + "\n", encoding="utf-8")
     measured = document["measured"]
     print(f"{len(chosen)} of {len(costs.own)} tests ({measured['seconds_chosen']} of {measured['seconds_all']} CPU-s "
           f"measured; the greedy cover {measured['seconds_greedy_choice']} CPU-s with {len(greedy)} tests; "
           f"{search['message']}) execute all {len(wanted)} runtime lines -> {OUT}")
+    print("the chosen tests that add the most CPU-s (and the lines only they execute among the chosen):")
+    for seconds, test, alone in dearest(chosen, per_test, costs, wanted):
+        lines = ", ".join(f"{module}:{line}" for module, line in alone[:4]) + (" ..." if len(alone) > 4 else "")
+        print(f"  {seconds:6.2f} {test}  [{len(alone)} lines: {lines}]")
     return 0
 
 

@@ -1,0 +1,166 @@
+"""A small compact table (the walk to 1.6 m/s, 1 deg): its reader, its files and the `table` command that writes it.
+
+The default tables' accuracy is tests/runtime/test_compact_table.py's (and their C twins the exports'); these
+check what does not depend on the table's size -- the reader's reads and derivatives, the stride rule below
+``v_lo``, the envelope, the files -- on a table that builds in a fraction of a second, so that the wheel's
+run on the oldest numpy executes those lines cheaply (tests/runtime/oldest_numpy.json). Its build's own error
+figure (`compact_error_deg`, 2000 speeds x 1024 phases: ~2.5 CPU-s whatever the table's size) is taken
+coarsely here (64 phases, the mid-points, 50 even speeds): no check below reads that figure's value.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import functools
+import json
+
+import numpy as np
+import pytest
+
+from gaitdata.cli import main
+from gaitdata.controller import GaitController, build_compact_table, compact
+from gaitdata.controller.compact import ENVELOPE_STEP_DEG
+from gaitdata.exports import write_table
+from gaitdata.trajectory.output import JOINTS
+
+#: The small table: the walk up to this speed (m/s), within this of the planner at the refinement checks (deg).
+TOP_MPS, TOLERANCE_DEG = 1.6, 1.0
+
+
+@contextlib.contextmanager
+def _coarse_error_check():
+    """`build_compact_table`'s error figure taken at 64 phases, the mid-points and 50 even speeds (see the module)."""
+    coarse = functools.partial(compact.compact_error_deg, phase_points=64, inside=1, even_speeds=50)
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(compact, "compact_error_deg", coarse)
+        yield
+
+
+@pytest.fixture(scope="module")
+def small(model):
+    """The default adult's compact table to `TOP_MPS` within `TOLERANCE_DEG` (about ten speed nodes)."""
+    with _coarse_error_check():
+        return build_compact_table(model, max_speed_mps=TOP_MPS, tolerance_deg=TOLERANCE_DEG)
+
+
+def _speeds(table) -> list:
+    """Speeds inside the standing blend, the walk, on a node, and the top (the last interval's end)."""
+    lowest = table.lowest_speed_mps
+    return [0.3 * lowest, 0.8 * lowest, lowest, 0.5 * (lowest + TOP_MPS), float(table.speeds_mps[-2]),
+            1.37, table.top_speed_mps]
+
+
+def test_the_reader_equals_the_vectorised_evaluation_and_stands_at_zero(small):
+    """Per tick as on the grid, in the standing blend, the walk, on a node and at the top; speed 0 stands."""
+    reader = small.reader()
+    speeds, phases = _speeds(small), [0.0, 0.13, 0.5, 0.77]
+    grid = small.evaluate(speeds, phases)
+    for n, v in enumerate(speeds):
+        for m, p in enumerate(phases):
+            assert reader.angles(v, p) == pytest.approx([grid[f"{j}_deg"][n, m] for j in JOINTS], abs=1e-9)
+    assert reader.angles(0.0, 0.3) == [0.0] * 6 and reader.stride_frequency_hz(0.0) == 0.0
+    assert reader.top_speed_mps == small.top_speed_mps == pytest.approx(TOP_MPS, rel=1e-6)
+    assert small.info["tolerance_deg"] == TOLERANCE_DEG and small.speeds_mps.size < 20
+
+
+def test_the_readers_motion_is_its_angles_and_their_derivatives(small):
+    """`CompactReader.motion`: the angle and its five partial derivatives, below and above ``v_lo`` (by differences)."""
+    reader = small.reader()
+    lowest = small.lowest_speed_mps
+    h_phase, h_speed = 1e-5, 1e-6
+
+    def angles(v, p):
+        return np.array(reader.angles(v, p))
+
+    def by_speed(f, v, p):
+        return (np.array(f(v + h_speed, p)) - np.array(f(v - h_speed, p))) / (2 * h_speed)
+
+    for v, p in ((0.4 * lowest, 0.21), (0.5 * (lowest + TOP_MPS) + 0.013, 0.64)):
+        value, d_phase, d_phase2, d_speed, d_cross, d_speed2 = map(np.array, reader.motion(v, p))
+        scale = np.abs(value).max() + 1.0
+        assert value == pytest.approx(angles(v, p), abs=1e-9)
+        assert d_phase == pytest.approx((angles(v, p + h_phase) - angles(v, p - h_phase)) / (2 * h_phase),
+                                        abs=1e-4 * scale)
+        step = 1e-4
+        assert d_phase2 == pytest.approx((angles(v, p + step) - 2 * angles(v, p) + angles(v, p - step)) / step ** 2,
+                                         abs=1e-2 * scale)
+        assert d_speed == pytest.approx(by_speed(angles, v, p), abs=1e-4 * scale)
+        assert d_cross == pytest.approx(by_speed(lambda s, q: reader.motion(s, q)[1], v, p), abs=1e-3 * scale)
+        assert d_speed2 == pytest.approx(by_speed(lambda s, q: reader.motion(s, q)[3], v, p), abs=1e-3 * scale)
+        assert np.abs(d_phase).max() > 10.0      # a moving gait, not zeros compared with zeros
+
+
+def test_stride_frequency_is_linear_below_the_lowest_speed_and_the_length_its_rest_value_there(small):
+    """Below ``v_lo``: ``f(v_lo) v / v_lo``, the length ``v_lo / f(v_lo)``; above, ``v / f(v)``, f near the plan's."""
+    reader, lowest = small.reader(), small.lowest_speed_mps
+    at_lowest = reader.stride_frequency_hz(lowest)
+    assert reader.stride_frequency_hz(0.5 * lowest) == pytest.approx(0.5 * at_lowest, rel=1e-12)
+    rest = reader.stride_length_m(0.0)
+    assert rest == pytest.approx(lowest / at_lowest, rel=1e-12) and reader.stride_length_m(0.7 * lowest) == rest
+    for v in (1.0, 1.37, small.top_speed_mps):
+        frequency = reader.stride_frequency_hz(v)
+        assert reader.stride_length_m(v) == pytest.approx(v / frequency, rel=1e-12)
+        assert frequency == pytest.approx(np.interp(v, small.plan.grid_mps, small.plan.stride_frequency_hz), rel=1e-3)
+
+
+def test_the_envelope_holds_the_curves_and_is_whole_steps(small):
+    """At every speed the angles over a cycle lie in the envelope there; it is stored as int16 counts of its step."""
+    reader = small.reader()
+    speeds = np.linspace(0.0, small.top_speed_mps, 97)
+    grid = small.evaluate(speeds, np.arange(256) / 256)
+    for n, v in enumerate(speeds.tolist()):
+        low, high = reader.envelope_deg(v)
+        for k, joint in enumerate(JOINTS):
+            assert low[k] <= grid[f"{joint}_deg"][n].min() and grid[f"{joint}_deg"][n].max() <= high[k], (v, joint)
+    low_codes, high_codes = small.envelope_codes()
+    assert low_codes.dtype == np.int16 and np.array_equal(low_codes * ENVELOPE_STEP_DEG, small.envelope_low_deg)
+    assert np.array_equal(high_codes * ENVELOPE_STEP_DEG, small.envelope_high_deg)
+
+
+def test_gait_controller_reads_the_compact_table_at_its_speed_and_phase(small):
+    """GaitController(table=compact): every tick's angles are the reader's at the tick's speed and phase.
+
+    The carrier speeds up at 2 m/s^2 to 1.2 m/s and keeps it (a jump from standing would be a fault).
+    """
+    controller = GaitController(table=small, speed_filter_hz=None)
+    reader = small.reader()
+    for n in range(1, 1001):
+        tick = controller.update(0.002, speed_mps=min(1.2, 0.004 * n))
+        assert list(tick[3:9]) == pytest.approx(reader.angles(tick.speed_mps, tick.phase), abs=1e-9)
+    assert tick.speed_mps == pytest.approx(1.2) and tick.phase > 1.0
+    assert not (tick.standing or tick.emergency or tick.limited)
+
+
+def test_its_json_csv_and_c_files_hold_the_stored_numbers(small, tmp_path):
+    """JSON codes x scales and the CSV's columns are the coefficients exactly; the C pair is written alike twice."""
+    write_table(small, tmp_path / "t.json", "json")
+    document = json.loads((tmp_path / "t.json").read_text(encoding="utf-8"))
+    assert document["format"] == "gaitdata-compact-table" and document["speed_nodes"] == small.speeds_mps.size
+    for joint in ("hip", "knee", "shoulder"):
+        block = document["joints"][joint]
+        values = np.asarray(block["codes"], dtype=float) * np.asarray(block["scales_deg"])
+        np.testing.assert_array_equal(values, small.coefficients(joint))
+    write_table(small, tmp_path / "t.csv", "csv")
+    lines = [line for line in (tmp_path / "t.csv").read_text(encoding="utf-8").splitlines() if not line.startswith("#")]
+    names, rows = lines[0].split(","), np.loadtxt(lines[1:], delimiter=",", ndmin=2)
+    assert names[:3] == ["speed_mps", "stride_frequency_hz", "hip_a0_deg"] and "knee_b16_deg" in names
+    np.testing.assert_array_equal(rows[:, names.index("knee_a3_deg")], small.coefficients("knee")[:, 5])
+    np.testing.assert_array_equal(rows[:, 0], small.speeds_mps)
+    first = [p.read_bytes() for p in write_table(small, tmp_path / "gait.c", "c")]
+    second = [p.read_bytes() for p in write_table(small, tmp_path / "gait", "c")]
+    assert first == second and len(first) == 2 and b'#include "gait.h"' in first[0]
+
+
+def test_the_table_command_writes_the_compact_c_pair_for_a_c_name(tmp_path, capsys):
+    """``table --out NAME.c`` builds the compact table and says its shape; ``--phase-points`` with it is refused."""
+    with _coarse_error_check():
+        status = main(["table", "--out", str(tmp_path / "gait.c"), "--max-speed", str(TOP_MPS),
+                       "--tolerance-deg", str(TOLERANCE_DEG)])
+    out = capsys.readouterr().out
+    assert status == 0
+    assert f"wrote {tmp_path / 'gait.c'}, {tmp_path / 'gait.h'}: compact table" in out
+    assert "harmonics hip 12, knee 16, shoulder 12, within " in out and "bytes of data" in out
+    status = main(["table", "--out", str(tmp_path / "x.c"), "--table", "compact", "--phase-points", "32"])
+    err = capsys.readouterr().err
+    assert status == 2 and err.startswith("gaitdata: error: --phase-points shapes the accurate table"), err
+    assert not (tmp_path / "x.c").exists()
