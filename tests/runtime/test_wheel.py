@@ -1,9 +1,13 @@
 """The built wheel carries the coefficient JSON; the library works from it alone, on the lock's and the oldest numpy.
 
-The wheel is built once per test run (`run_once`, shared by the xdist workers), and so is each venv.
-On the oldest numpy run the runtime tests of tests/runtime/oldest_numpy.json: together they execute
-every runtime line that the in-process runtime tests execute (scripts/oldest_numpy_selection.py chose
-them; checked here on every run).
+The wheel is built once per test run (`run_once`, shared by the xdist workers), and so is its one venv:
+the wheel with the oldest numpy the project claims and the runtime's light extras, nothing else. On the
+oldest numpy run the runtime tests of tests/runtime/oldest_numpy.json: together they execute every
+runtime line that the in-process runtime tests execute (scripts/oldest_numpy_selection.py chose them;
+checked here on every run). The same venv answers the installed commands with the lock's numpy. What the
+venv lacks for each run -- the test tools, the lock's numpy -- comes from this test environment (the
+lock's versions, installed already) as an `_overlay` put first on ``PYTHONPATH``: nothing is installed
+twice.
 """
 
 from __future__ import annotations
@@ -17,14 +21,18 @@ import subprocess
 import sys
 import tomllib
 import zipfile
+from importlib import metadata
 from pathlib import Path
 
 import pytest
+from packaging.requirements import Requirement
+from packaging.utils import canonicalize_name
 
 REPO = Path(__file__).resolve().parents[2]
 LOCK = REPO / "requirements.lock"
-#: What the oldest numpy's venv gets besides the wheel (pinned by the lock): the test runner, nothing of the pipeline;
-#: ruckig, the controller limiter's reference in the tests; coverage, which says what the oldest numpy's run executed.
+#: What the oldest numpy's run needs besides the venv (the lock's versions, from this environment: `_overlay`): the
+#: test runner, nothing of the pipeline; ruckig, the controller limiter's reference in the tests; coverage, which says
+#: what the oldest numpy's run executed.
 TEST_TOOLS = ("pytest", "hypothesis", "pytest-xdist", "ruckig", "coverage")
 #: The runtime tests the oldest numpy runs, and the runtime lines no in-process test executes.
 SELECTION = REPO / "tests" / "runtime" / "oldest_numpy.json"
@@ -39,8 +47,13 @@ def oldest_numpy() -> str:
     return f"numpy=={floor}.*"
 
 
-#: numpy of each venv: the lock's version, and the oldest the project claims (a wheel exists for it on 3.11).
-NUMPY = {"lock": None, "oldest": oldest_numpy()}
+#: numpy of the venv: the oldest the project claims (a wheel exists for it on 3.11); the lock's comes by `_overlay`.
+OLDEST_NUMPY = oldest_numpy()
+
+
+def lock_numpy() -> str:
+    """``numpy==X.Y.Z`` of requirements.lock."""
+    return next(line for line in LOCK.read_text(encoding="utf-8").splitlines() if line.lower().startswith("numpy=="))
 
 
 @pytest.fixture(scope="session")
@@ -61,10 +74,8 @@ def wheel(run_once) -> Path:
     return run_once("wheel", make)
 
 
-def _constraints(directory: Path, numpy: str | None) -> Path:
-    """The lock as pip constraints; for another numpy, the lock without its numpy line."""
-    if numpy is None:
-        return LOCK
+def _constraints(directory: Path) -> Path:
+    """The lock as pip constraints without its numpy line (the venv gets the oldest numpy)."""
     lines = [line for line in LOCK.read_text(encoding="utf-8").splitlines()
              if not line.lower().startswith("numpy==")]
     path = directory / "constraints.txt"
@@ -72,12 +83,8 @@ def _constraints(directory: Path, numpy: str | None) -> Path:
     return path
 
 
-#: What each venv runs besides the installed commands: the oldest numpy's runs the tests, the lock's only commands.
-NEEDS_TEST_TOOLS = {"lock": False, "oldest": True}
-
-
-def _venv(run_once, wheel: Path, which: str) -> Path:
-    """A clean venv with the wheel (numpy, its light extras, none of the pipeline), the test tools if it runs tests.
+def _venv(run_once, wheel: Path) -> Path:
+    """A clean venv with the wheel, the oldest numpy and the light extras: none of the pipeline, no test tools.
 
     The venv gets no pip of its own (``--without-pip``; ensurepip costs more CPU than the rest): the
     running pip installs into it (``pip --python``, which runs pip on the venv's interpreter). Nothing is
@@ -89,19 +96,66 @@ def _venv(run_once, wheel: Path, which: str) -> Path:
         venv = directory / "venv"
         subprocess.run([sys.executable, "-m", "venv", "--without-pip", str(venv)], check=True, timeout=300)
         python = venv / "bin" / "python"
-        numpy = [NUMPY[which]] if NUMPY[which] else []
-        tools = TEST_TOOLS if NEEDS_TEST_TOOLS[which] else ()
         install = subprocess.run(
             [sys.executable, "-m", "pip", "--python", str(python), "install", "-q", "--disable-pip-version-check",
              "--no-compile",
              # the runtime's light optional extras (defusedxml, OSI, MCAP): no pandas, scipy or jsonschema
-             "-c", str(_constraints(directory, NUMPY[which])), f"{wheel}[xosc,osi,mcap]", *numpy, *tools],
+             "-c", str(_constraints(directory)), f"{wheel}[xosc,osi,mcap]", OLDEST_NUMPY],
             capture_output=True, text=True, timeout=900,
         )
         assert install.returncode == 0, install.stderr[-3000:]
         return python
 
-    return run_once(f"venv-{which}", make)
+    return run_once("venv-oldest", make)
+
+
+def _requirements(name: str) -> set[str]:
+    """The distribution ``name`` of this environment and every distribution it requires, recursively (no extras)."""
+    found, todo = set(), [name]
+    while todo:
+        current = canonicalize_name(todo.pop())
+        if current in found:
+            continue
+        found.add(current)
+        for text in metadata.distribution(current).requires or ():
+            requirement = Requirement(text)
+            if requirement.marker is None or requirement.marker.evaluate({"extra": ""}):
+                todo.append(requirement.name)
+    return found
+
+
+def _importable(path: Path) -> bool:
+    """A top-level entry of site-packages that an import (or `importlib.metadata`) finds: not a data directory."""
+    if path.is_dir():
+        return path.name.endswith((".dist-info", ".libs")) or (path / "__init__.py").is_file()
+    return path.suffix in (".py", ".so")
+
+
+def _overlay(run_once, name: str, distributions) -> Path:
+    """A directory of links to this environment's installed ``distributions`` and what they require, once per run.
+
+    Put first on ``PYTHONPATH``, it lends the venv those packages as installed here (the lock's versions),
+    their metadata and entry points with them (pytest finds hypothesis's plugin and xdist), and nothing
+    else of this environment: no pandas, scipy or jsonschema (`_check_venv` looks).
+    """
+
+    def make(directory: Path) -> Path:
+        site = directory / "site"
+        site.mkdir()
+        for name in sorted(set().union(*(_requirements(d) for d in distributions))):
+            dist = metadata.distribution(name)
+            for top in sorted({f.parts[0] for f in dist.files or ()} - {"..", "__pycache__"}):
+                target = Path(dist.locate_file(top))
+                if _importable(target) and not (site / top).exists():
+                    (site / top).symlink_to(target)
+        return site
+
+    return run_once(f"overlay-{name}", make)
+
+
+def _env(directory: Path, python: Path, overlay: Path) -> dict:
+    """The venv's commands first on PATH, the overlay first on its path, a home of the test's own."""
+    return {"PATH": f"{python.parent}:/usr/bin:/bin", "HOME": str(directory), "PYTHONPATH": str(overlay)}
 
 
 def test_wheel_contains_the_packaged_json_and_schema(wheel):
@@ -135,14 +189,13 @@ def test_model_runs_from_the_unpacked_wheel(wheel, tmp_path):
     assert answer["step"] == pytest.approx(0.0067 * 1.44 + 0.2306 * 1.2 + 0.3243)
 
 
-def _check_venv(python: Path, which: str) -> None:
-    """The venv has the numpy it was made for and none of the pipeline's libraries."""
+def _check_venv(python: Path, env: dict, wanted: str) -> None:
+    """With ``env`` (its overlay), the venv imports the numpy ``wanted`` (``numpy==...``) and none of the pipeline's."""
     probe = ("import importlib.util as u, numpy; print(numpy.__version__); "
              "print([m for m in ('pandas', 'scipy', 'jsonschema', 'matplotlib') if u.find_spec(m)])")
-    found = subprocess.run([str(python), "-c", probe], capture_output=True, text=True, timeout=60)
+    found = subprocess.run([str(python), "-c", probe], capture_output=True, text=True, env=env, timeout=60)
     version, absent = found.stdout.split()[0], found.stdout.split("\n", 1)[1].strip()
     assert absent == "[]", found.stdout
-    wanted = NUMPY[which] or next(line for line in LOCK.read_text().splitlines() if line.startswith("numpy=="))
     assert version.startswith(wanted.split("==")[1].rstrip("*")), (version, wanted)
 
 
@@ -194,27 +247,35 @@ def unexplained_lines(missing: dict[str, collections.Counter], listed: dict[str,
     return out
 
 
-def oldest_numpy_run(python: Path, directory: Path) -> tuple[subprocess.CompletedProcess, Path]:
-    """The chosen runtime tests and the layer test on the venv's numpy, serially, under coverage."""
-    selection = json.loads(SELECTION.read_text(encoding="utf-8"))
+def oldest_numpy_run(python: Path, directory: Path, env: dict, tests=None) -> tuple[subprocess.CompletedProcess, Path]:
+    """The chosen runtime tests (or ``tests``) and the layer test on the venv's numpy, serially, under coverage."""
+    tests = json.loads(SELECTION.read_text(encoding="utf-8"))["tests"] if tests is None else tests
     rc, data = directory / "coveragerc", directory / "oldest-numpy.coverage"
     rc.write_text(COVERAGE_RC.format(data=data), encoding="utf-8")
-    env = {"PATH": f"{python.parent}:/usr/bin:/bin", "HOME": str(directory)}
     # -n 0: the outer run's workers use the cores already
     run = subprocess.run(
         [str(python), "-m", "coverage", "run", f"--rcfile={rc}", "-m", "pytest", "-q", "-p", "no:cacheprovider",
-         "-n", "0", *selection["tests"], "tests/test_layers.py"],
+         "-n", "0", *tests, "tests/test_layers.py"],
         cwd=REPO, capture_output=True, text=True, timeout=1800, env=env,
     )
     return run, data
+
+
+def unexplained_by_the_selection(data_file: Path) -> dict[str, list[str]]:
+    """The runtime lines of a run's coverage that did not run and that tests/runtime/oldest_numpy.json does not list."""
+    selection = json.loads(SELECTION.read_text(encoding="utf-8"))
+    listed = {module: selection["lines_no_test_executes"].get(module, []) + lines
+              for module, lines in selection["lines_only_outside_the_wheel"].items()}
+    return unexplained_lines(lines_not_executed(data_file), {**selection["lines_no_test_executes"], **listed})
 
 
 @pytest.mark.xdist_group("wheel-oldest-numpy")  # the longest test: a worker of its own from the start
 def test_runtime_tests_pass_from_the_wheel_alone(run_once, wheel, tmp_path):
     """`pip install` of the wheel (numpy and the light extras) in a clean venv runs the runtime's every line.
 
-    The venv gets the wheel, pytest, hypothesis, pytest-xdist, ruckig and coverage and nothing else
-    (so pandas, scipy and jsonschema are absent), with the oldest numpy pyproject.toml claims. There,
+    The venv gets the wheel and its light extras with the oldest numpy pyproject.toml claims, and pytest,
+    hypothesis, pytest-xdist, ruckig and coverage by `_overlay`, nothing else (so pandas, scipy and
+    jsonschema are absent). There,
     against the installed package, run the layer test and the runtime tests of tests/runtime/
     oldest_numpy.json: together they execute every runtime line that any in-process runtime test
     executes (the model, the planner, the motion services, the controller, the exports, the scenarios,
@@ -226,19 +287,16 @@ def test_runtime_tests_pass_from_the_wheel_alone(run_once, wheel, tmp_path):
     ``spawns_process`` ones (the C compiler, fresh processes, shells) and `OLDEST_NUMPY_LEAVES_OUT`
     run on the lock's numpy in the outer run; the installed command plans once here on the oldest.
     """
-    python = _venv(run_once, wheel, "oldest")
-    _check_venv(python, "oldest")
-    run, data = oldest_numpy_run(python, tmp_path)
+    python = _venv(run_once, wheel)
+    env = _env(tmp_path, python, _overlay(run_once, "test-tools", TEST_TOOLS))
+    _check_venv(python, env, OLDEST_NUMPY)
+    run, data = oldest_numpy_run(python, tmp_path, env)
     assert run.returncode == 0, run.stdout[-4000:] + run.stderr[-2000:]
-    selection = json.loads(SELECTION.read_text(encoding="utf-8"))
-    listed = {module: selection["lines_no_test_executes"].get(module, []) + lines
-              for module, lines in selection["lines_only_outside_the_wheel"].items()}
-    unexplained = unexplained_lines(lines_not_executed(data), {**selection["lines_no_test_executes"], **listed})
+    unexplained = unexplained_by_the_selection(data)
     assert not unexplained, (
         "runtime lines the chosen tests did not run on the oldest numpy: rerun scripts/oldest_numpy_selection.py "
         f"and commit {SELECTION.name} (a line that needs pandas, jsonschema, the pipeline or the checkout goes "
         f"into its lines_only_outside_the_wheel): {unexplained}")
-    env = {"PATH": f"{python.parent}:/usr/bin:/bin", "HOME": str(tmp_path)}
     out = tmp_path / "walk.csv"
     planned = subprocess.run([str(python.with_name("gaitdata")), "trajectory", "--speed-kmh", "5", "--duration", "1",
                               "--rate", "100", "--out", str(out)], capture_output=True, text=True, cwd=tmp_path,
@@ -350,15 +408,22 @@ def test_the_oldest_numpy_leaves_out_only_the_tests_that_start_a_process(process
 
 
 def test_the_installed_commands_work_from_the_wheel_with_the_locks_numpy(run_once, wheel, tmp_path):
-    """The wheel installed with the lock's numpy (no pipeline): the console script answers from the packaged files.
+    """The wheel installed, with the lock's numpy (no pipeline): the console script answers from the packaged files.
 
-    ``gaitdata params`` (the packaged coefficients), ``scenario list`` (the packaged presets),
-    ``validate`` of the packaged JSON (structure and hash: no jsonschema here), and a pipeline command
-    that says in one line what it needs.
+    The oldest numpy's venv with the lock's numpy first on its path (`_overlay`: this environment's, which
+    the wheel's requirement admits): ``gaitdata params`` (the packaged coefficients), ``scenario list``
+    (the packaged presets), ``validate`` of the packaged JSON (structure and hash: no jsonschema here),
+    and a pipeline command that says in one line what it needs.
     """
-    python = _venv(run_once, wheel, "lock")
-    _check_venv(python, "lock")
-    env = {"PATH": f"{python.parent}:/usr/bin:/bin", "HOME": str(tmp_path)}
+    with zipfile.ZipFile(wheel) as archive:
+        requires = [Requirement(line.split(":", 1)[1]) for line in archive.read(
+            next(n for n in archive.namelist() if n.endswith(".dist-info/METADATA"))).decode().splitlines()
+            if line.startswith("Requires-Dist:")]
+    (numpy,) = [r for r in requires if r.name == "numpy" and r.marker is None]
+    assert numpy.specifier.contains(lock_numpy().split("==")[1]), (numpy, lock_numpy())
+    python = _venv(run_once, wheel)
+    env = _env(tmp_path, python, _overlay(run_once, "lock-numpy", ["numpy"]))
+    _check_venv(python, env, lock_numpy())
 
     def gaitdata(*args: str) -> subprocess.CompletedProcess:
         return subprocess.run([str(python.with_name("gaitdata")), *args], capture_output=True, text=True,
