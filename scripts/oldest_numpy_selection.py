@@ -19,6 +19,7 @@ the check survives edits elsewhere in the file). It keeps the file's ``lines_onl
 lines that run in the checkout only, where pandas, jsonschema and the pipeline are installed
 (``to_frame``, ``validate``'s schema check, the pipeline's commands, the checkout's data/fitted path),
 which the outer run executes on the lock's numpy; it chooses no test for those (`outside_the_wheel`).
+A module's import-time lines count as executed by every test that runs its functions (`with_imports`).
 It prints the chosen tests that add the most CPU seconds and the lines only they execute (`dearest`):
 where a small test of the same lines would pay most.
 
@@ -35,6 +36,7 @@ load of 8; the choice itself a few seconds) and commit tests/runtime/oldest_nump
 from __future__ import annotations
 
 import argparse
+import ast
 import collections
 import dataclasses
 import json
@@ -150,6 +152,37 @@ def lines_per_test(data_file: Path) -> tuple[dict[str, set], dict[str, set]]:
                 if context:  # "" is what ran outside any test (collection, imports)
                     per_test[context.rsplit("|", 1)[0]].add((module, line))
     return per_test, executed
+
+
+def import_time_lines(source: str) -> set[int]:
+    """Line numbers of a module's source that are no function's body: what runs when the module is imported.
+
+    The module's own statements, class bodies, ``def`` lines with their decorators and defaults.
+    """
+    inside = set()
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.Lambda)):
+            for statement in (node.body if isinstance(node.body, list) else [node.body]):
+                inside.update(range(statement.lineno, statement.end_lineno + 1))
+    return set(range(1, source.count("\n") + 2)) - inside
+
+
+def with_imports(per_test: dict[str, set], executed: dict[str, set], source_root: Path) -> dict[str, set]:
+    """Each test's lines and, for every module whose functions it runs, that module's import-time lines.
+
+    Coverage gives a module's import-time lines to whichever test imported the module first in its
+    worker (an accident of order); a test that runs any line of a module's functions has that
+    module imported in its process, so those lines run wherever the test runs (the wheel's run too).
+    """
+    at_import = {}
+    for module, lines in executed.items():
+        path = source_root / Path(module).relative_to("gaitdata")
+        at_import[module] = lines & import_time_lines(path.read_text(encoding="utf-8")) if path.is_file() else set()
+    out = {}
+    for test, lines in per_test.items():
+        modules = {module for module, line in lines if line not in at_import.get(module, ())}
+        out[test] = lines | {(module, line) for module in modules for line in at_import.get(module, ())}
+    return out
 
 
 #: Seconds added to each test's own cost in the choice: a test that costs nothing measurable still
@@ -312,6 +345,7 @@ def main(argv: list[str] | None = None) -> int:
         costs = read_costs(directory)
     # the layer test runs whole there (a static walk of the package); the choice is among the runtime tests
     per_test = {t: lines for t, lines in per_test.items() if t.startswith("tests/runtime/")}
+    per_test = with_imports(per_test, executed, REPO / "src" / "gaitdata")
     kept = _previous().get("lines_only_outside_the_wheel", {})
     wanted = set().union(*per_test.values()) - outside_the_wheel(kept, REPO / "src" / "gaitdata")
     chosen, search = choose(per_test, costs, wanted)

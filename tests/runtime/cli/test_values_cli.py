@@ -51,7 +51,8 @@ def test_validate_without_the_pipeline_checks_structure_and_hash_and_takes_unrel
     The printed line says what was checked, "structure and hash", as validate's description promises where
     the pipeline extra is missing.
     """
-    monkeypatch.setitem(sys.modules, "gaitdata.pipeline", None)    # an import of the pipeline fails, as in the wheel
+    for name in ("gaitdata.pipeline", "gaitdata.pipeline.export"):    # importing them fails, as from the wheel
+        monkeypatch.setitem(sys.modules, name, None)
     status, stdout, err = _run(["validate", str(unreleased), "--allow-unreleased-values"])
     assert status == 0, err
     assert f"{unreleased}: valid gaitdata-coefficients" in stdout and "(structure and hash checked)" in stdout

@@ -13,6 +13,7 @@ from __future__ import annotations
 import contextlib
 import functools
 import json
+import math
 
 import numpy as np
 import pytest
@@ -129,6 +130,27 @@ def test_gait_controller_reads_the_compact_table_at_its_speed_and_phase(small):
         assert list(tick[3:9]) == pytest.approx(reader.angles(tick.speed_mps, tick.phase), abs=1e-9)
     assert tick.speed_mps == pytest.approx(1.2) and tick.phase > 1.0
     assert not (tick.standing or tick.emergency or tick.limited)
+
+
+def test_gait_controller_on_it_answers_angles_stride_and_distances(small):
+    """`angles_at` (one point or arrays, speeds clipped), `stride_frequency_hz`, the legs' and carrier's distances.
+
+    After 3 s at up to 1.2 m/s the legs have walked the carrier's distance (within a millimetre); without a
+    speed filter there is no delay, with one its time constant ``1 / (2 pi f)``; without limits no stop delay.
+    """
+    controller = GaitController(table=small, speed_filter_hz=None)
+    reader = small.reader()
+    at = controller.angles_at(1.2, 0.3)
+    assert [at[f"{j}_deg"] for j in JOINTS] == reader.angles(1.2, 0.3)
+    grid = controller.angles_at([1.2, 5.0], [0.3, 0.1])
+    assert [grid[f"{j}_deg"][1] for j in JOINTS] == reader.angles(small.top_speed_mps, 0.1)    # 5 m/s: the top
+    assert controller.stride_frequency_hz(1.2) == reader.stride_frequency_hz(1.2) > 0.5
+    for n in range(1, 1501):
+        controller.update(0.002, speed_mps=min(1.2, 0.004 * n))
+    assert controller.carrier_distance_m == pytest.approx(0.5 * 1.2 * 0.6 + 1.2 * 2.4, abs=1e-6)
+    assert controller.legs_distance_m == pytest.approx(controller.carrier_distance_m, abs=1e-3)
+    assert controller.delay_s == 0.0 and controller.limits_delay_s == 0.0
+    assert GaitController(table=small, speed_filter_hz=2.0).delay_s == pytest.approx(1.0 / (2.0 * math.pi * 2.0))
 
 
 def test_its_json_csv_and_c_files_hold_the_stored_numbers(small, tmp_path):
