@@ -140,15 +140,21 @@ def test_envelope_is_stored_as_16_bit_counts_of_its_step(compact_adult):
 
 
 def test_gait_controller_runs_on_the_compact_table(compact_adult, lookup_adult):
-    """GaitController(table=compact) gives the table's angles at its phase, close to the accurate table's run."""
+    """GaitController(table=compact) gives the table's angles at its phase, close to the accurate table's run.
+
+    The carrier speeds up at 2 m/s^2 to 5 km/h (a jump from standing to 1.39 m/s is a fault: both
+    controllers held the standing pose the whole run, and the comparison compared standing poses).
+    """
     compact = GaitController(table=compact_adult, speed_filter_hz=None)
     accurate = GaitController(table=lookup_adult, speed_filter_hz=None)     # the session's build_table(model)
     reader = compact_adult.reader()
     worst = 0.0
-    for _ in range(3000):     # 3 s at 1 kHz and 5 km/h
-        a = compact.update(0.001, speed_mps=1.39)
-        b = accurate.update(0.001, speed_mps=1.39)
+    for n in range(1, 3001):     # 3 s at 1 kHz, 5 km/h after 0.7 s
+        speed = min(1.39, 0.002 * n)
+        a = compact.update(0.001, speed_mps=speed)
+        b = accurate.update(0.001, speed_mps=speed)
         worst = max(worst, max(abs(x - y) for x, y in zip(a[3:9], b[3:9])))
+    assert a.speed_mps == b.speed_mps == 1.39 and a.phase > 2.0 and not (a.emergency or b.emergency)
     assert list(a[3:9]) == pytest.approx(reader.angles(a.speed_mps, a.phase), abs=1e-9)
     assert abs(a.phase - b.phase) < 1e-4
     assert worst <= BUDGET_DEG
