@@ -95,18 +95,52 @@ def test_docs_python_blocks_run(tmp_path, monkeypatch):
             _run_as_written(block, str(page))
 
 
-def test_readme_tour_commands_run(tmp_path):
-    """Each `$ gaitdata ...` line of the README's console blocks exits 0, in order, in one scratch directory."""
+#: Tour commands run through the shell and the console script, as a reader runs them: the line that checks the
+#: shipped file (``validate``), whose own process also imports jsonschema the cheaper way (`main` called in-process
+#: keeps the caller's jsonschema, 2.4 CPU-s to import), and any line with shell syntax.
+IN_A_SHELL = frozenset({"validate"})
+#: What a line needs the shell for (a redirect, a pipe, a variable, a sequence).
+SHELL_SYNTAX = re.compile(r"[|&;<>$`]")
+
+
+def _run_in_process(words: list[str]) -> tuple[int, str]:
+    """``main(words)`` (the console script's entry point) in this process: its exit status and stderr."""
+    from gaitdata.cli import main
+
+    err = io.StringIO()
+    with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(err):
+        try:
+            status = main(words)
+        except SystemExit as exc:  # argparse's own usage errors
+            status = exc.code if isinstance(exc.code, int) else 2
+    return status, err.getvalue()
+
+
+def test_readme_tour_commands_run(tmp_path, monkeypatch):
+    """Each `$ gaitdata ...` line of the README's console blocks exits 0, in order, in one scratch directory.
+
+    The `gaitdata` lines run in this process through `main` (what the console script calls), except `IN_A_SHELL`:
+    the console script and the shell run at least one line as a reader would, and every line with shell syntax.
+    """
     commands = _tour_commands()
     assert any(c.startswith("gaitdata ") for c in commands)
     env = dict(os.environ, PATH=str(Path(sys.executable).parent) + os.pathsep + os.environ.get("PATH", ""))
+    monkeypatch.chdir(tmp_path)
+    through_the_shell = 0
     for command in commands:
         command = command.replace("data/fitted/", str(REPO / "data" / "fitted") + "/")
-        if shlex.split(command)[0] == "gaitdata" and shlex.split(command)[1] in ("reproduce", "export"):
+        words = shlex.split(command)
+        if words[0] == "gaitdata" and words[1] in ("reproduce", "export"):
             continue  # the long pipeline jobs have tests of their own
-        result = subprocess.run(command, shell=True, cwd=tmp_path, env=env, capture_output=True, text=True,
-                                timeout=300)
-        assert result.returncode == 0, f"{command}: {result.stderr[-2000:]}"
+        if words[0] == "gaitdata" and words[1] not in IN_A_SHELL and not SHELL_SYNTAX.search(command):
+            status, err = _run_in_process(words[1:])
+        else:
+            result = subprocess.run(command, shell=True, cwd=tmp_path, env=env, capture_output=True, text=True,
+                                    timeout=300)
+            status, err = result.returncode, result.stderr
+            through_the_shell += words[0] == "gaitdata"
+        assert status == 0, f"{command}: {err[-2000:]}"
+    assert through_the_shell >= 1  # the console script itself, on the PATH beside this interpreter
 
 
 def test_the_tour_writes_an_osi_trace_and_checks_a_run():
