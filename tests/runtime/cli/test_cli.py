@@ -1,32 +1,61 @@
-"""The command line: answers, and one clear line and a non-zero exit for every bad input."""
+"""The command line: answers, and one clear line and a non-zero exit for every bad input.
+
+The commands run in this process through `main` (what the console script and ``python -m gaitdata`` call), which
+is what they check; two tests run ``python -m gaitdata`` itself: the exit status a process gives is main's, and
+the shipped file validates as its own command (which imports jsonschema its own way).
+"""
 
 from __future__ import annotations
 
+import contextlib
+import io
 import json
-import os
 import subprocess
 import sys
 from pathlib import Path
+from types import SimpleNamespace
 
 import pytest
+
+from gaitdata.cli import main
 
 REPO = Path(__file__).resolve().parents[3]
 
 
-def run(*args, env=None):
-    return subprocess.run(
-        [sys.executable, "-m", "gaitdata", *args],
-        capture_output=True, text=True, env={**os.environ, **(env or {})}, timeout=120,
-    )
+def run(*args):
+    """``gaitdata ARGS`` in this process: its exit status (``returncode``), ``stdout`` and ``stderr``."""
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        try:
+            status = main(list(args))
+        except SystemExit as exc:  # argparse's own usage errors
+            status = exc.code if isinstance(exc.code, int) else 2
+    return SimpleNamespace(returncode=status, stdout=out.getvalue(), stderr=err.getvalue())
+
+
+def run_in_a_process(*args):
+    """``python -m gaitdata ARGS`` in a process of its own."""
+    return subprocess.run([sys.executable, "-m", "gaitdata", *args], capture_output=True, text=True, timeout=120)
 
 
 def assert_clean_error(result, *fragments):
-    assert result.returncode != 0
+    assert result.returncode in (1, 2), (result.returncode, result.stderr)
     assert "Traceback" not in result.stderr
     lines = [line for line in result.stderr.strip().splitlines() if line]
     assert len(lines) == 1, result.stderr
     for fragment in fragments:
         assert fragment in lines[0], lines[0]
+
+
+def test_a_process_exits_with_the_status_main_gives(tmp_path):
+    """``python -m gaitdata``: a usage error exits 2, a missing file 1, each one line on stderr, nothing on stdout."""
+    missing = str(tmp_path / "missing.json")
+    for args, status, fragment in ((("params", "--speed", "fast"), 2, "not a number"),
+                                   (("params", "--speed", "1.2", "--coefficients", missing), 1, "not found")):
+        result = run_in_a_process(*args)
+        assert result.returncode == status == run(*args).returncode, result.stderr
+        assert_clean_error(result, fragment)
+        assert result.stdout == ""
 
 
 def test_params_yi2013_json_gives_table1_at_1_2():
@@ -105,8 +134,8 @@ def test_tampered_and_wrong_version_files(tmp_path):
 
 
 def test_validate_accepts_the_committed_file():
-    """The shipped file validates."""
-    result = run("validate", str(REPO / "data/fitted/gaitdata-coefficients.json"))
+    """The shipped file validates, as its own command (``python -m gaitdata validate``)."""
+    result = run_in_a_process("validate", str(REPO / "data/fitted/gaitdata-coefficients.json"))
     assert result.returncode == 0, result.stderr
     assert "valid" in result.stdout
 
