@@ -89,10 +89,12 @@ def test_largest_trajectory_streams_under_a_memory_limit(tmp_path, monkeypatch):
     Shown without writing all 50 M (that was 21.7 CPU-s, the longest runtime test), in two parts. The command takes
     the largest call and hands the writer a `SetpointStream` of all its samples (made block by block as written,
     nothing of them yet). Writing that stream as .npz to stdout (discarded; the fastest format, and the CSV path
-    shares the block writer) takes the same memory at 1 M and 7 M samples (16 and 107 blocks of `CHUNK_SAMPLES`),
+    shares the block writer) takes the same memory at 1 M and 4 M samples (16 and 62 blocks of `CHUNK_SAMPLES`),
     each in the 300 MiB: the writer's loop is all that changes with the length, and what grows with it shows in the
-    difference -- one float32 value per sample would add 23 MiB, a float64 one 46 MiB, 225 KiB kept per block
-    20 MiB (at 50 M samples, in the 300 MiB, the whole run caught 6.3 B per sample and about 400 KiB per block).
+    difference, held below 10 MiB -- 3.5 B per sample or 223 KiB per block, as 20 MiB over 1 M and 7 M samples
+    was (7 M cost 0.7 CPU-s more); one float32 value per sample would add 11 MiB, a float64 one 23 MiB, 225 KiB
+    kept per block 10.1 MiB (at 50 M samples, in the 300 MiB, the whole run caught 6.3 B per sample and about
+    400 KiB per block). The peaks of two runs of one length differ by about 0.2 MiB.
     """
     from gaitdata.cli import trajectory as trajectory_command
 
@@ -105,27 +107,29 @@ def test_largest_trajectory_streams_under_a_memory_limit(tmp_path, monkeypatch):
     (stream, fmt), = handed
     assert isinstance(stream, tr.SetpointStream) and len(stream) == tr.MAX_SAMPLES and fmt == "npz"
     peaks = []
-    for duration in ("1000", "7000"):
+    for duration in ("1000", "4000"):
         result, peak = _limited(tmp_path, 300, "trajectory", "--speed", "1.4", "--duration", duration, "--rate",
                                 "1000", "--format", "npz")
         assert result.returncode == 0, result.stderr
         assert peak is not None and peak < 300 * 1024
         peaks.append(peak)
-    assert peaks[1] - peaks[0] < 20 * 1024, peaks
+    assert peaks[1] - peaks[0] < 10 * 1024, peaks
 
 
 def test_csv_memory_is_flat_in_the_duration(tmp_path):
-    """6x the duration (3 and 14 blocks of samples), the same peak memory.
+    """2.7x the duration (3 and 7 blocks of samples), the same peak memory: less than 6 MiB more.
 
-    Held in one array, the longer run's 21 columns would need 150 MB more than the shorter one's.
+    That is 25 B per sample or 1.5 MiB per block, finer than the 28 B and 1.8 MiB that 20 MiB over 150 and 900 s
+    (3 and 14 blocks) caught, for 3 of the 5.5 CPU-s the 900 s run took; the peaks of two runs of one length differ
+    by about 0.2 MiB. Held in one array, the longer run's 21 columns would need 42 MB more than the shorter one's.
     """
     peaks = []
-    for duration in ("150", "900"):
+    for duration in ("150", "400"):
         result, peak = _limited(tmp_path, 400, "trajectory", "--speed-kmh", "5", "--duration", duration,
                                 "--rate", "1000", "--derivatives")
         assert result.returncode == 0, result.stderr
         peaks.append(peak)
-    assert peaks[1] - peaks[0] < 20 * 1024, peaks
+    assert peaks[1] - peaks[0] < 6 * 1024, peaks
 
 
 def test_memory_error_is_one_line(tmp_path):
