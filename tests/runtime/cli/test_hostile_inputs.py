@@ -247,13 +247,16 @@ def _warning_lines(err: str) -> list[str]:
 
 
 @pytest.mark.parametrize("argv", [
-    ["table", "--format", "csv"],
+    ["table", "--format", "csv", "--phase-points", "16", "--tolerance-deg", "0.1"],
     ["scenario", "run", "CPFA", "--rate", "100", "--safe-stop-at", "3"],
     ["trajectory", "--speed", "0.6", "--duration", "3", "--rate", "100", "--safe-stop-at", "1"],
 ])
 def test_every_warning_is_one_line_said_once(tmp_path, argv):
     """Item 21: `table`, `scenario run` and a safe stop printed raw Python warnings (path, code line), the same
     one up to 17 times: now each is one `gaitdata: warning:` line, said once.
+
+    The table is a coarse one (0.25 CPU-s; the default took 2.3, most of it checking the finer table's error):
+    its build raises the warning the default's raises, once too, and the command says the same line.
     """
     status, _, err = run(argv + ["--out", str(tmp_path / "out.csv")])
     assert status == 0, err
