@@ -16,9 +16,7 @@ import tempfile
 import time
 from pathlib import Path
 
-import nbformat
 import pytest
-from nbformat.v4 import new_code_cell, new_markdown_cell, new_notebook
 
 from gaitdata import cli
 from gaitdata.errors import ReproduceError
@@ -30,6 +28,14 @@ REPO = paths.repo_root()
 
 
 def notebook(path: Path, *cells: str) -> Path:
+    """A notebook of a title and ``cells`` written to ``path``.
+
+    nbformat is imported here, not with the module: it imports jsonschema, whose IRI grammar is ~2.4 CPU-s that
+    every pytest-xdist worker would pay while collecting.
+    """
+    import nbformat
+    from nbformat.v4 import new_code_cell, new_markdown_cell, new_notebook
+
     nb = new_notebook(cells=[new_markdown_cell("# tiny"), *(new_code_cell(c) for c in cells)])
     nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
     path.parent.mkdir(parents=True, exist_ok=True)
