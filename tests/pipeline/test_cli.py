@@ -1,25 +1,35 @@
-"""The pipeline's commands: one clear line and a non-zero exit when their data are wrong."""
+"""The pipeline's commands: one clear line and a non-zero exit when their data are wrong.
+
+They run in this process through `gaitdata.cli.main`, which is what the check is about (the message and the exit
+status); `tests/runtime/cli/test_cli.py` runs ``python -m gaitdata`` for the process's own exit status.
+"""
 
 from __future__ import annotations
 
-import os
+import contextlib
+import io
 import shutil
-import subprocess
-import sys
 from pathlib import Path
+from types import SimpleNamespace
+
+from gaitdata.cli import main
 
 REPO = Path(__file__).resolve().parents[2]
 
 
-def run(*args, env=None):
-    return subprocess.run(
-        [sys.executable, "-m", "gaitdata", *args],
-        capture_output=True, text=True, env={**os.environ, **(env or {})}, timeout=300,
-    )
+def run(*args):
+    """``gaitdata ARGS`` in this process: its exit status (``returncode``), ``stdout`` and ``stderr``."""
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        try:
+            status = main(list(args))
+        except SystemExit as exc:  # argparse's own usage errors
+            status = exc.code if isinstance(exc.code, int) else 2
+    return SimpleNamespace(returncode=status, stdout=out.getvalue(), stderr=err.getvalue())
 
 
 def assert_clean_error(result, *fragments):
-    assert result.returncode != 0
+    assert result.returncode == 1, (result.returncode, result.stderr)   # a data problem
     assert "Traceback" not in result.stderr
     lines = [line for line in result.stderr.strip().splitlines() if line]
     assert len(lines) == 1, result.stderr
@@ -27,13 +37,14 @@ def assert_clean_error(result, *fragments):
         assert fragment in lines[0], lines[0]
 
 
-def test_changed_raw_file_stops_export(tmp_path):
+def test_changed_raw_file_stops_export(tmp_path, monkeypatch):
     """A raw file whose sha256 differs from the manifest stops export with its name."""
     shutil.copytree(REPO / "data", tmp_path / "data")
     raw = tmp_path / "data/raw/hollman2011/older_adults.csv"
     raw.write_bytes(raw.read_bytes() + b"\n")
     out = tmp_path / "out.json"
-    result = run("export", "--out", str(out), env={"GAITDATA_ROOT": str(tmp_path)})
+    monkeypatch.setenv("GAITDATA_ROOT", str(tmp_path))
+    result = run("export", "--out", str(out))
     assert_clean_error(result, "hollman2011/older_adults.csv", "sha256")
     assert not out.exists()
-    assert_clean_error(run("verify-raw", env={"GAITDATA_ROOT": str(tmp_path)}), "hollman2011")
+    assert_clean_error(run("verify-raw"), "hollman2011")
