@@ -180,6 +180,10 @@ def _add_from_xosc(sub) -> None:
                       help="plan every run as a preset is planned and write its setpoints to DIR/<run>.csv "
                            "(.npz, .osi, .mcap with --format)")
     xosc.add_argument("--rate", metavar="HZ", default="1000", help="setpoint rate for --out, Hz (default 1000)")
+    # a lab's mannequin and track: the runs as the file gives them, for this body and this steady length
+    add_size(xosc, instead=" instead of each run's pedestrian, for --out (its notes in the metadata say so; the "
+                           "population stays the run's)")
+    add_run_length(xosc, steady=True)
     add_coefficient_file(xosc)
     add_output_options(xosc)
     xosc.set_defaults(func=_from_xosc)
@@ -192,6 +196,8 @@ def _from_xosc(args) -> int:
     if args.out is not None and not args.out.is_dir():
         raise InputValueError(f"--out {args.out}: give an existing directory")
     given = [f"--{name.replace('_', '-')}" for name in _OUTPUT_FIELDS if getattr(args, name, None)]
+    given += [f"--{name.replace('_', '-')}" for name in _PLANNED_FIELDS if getattr(args, name, None) is not None]
+    length, size = run_length(args), body_size(args)
     if args.out is None and given:
         raise InputValueError(f"{', '.join(given)} shape{'s' * (len(given) == 1)} the files --out DIR writes; "
                               "give --out DIR")
@@ -204,7 +210,8 @@ def _from_xosc(args) -> int:
         planned.append(preset)
         rows.append(dict(run.to_json(), population=preset.target_class))
     if args.out is not None:
-        _write_runs(args, model, planned, written, rate)
+        _write_runs(args, model, [preset.with_length(**length).resized(model, **size) for preset in planned],
+                    written, rate)
     if args.json:
         print(json.dumps(rows, indent=2))
         return 0
@@ -225,6 +232,8 @@ def _from_xosc(args) -> int:
 
 #: The output options (`add_output_options`), by their argument names.
 _OUTPUT_FIELDS = ("format", "units", "derivatives", "joint_map", "osi_bones", "metadata")
+#: What only the planned runs use (`add_size`, `add_run_length`): the listing is the file's.
+_PLANNED_FIELDS = ("height_cm", "leg_length_m", "steady_m", "duration")
 
 
 def _write_runs(args, model, planned, written, rate: float) -> None:
@@ -239,7 +248,9 @@ def _write_runs(args, model, planned, written, rate: float) -> None:
         for line in dict.fromkeys(str(w.message) for w in caught):
             say(f"{name}: {line}")
         flush()
-        write_output(args, trajectory, written, out=path, height_m=preset.height_m)
+        # each run's notes (the file's choices, and a size or length given here) go into the metadata, as in `run`
+        noted = dataclasses.replace(written, options=dict(written.options, scenario_notes=list(preset.notes)))
+        write_output(args, trajectory, noted, out=path, height_m=preset.height_m)
         print(f"wrote {path}: {len(trajectory)} samples at {rate:g} Hz", file=sys.stderr)
 
 

@@ -69,9 +69,32 @@ def test_missing_extra_is_one_line(capsys, monkeypatch):
 @pytest.mark.parametrize("args, words", [
     (["--metadata", "header"], "--metadata shapes the files --out DIR writes; give --out DIR"),
     (["--units", "rad", "--derivatives"], "--units, --derivatives shape the files --out DIR writes"),
+    (["--height-cm", "120", "--steady-m", "3"], "--height-cm, --steady-m shape the files --out DIR writes"),
 ])
 def test_output_options_without_an_output_directory_are_refused(capsys, args, words):
     """Options that shape the written files, without ``--out DIR``: one line naming them, before the file is read."""
     assert main(["scenario", "from-xosc", "/nonexistent.xosc", *args]) == 2
     err = capsys.readouterr().err
     assert err.startswith("gaitdata: error: ") and words in err and len(err.strip().splitlines()) == 1, err
+
+
+def test_a_size_and_a_steady_length_plan_every_run_for_that_body(capsys, tmp_path):
+    """``--height-cm`` and ``--steady-m`` with ``--out``: each run resized and lengthened as a preset is, noted."""
+    from gaitdata import GaitModel
+    from gaitdata.openscenario import read_xosc, xosc_preset
+    from gaitdata.scenarios import run_preset
+
+    path = NCAP / "CA-FC_2026" / "Variations" / "StandardRange" / "CPNCO.xosc"
+    status, _, _ = _run(capsys, "scenario", "from-xosc", path, "--out", tmp_path, "--rate", "50",
+                        "--height-cm", "120", "--steady-m", "3", "--metadata", "sidecar")
+    model = GaitModel.load()
+    run = read_xosc(path)[0]
+    preset = xosc_preset(run, model).with_length(steady_m=3.0).resized(model, height_cm=120.0)
+    expected = run_preset(model, preset, rate_hz=50.0).trajectory
+    written = np.loadtxt(tmp_path / "CPNCO-1.csv", delimiter=",", skiprows=1)
+    notes = json.loads((tmp_path / "CPNCO-1.csv.json").read_text())["options"]["scenario_notes"]
+    assert status == 0 and len(sorted(tmp_path.glob("*.csv"))) == 12 and preset.height_m == pytest.approx(1.2)
+    planned = np.column_stack([expected[column] for column in expected.columns[:written.shape[1]]])
+    assert written.shape[0] == len(expected) and np.allclose(written, planned, atol=1e-5)
+    assert any("--height-cm" in note and "120 cm" in note for note in notes)
+    assert any("--steady-m" in note for note in notes)
