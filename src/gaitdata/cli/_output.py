@@ -131,7 +131,10 @@ def _check_trace(args, fmt: str, to_file: bool) -> None:
     """A trace goes to a file, takes none of the column options, and needs its extra (one line each)."""
     if not to_file:
         raise InputValueError(f"--format {fmt} writes a binary file, not text for stdout: give --out FILE.{fmt}")
-    given = [label for name, label in _COLUMN_OPTIONS if getattr(args, name, None)]
+    # what made the trace goes beside it (an .mcap file holds it too): a sidecar, never a text header
+    given = [label for name, label in _COLUMN_OPTIONS if getattr(args, name, None) and name != "metadata"]
+    if args.metadata == "header":
+        given.append("--metadata header (--metadata sidecar writes what made it beside it)")
     if given:
         raise InputValueError(f"--format {fmt} writes OSI GroundTruth messages (SI units, every bone); it takes no "
                               + ", ".join(given))
@@ -148,7 +151,8 @@ def write_output(args, source, options: OutputOptions, *, out=None, height_m=Non
     fmt = output_format(args)
     target = out if out is not None else args.out
     if fmt in TRACE_FORMATS:
-        write_osi_trace(target, source, height_m=height_m() if callable(height_m) else height_m, fmt=fmt)
+        write_osi_trace(target, source, height_m=height_m() if callable(height_m) else height_m, fmt=fmt,
+                        metadata=options.metadata, options=options.options)
         return
     target = sys.stdout if target is None else target
     if args.osi_bones is not None:

@@ -336,10 +336,10 @@ def _run(args) -> int:
         checks = check_run(ScenarioRun(preset, trajectory, profile, phases, notes, motion.stop))
         print(json.dumps(checks, default=float), file=sys.stderr)
     elapsed = time.perf_counter() - start
-    if osi is not None:
-        _write_osi(osi, trajectory, preset, osi_rate)
     # the preset's notes (what it fixes, what gaitdata or this run chose) go into the metadata too
     written = dataclasses.replace(written, options=dict(written.options, scenario_notes=notes))
+    if osi is not None:
+        _write_osi(osi, trajectory, preset, osi_rate, written.options)
     write_output(args, trajectory, written, height_m=preset.height_m)
     if out is None:
         return 0
@@ -349,11 +349,11 @@ def _run(args) -> int:
     return 0
 
 
-def _write_osi(path: Path, trajectory, preset, rate_hz: float | None) -> None:
+def _write_osi(path: Path, trajectory, preset, rate_hz: float | None, options: dict) -> None:
     """Write the run's OSI trace (`gaitdata.exports.osi_trace.write_osi_trace`) and say so on stderr."""
     from ..exports.osi_trace import write_osi_trace
 
-    write_osi_trace(path, trajectory, height_m=preset.height_m, rate_hz=rate_hz)
+    write_osi_trace(path, trajectory, height_m=preset.height_m, rate_hz=rate_hz, options=options)
     every = "every sample" if rate_hz is None else f"{rate_hz:g} Hz"
     print(f"gaitdata: note: wrote {path}: OSI GroundTruth trace of preset {preset.name} ({every}; the pedestrian "
           f"{preset.height_m:g} m and its skeleton)", file=sys.stderr)

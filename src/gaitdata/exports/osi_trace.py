@@ -17,6 +17,13 @@ per written sample: ``version`` (the bindings' interface version), ``timestamp``
   of `gaitdata.exports.skeleton` with ``position``, ``orientation`` (pitch; yaw = roll = 0),
   ``orientation_rate``, ``velocity`` (root frame) and ``length``.
 
+What made the trace (`trace_metadata`: gaitdata version, the coefficient file's ``values_version``,
+``content_sha256`` and ``values_note``, every option, the plan and its notes, the same document as
+a CSV's ``--metadata``, with the trace's own terms): an MCAP file always holds it, as its file
+metadata record ``gaitdata`` (`MCAP_METADATA_NAME`); ``metadata="sidecar"`` writes it beside either
+container as ``<path>.json``, the two written together (both or neither). The binary ``.osi``
+format has no place for it but the messages, which are OSI's.
+
 What OSI says, and where it was read: ``PedestrianAttributes`` is upstream OSI since v3.6.0 (the
 official repository ``OpenSimulationInterface/open-simulation-interface``, issue #735: "As of OSI
 version 3.6.0, pedestrian data can be exchanged using the 'Pedestrian Attributes' message", after
@@ -32,19 +39,22 @@ them). The message definitions used are those of the installed bindings (osi-pyt
 
 from __future__ import annotations
 
+import json
+import shutil
 import struct
 from pathlib import Path
 
 import numpy as np
 
-from .._atomic import atomic_open, describe_os_error
+from .._atomic import atomic_open, atomic_pair, describe_os_error
 from .._checks import check_positive
 from .._optional import require
 from ..errors import InputValueError, OutputError
+from ..trajectory.writer import OutputOptions, metadata_document, sidecar_path
 from .skeleton import BONE_TYPES, skeleton_poses
 
-__all__ = ["OSI_UPSTREAM", "TRACE_FORMATS", "MCAP_TOPIC", "trace_format", "require_trace_writer", "write_osi_trace",
-           "read_osi_trace", "read_mcap_trace"]
+__all__ = ["OSI_UPSTREAM", "TRACE_FORMATS", "MCAP_TOPIC", "MCAP_METADATA_NAME", "trace_format", "require_trace_writer",
+           "trace_metadata", "write_osi_trace", "read_osi_trace", "read_mcap_trace"]
 
 #: Where upstream OSI's pedestrian skeleton was read.
 OSI_UPSTREAM = {
@@ -60,6 +70,10 @@ _MCAP = dict(extra="mcap", what="writing OSI traces as MCAP", package="asam-osi-
 TRACE_FORMATS = ("osi", "mcap")
 #: The MCAP channel (topic) the messages go to.
 MCAP_TOPIC = "GroundTruth"
+#: The MCAP file metadata record holding what made the trace (`trace_metadata`).
+MCAP_METADATA_NAME = "gaitdata"
+#: What a trace's metadata may be: none beyond an MCAP file's own record, or a JSON file beside it.
+TRACE_METADATA_MODES = (None, "sidecar")
 
 
 def trace_format(path, fmt: str | None = None) -> str:
@@ -98,9 +112,43 @@ def _samples(time_s: np.ndarray, rate_hz: float | None) -> np.ndarray:
     return np.arange(0, time_s.size, int(round(step)))
 
 
+def trace_metadata(trajectory, *, height_m: float, fmt: str, rate_hz: float | None = None,
+                   options: dict | None = None) -> dict:
+    """What made a trace: `gaitdata.trajectory.writer.metadata_document` of the run, with the trace's terms.
+
+    Parameters
+    ----------
+    trajectory : Trajectory
+        The planned run.
+    height_m : float
+        The pedestrian's height, m.
+    fmt : {"osi", "mcap"}
+    rate_hz : float, optional
+        The messages' rate, Hz (default: the trajectory's, every sample).
+    options : dict, optional
+        What the caller wants recorded (e.g. every command-line option).
+
+    Returns
+    -------
+    dict
+        JSON-ready: ``columns`` is empty (a trace holds messages, not columns) and ``trace`` says what
+        the messages hold, in which units, at which rate, and where OSI's skeleton was read.
+    """
+    document = metadata_document(trajectory, (), OutputOptions(options=dict(options or {})), fmt=fmt)
+    rate = float(trajectory.plan["rate_hz"]) if rate_hz is None else float(rate_hz)
+    document["units"] = "SI (OSI): m, m/s, m/s^2, rad, rad/s"
+    document["trace"] = {
+        "messages": "GroundTruth, one MovingObject TYPE_PEDESTRIAN with pedestrian_attributes per message",
+        "osi_version": _osi_version_text(), "height_m": float(height_m), "rate_hz": rate,
+        "bones": list(BONE_TYPES), "osi_upstream": dict(OSI_UPSTREAM),
+    }
+    return document
+
+
 def write_osi_trace(path, trajectory, *, height_m: float, object_id: int = 1, start_xy_m=(0.0, 0.0),
                     heading_rad: float = 0.0, length_m: float | None = None, width_m: float | None = None,
-                    rate_hz: float | None = None, fmt: str | None = None) -> Path:
+                    rate_hz: float | None = None, fmt: str | None = None, metadata: str | None = None,
+                    options: dict | None = None) -> Path:
     """Write a planned run as an OSI trace of ``GroundTruth`` messages (see the module docstring).
 
     Parameters
@@ -123,24 +171,45 @@ def write_osi_trace(path, trajectory, *, height_m: float, object_id: int = 1, st
         Write every k-th sample for this rate (it must divide the trajectory's); default every sample.
     fmt : {"osi", "mcap"}, optional
         The container (`TRACE_FORMATS`); default from the suffix (``.mcap``: MCAP, else the binary trace).
+    metadata : {None, "sidecar"}
+        ``"sidecar"``: `trace_metadata` also as ``<path>.json`` (an MCAP file holds it in any case).
+    options : dict, optional
+        What the caller wants recorded in the metadata.
 
     Returns
     -------
     Path
     """
     fmt = trace_format(path, fmt)
+    if metadata not in TRACE_METADATA_MODES:
+        raise InputValueError(f"trace metadata {metadata!r}: give None or 'sidecar' (a trace has no text header; "
+                              f"an .mcap file holds the metadata as its record {MCAP_METADATA_NAME!r})")
     require_trace_writer(fmt)
     messages = _messages(trajectory, height_m=height_m, object_id=object_id, start_xy_m=start_xy_m,
                          heading_rad=heading_rad, length_m=length_m, width_m=width_m, rate_hz=rate_hz)
+    document = trace_metadata(trajectory, height_m=height_m, fmt=fmt, rate_hz=rate_hz, options=options)
     path = Path(path)
+    if metadata == "sidecar":
+        with atomic_pair(path, sidecar_path(path), "wb") as (data, side):
+            if fmt == "mcap":
+                _copy_mcap(path, messages, document, data)
+            else:
+                _write_binary(data, messages)
+            side.write(json.dumps(document, indent=1).encode("utf-8") + b"\n")
+        return path
     if fmt == "mcap":
-        return _write_mcap(path, messages)
+        return _write_mcap(path, messages, document)
     with atomic_open(path, "wb") as handle:
-        for message in messages:
-            data = message.SerializeToString()
-            handle.write(struct.pack("<I", len(data)))
-            handle.write(data)
+        _write_binary(handle, messages)
     return path
+
+
+def _write_binary(handle, messages) -> None:
+    """The OSI binary trace: each message's length (little-endian uint32), then the message."""
+    for message in messages:
+        data = message.SerializeToString()
+        handle.write(struct.pack("<I", len(data)))
+        handle.write(data)
 
 
 def _messages(trajectory, *, height_m, object_id, start_xy_m, heading_rad, length_m, width_m, rate_hz):
@@ -182,15 +251,36 @@ def _osi_version_text() -> str:
     return f"{v.version_major}.{v.version_minor}.{v.version_patch}"
 
 
-def _write_mcap(path: Path, messages) -> Path:
+def _write_mcap(path: Path, messages, document: dict) -> Path:
     """Write the messages to one MCAP channel with `osi_utilities.MultiTraceWriter`, atomically.
 
     The writer opens a path of its own: it writes a temporary ``.mcap`` beside the target, renamed
-    over it when complete (a failure leaves any previous file). The file metadata has no
-    ``creation_time``, so that the same run gives the same bytes.
+    over it when complete (a failure leaves any previous file).
+    """
+    import os
+
+    def place(temporary: Path) -> None:
+        os.replace(temporary, path)
+    _mcap_beside(path, messages, document, place)
+    return path
+
+
+def _copy_mcap(path: Path, messages, document: dict, handle) -> None:
+    """Write the MCAP file beside ``path`` (the writer opens a path of its own), then copy it into ``handle``."""
+    def copy(temporary: Path) -> None:
+        with temporary.open("rb") as written:
+            shutil.copyfileobj(written, handle)
+    _mcap_beside(path, messages, document, copy)
+
+
+def _mcap_beside(path: Path, messages, document: dict, finish) -> None:
+    """The MCAP file of ``messages`` in a temporary folder beside ``path``; ``finish(temporary)`` takes it away.
+
+    File metadata: OSI's ``net.asam.osi.trace`` record (no ``creation_time``, so that the same run
+    gives the same bytes) and `MCAP_METADATA_NAME` (``gaitdata_version``, ``values_version``,
+    ``content_sha256`` and the whole `trace_metadata` document as ``document``, JSON).
     """
     import importlib.metadata
-    import os
     import tempfile
 
     import google.protobuf
@@ -202,6 +292,11 @@ def _write_mcap(path: Path, messages) -> Path:
                 "min_osi_version": osi_version, "max_osi_version": osi_version,
                 "min_protobuf_version": protobuf_version, "max_protobuf_version": protobuf_version,
                 "description": "gaitdata: a planned pedestrian-target run, the pedestrian and its skeleton"}
+    coefficients = document.get("coefficients") or {}
+    made_by = {"gaitdata_version": str(document["gaitdata_version"]),
+               "values_version": str(coefficients.get("values_version")),
+               "content_sha256": str(coefficients.get("content_sha256")),
+               "document": json.dumps(document, sort_keys=True, separators=(",", ":"))}
     try:
         folder = Path(tempfile.mkdtemp(prefix=f".{path.name}.", dir=path.parent))
     except OSError as exc:
@@ -212,6 +307,7 @@ def _write_mcap(path: Path, messages) -> Path:
         if not writer.open(temporary, metadata=metadata):
             raise OutputError(f"cannot write {path}: the MCAP writer could not open it")
         try:
+            writer.add_file_metadata(MCAP_METADATA_NAME, made_by)
             writer.add_channel(MCAP_TOPIC, groundtruth.GroundTruth, {
                 "net.asam.osi.trace.channel.osi_version": osi_version,
                 "net.asam.osi.trace.channel.protobuf_version": protobuf_version,
@@ -221,13 +317,12 @@ def _write_mcap(path: Path, messages) -> Path:
                     raise OutputError(f"cannot write {path}: the MCAP writer refused a message")
         finally:
             writer.close()
-        os.replace(temporary, path)
+        finish(temporary)
     except OSError as exc:
         raise OutputError(f"cannot write {path}: {describe_os_error(exc)}; the previous file is unchanged") from None
     finally:
         temporary.unlink(missing_ok=True)
         folder.rmdir()
-    return path
 
 
 def _base(base, height, length, width, start, direction, heading, walked, speed, accel) -> None:

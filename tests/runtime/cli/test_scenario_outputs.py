@@ -180,7 +180,7 @@ def test_trajectory_writes_an_osi_trace(capsys, tmp_path, model):
     (["--format", "osi"], "--format osi writes a binary file, not text for stdout: give --out FILE.osi"),
     (["--format", "mcap"], "give --out FILE.mcap"),
     (["--format", "osi", "--out", "x.osi", "--units", "rad", "--derivatives"], "it takes no --units, --derivatives"),
-    (["--out", "x.osi", "--metadata", "sidecar"], "it takes no --metadata"),
+    (["--out", "x.osi", "--metadata", "header"], "it takes no --metadata header (--metadata sidecar writes"),
 ])
 def test_trace_format_refusals_are_one_line(capsys, tmp_path, monkeypatch, args, fragment):
     """A trace to stdout, or with options of columns: one line, exit 2, nothing written."""
