@@ -92,8 +92,13 @@ def _unavailable(name: str, reason: str):
     return run
 
 
-class _Terminated(BaseException):
-    """SIGTERM or SIGHUP, handled like Ctrl-C: every open write is abandoned and its temporary file removed."""
+class _Terminated(KeyboardInterrupt):
+    """SIGTERM or SIGHUP, handled like Ctrl-C: every open write is abandoned and its temporary file removed.
+
+    A `KeyboardInterrupt` so that asyncio (nbclient's loop in ``reproduce``) passes it on from a
+    task or callback, as it does Ctrl-C: any other exception raised there by the handler is kept
+    in the task or logged, and the run would go on.
+    """
 
     def __init__(self, signum: int):
         super().__init__(signum)
@@ -192,6 +197,10 @@ def main(argv: list[str] | None = None) -> int:
     except MemoryError:
         return _error("not enough memory for this request; setpoints are planned and written in blocks, so "
                       "even one block did not fit: free memory, or ask for fewer samples", 1)
+    except _Terminated as ended:
+        status, what = _ENDING_SIGNALS[signal.Signals(ended.signum)]
+        print(f"gaitdata: {what}; files already written are left as they were", file=sys.stderr)
+        return status
     except KeyboardInterrupt:
         print("gaitdata: interrupted; files already written are left as they were", file=sys.stderr)
         return 130
@@ -200,10 +209,6 @@ def main(argv: list[str] | None = None) -> int:
             raise
         return _error(f"internal error {type(exc).__name__}: {exc}; files already written are left as they were "
                       "(set GAITDATA_DEBUG=1 for the traceback, and please report it)", 1)
-    except _Terminated as ended:
-        status, what = _ENDING_SIGNALS[signal.Signals(ended.signum)]
-        print(f"gaitdata: {what}; files already written are left as they were", file=sys.stderr)
-        return status
     finally:
         for number, handler in previous.items():
             signal.signal(number, handler)
