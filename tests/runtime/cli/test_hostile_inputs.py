@@ -162,19 +162,6 @@ def test_a_safe_stop_at_a_constant_speed_is_planned(tmp_path, argv):
         assert rows[-1].split(",")[2] == "0.000000" and rows[-1].split(",")[3:] == ["0.000000"] * 6
 
 
-@pytest.fixture
-def unreleased(tmp_path) -> Path:
-    """A coefficient file whose values differ from its release (one coefficient edited, the hash recomputed)."""
-    from gaitdata import document
-
-    data = json.loads(COEFFICIENTS.read_text(encoding="utf-8"))
-    data["models"]["refit"]["populations"]["adult"]["walk"]["parameters"]["step_length_m"]["coefficients"][0] += 1e-3
-    data["content_sha256"] = document.content_hash(data)
-    path = tmp_path / "local refit.json"
-    path.write_bytes(document.canonical_bytes(data))
-    return path
-
-
 def test_unreleased_values_are_accepted_with_the_flag_and_every_output_says_so(tmp_path, unreleased):
     """Item 11: `validate --allow-unreleased-values` accepts the file (with a warning) as its help says; the
     trajectory CSV without --metadata, and the motors CSV and JSON, carry the note.
