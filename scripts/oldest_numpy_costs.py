@@ -2,7 +2,8 @@
 
 A test's own CPU seconds (its setup, call and teardown, without the setup of any session, package,
 module or class fixture done in them), the CPU seconds of each such shared fixture's setup (once,
-whichever test happened to set it up first), the fixtures each test needs, and each test file's
+whichever test happened to set it up first), the fixtures each test needs (also those it asks for
+by ``request.getfixturevalue``), and each test file's
 collection (its import): a chosen set of tests pays its tests' own costs plus each fixture and file
 it needs once. Wall time, which a loaded machine inflates at random, is not used; processes a test
 starts and waits for count.
@@ -53,12 +54,17 @@ def fixture_key(argname: str, scope: str, node_id: str, param_index) -> str:
     return f"{scope}|{node_id}|{argname}|{'' if param_index is None else param_index}"
 
 
-def shared_fixtures(item: pytest.Item) -> list[str]:
-    """Keys of the non-function fixtures ``item`` uses (directly or through other fixtures)."""
+def shared_fixtures(item: pytest.Item, requested=()) -> list[str]:
+    """Keys of the non-function fixtures ``item`` uses (directly, through other fixtures, or ``requested`` by name).
+
+    ``requested``: every fixture the test's request held, with those it asked for by
+    ``request.getfixturevalue`` (which its signature does not name).
+    """
     keys = set()
     indices = getattr(getattr(item, "callspec", None), "indices", {})
-    for name in item.fixturenames:
-        definitions = item._fixtureinfo.name2fixturedefs.get(name)
+    for name in dict.fromkeys([*item.fixturenames, *requested]):
+        definitions = (item._fixtureinfo.name2fixturedefs.get(name)
+                       or item.session._fixturemanager.getfixturedefs(name, item))
         if not definitions or definitions[-1].scope == "function":
             continue
         scope = definitions[-1].scope
@@ -71,6 +77,7 @@ class _Costs:
 
     def __init__(self) -> None:
         self.in_fixtures = 0.0
+        self.requested: list[str] = []
 
     @pytest.hookimpl(wrapper=True)
     def pytest_fixture_setup(self, fixturedef, request):
@@ -88,14 +95,21 @@ class _Costs:
             _write({"kind": "fixture", "key": key, "cpu_s": round(spent, 4)})
 
     @pytest.hookimpl(wrapper=True)
+    def pytest_runtest_teardown(self, item, nextitem):
+        # the request is dropped once the protocol ends: what it held (getfixturevalue's too) is read here
+        request = getattr(item, "_request", None)
+        self.requested = list(request.fixturenames) if request else []
+        return (yield)
+
+    @pytest.hookimpl(wrapper=True)
     def pytest_runtest_protocol(self, item, nextitem):
-        self.in_fixtures, start = 0.0, cpu_seconds()
+        self.in_fixtures, self.requested, start = 0.0, [], cpu_seconds()
         try:
             return (yield)
         finally:
             spent = cpu_seconds() - start - self.in_fixtures
             _write({"kind": "test", "test": item.nodeid, "cpu_s": round(max(spent, 0.0), 4),
-                    "file": item.nodeid.split("::", 1)[0], "fixtures": shared_fixtures(item)})
+                    "file": item.nodeid.split("::", 1)[0], "fixtures": shared_fixtures(item, self.requested)})
 
     @pytest.hookimpl(wrapper=True)
     def pytest_make_collect_report(self, collector):

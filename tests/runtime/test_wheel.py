@@ -341,7 +341,7 @@ def test_the_oldest_numpy_selection_is_the_cheapest_cover_where_the_greedy_one_i
 
 
 def test_the_selection_costs_count_a_shared_fixture_once_and_apart(tmp_path):
-    """scripts/oldest_numpy_costs.py: a module fixture's setup is its own cost, not its first test's; both need it.
+    """scripts/oldest_numpy_costs.py: a module fixture's setup is its own cost, not its first test's; all need it.
 
     The probe's clock is the plugin's: the fixture advances it by 5 s, each test by 1 s or 2 s, so the
     recorded seconds are exact.
@@ -354,7 +354,8 @@ def test_the_selection_costs_count_a_shared_fixture_once_and_apart(tmp_path):
         "import pytest\nfrom conftest import CLOCK\n\n"
         "@pytest.fixture(scope='module')\ndef slow():\n    CLOCK[0] += 5.0\n\n"
         "def test_first(slow):\n    CLOCK[0] += 1.0\n\n"
-        "def test_second(slow, tmp_path):\n    CLOCK[0] += 2.0\n", encoding="utf-8")
+        "def test_second(slow, tmp_path):\n    CLOCK[0] += 2.0\n\n"
+        "def test_third(request):\n    request.getfixturevalue('slow')\n    CLOCK[0] += 0.5\n", encoding="utf-8")
     env = {**os.environ, "PYTHONPATH": str(REPO / "scripts"), "GAITDATA_SELECTION_COSTS": str(tmp_path)}
     run = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-p", "no:xdist",
                           "-p", _SELECTION_SCRIPT.COSTS_PLUGIN, "test_probe.py"],
@@ -362,12 +363,15 @@ def test_the_selection_costs_count_a_shared_fixture_once_and_apart(tmp_path):
     assert run.returncode == 0, run.stdout + run.stderr
     costs = _SELECTION_SCRIPT.read_costs(tmp_path)
     key = "module|test_probe.py|slow|"
-    assert costs.own == {"test_probe.py::test_first": 1.0, "test_probe.py::test_second": 2.0}
+    assert costs.own == {"test_probe.py::test_first": 1.0, "test_probe.py::test_second": 2.0,
+                         "test_probe.py::test_third": 0.5}
     assert costs.shared[key] == 5.0 and costs.shared["file|test_probe.py"] == 0.0
     # tmp_path is made by the session's tmp_path_factory: a shared fixture too
     assert costs.needs["test_probe.py::test_first"] == {key, "file|test_probe.py"}
     assert costs.needs["test_probe.py::test_second"] == {key, "file|test_probe.py", "session||tmp_path_factory|"}
     assert costs.of(["test_probe.py::test_second"]) == costs.of(["test_probe.py::test_first"]) + 1.0 == 7.0
+    # asked for by request.getfixturevalue, not named in its signature: needed all the same
+    assert costs.needs["test_probe.py::test_third"] == {key, "file|test_probe.py"}
 
 
 def test_the_oldest_numpy_selection_is_of_in_process_runtime_tests():
