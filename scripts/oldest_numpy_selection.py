@@ -167,20 +167,52 @@ def import_time_lines(source: str) -> set[int]:
     return set(range(1, source.count("\n") + 2)) - inside
 
 
+def imported_at_import(module: str, source: str) -> set[str]:
+    """The runtime modules (``gaitdata/x/y.py``) that ``module``'s own statements import: what importing it imports."""
+    package = Path(module).parent.parts     # the package its relative imports start from
+    out = set()
+    for node in ast.parse(source).body:          # the module's own statements (not those inside functions)
+        if isinstance(node, ast.ImportFrom):
+            base = list(package[:len(package) - node.level + 1]) if node.level else []
+            parts = base + (node.module.split(".") if node.module else [])
+            names = [parts] + [parts + [alias.name] for alias in node.names]
+        elif isinstance(node, ast.Import):
+            names = [alias.name.split(".") for alias in node.names]
+        else:
+            continue
+        out.update("/".join(name) + ".py" for name in names if name and name[0] == "gaitdata")
+        out.update("/".join(name) + "/__init__.py" for name in names if name and name[0] == "gaitdata")
+    return out
+
+
 def with_imports(per_test: dict[str, set], executed: dict[str, set], source_root: Path) -> dict[str, set]:
-    """Each test's lines and, for every module whose functions it runs, that module's import-time lines.
+    """Each test's lines and, for every module whose functions it runs, the import-time lines it imports with it.
 
     Coverage gives a module's import-time lines to whichever test imported the module first in its
     worker (an accident of order); a test that runs any line of a module's functions has that
-    module imported in its process, so those lines run wherever the test runs (the wheel's run too).
+    module imported in its process, and with it what the module's own statements import (a module of
+    constants such as the C controller's text blocks), so those lines run wherever the test runs (the
+    wheel's run too).
     """
-    at_import = {}
+    at_import, imports = {}, {}
     for module, lines in executed.items():
         path = source_root / Path(module).relative_to("gaitdata")
-        at_import[module] = lines & import_time_lines(path.read_text(encoding="utf-8")) if path.is_file() else set()
+        source = path.read_text(encoding="utf-8") if path.is_file() else ""
+        at_import[module] = lines & import_time_lines(source) if source else set()
+        imports[module] = imported_at_import(module, source) & set(executed) if source else set()
+
+    def closure(module: str) -> set[str]:
+        found, todo = set(), [module]
+        while todo:
+            current = todo.pop()
+            if current not in found:
+                found.add(current)
+                todo.extend(imports.get(current, ()))
+        return found
+
     out = {}
     for test, lines in per_test.items():
-        modules = {module for module, line in lines if line not in at_import.get(module, ())}
+        modules = set().union(*(closure(m) for m in {m for m, line in lines if line not in at_import.get(m, ())}))
         out[test] = lines | {(module, line) for module in modules for line in at_import.get(module, ())}
     return out
 

@@ -174,14 +174,19 @@ def test_its_json_csv_and_c_files_hold_the_stored_numbers(small, tmp_path):
 
 
 def test_the_table_command_writes_the_compact_c_pair_for_a_c_name(tmp_path, capsys):
-    """``table --out NAME.c`` builds the compact table and says its shape; ``--phase-points`` with it is refused."""
+    """``table --out NAME.c`` builds the compact table and says its shape; ``--phase-points`` with it is refused.
+
+    For the default child, whose lowest walking speed lies just below a float32 (the table's nodes are
+    float32 values: its ``v_lo`` is the next float32 down).
+    """
     with _coarse_error_check():
-        status = main(["table", "--out", str(tmp_path / "gait.c"), "--max-speed", str(TOP_MPS),
-                       "--tolerance-deg", str(TOLERANCE_DEG)])
+        status = main(["table", "--out", str(tmp_path / "gait.c"), "--population", "child", "--max-speed",
+                       str(TOP_MPS), "--tolerance-deg", str(TOLERANCE_DEG)])
     out = capsys.readouterr().out
     assert status == 0
     assert f"wrote {tmp_path / 'gait.c'}, {tmp_path / 'gait.h'}: compact table" in out
     assert "harmonics hip 12, knee 16, shoulder 12, within " in out and "bytes of data" in out
+    assert "refit child" in out
     status = main(["table", "--out", str(tmp_path / "x.c"), "--table", "compact", "--phase-points", "32"])
     err = capsys.readouterr().err
     assert status == 2 and err.startswith("gaitdata: error: --phase-points shapes the accurate table"), err
