@@ -31,12 +31,14 @@ import fcntl
 import functools
 import os
 import pickle
+import re
 import resource
 import shutil
 import sys
 import time
 import traceback
 from pathlib import Path
+from types import SimpleNamespace
 
 import pytest
 from hypothesis import HealthCheck, settings
@@ -89,10 +91,46 @@ _SPAWNING_CALLS = frozenset({"run", "Popen", "check_output", "check_call", "call
 
 
 def _starts_a_process(node: ast.AST) -> bool:
-    """``subprocess.run(...)``, ``os.system(...)``, ... anywhere inside ``node``."""
-    return any(isinstance(call, ast.Call) and isinstance(call.func, ast.Attribute)
-               and isinstance(call.func.value, ast.Name) and call.func.value.id in ("subprocess", "os")
-               and call.func.attr in _SPAWNING_CALLS for call in ast.walk(node))
+    """``node`` is a call ``subprocess.run(...)``, ``os.system(...)``, ... (one of `_SPAWNING_CALLS`)."""
+    return (isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute)
+            and isinstance(node.func.value, ast.Name) and node.func.value.id in ("subprocess", "os")
+            and node.func.attr in _SPAWNING_CALLS)
+
+
+def _names_and_start(function: ast.FunctionDef | ast.AsyncFunctionDef) -> tuple[set, bool]:
+    """Every name ``function`` refers to (a call, ``pool.submit(helper)``) or takes, and whether it starts a process.
+
+    One walk of the function for both (they were two: the walks were most of the marking's CPU).
+    """
+    names, starts = {a.arg for a in function.args.args + function.args.kwonlyargs}, False
+    for node in ast.walk(function):
+        if isinstance(node, ast.Name):
+            names.add(node.id)
+        elif not starts and _starts_a_process(node):
+            starts = True
+    return names, starts
+
+
+def _words(*names) -> re.Pattern:
+    """A pattern that finds any of ``names`` as a whole identifier (ASCII word boundaries)."""
+    return re.compile(r"\b(?:" + "|".join(sorted(names)) + r")\b", re.ASCII)
+
+
+_MODULE_WORDS, _CALL_WORDS, _FIXTURE_WORDS = _words("subprocess", "os"), _words(*_SPAWNING_CALLS), _words(
+    *PROCESS_FIXTURES)
+
+
+def _may_start_a_process(text: str) -> bool:
+    """False only where no function of the source ``text`` can start a process (`spawning_functions` is empty).
+
+    A function starts one only through a ``subprocess``/``os`` call or a `PROCESS_FIXTURES` name, and the
+    identifiers of an ASCII source are spelt out in its text: without ``subprocess``/``os`` and a call's name
+    as words, and without a fixture's name, there is nothing to start one, and the file need not be parsed
+    (92 of the 115 test files: half the CPU of marking the tests, in each worker's collection).
+    """
+    if not text.isascii():  # a non-ASCII identifier may normalise (NFKC) to one of the names: parse
+        return True
+    return bool(_FIXTURE_WORDS.search(text) or (_MODULE_WORDS.search(text) and _CALL_WORDS.search(text)))
 
 
 @functools.cache
@@ -100,14 +138,20 @@ def spawning_functions(path: Path) -> frozenset:
     """Names of the module-level functions (tests, helpers, fixtures) of a file that start a process.
 
     A function starts one if it calls ``subprocess``/``os`` to, or refers to (calls, hands on, takes
-    as a fixture) a function of the file that does, or takes a fixture of `PROCESS_FIXTURES`.
+    as a fixture) a function of the file that does, or takes a fixture of `PROCESS_FIXTURES`. A file
+    that cannot hold one (`_may_start_a_process`) is not parsed.
     """
-    tree = ast.parse(path.read_text(encoding="utf-8"))
+    text = path.read_text(encoding="utf-8")
+    return spawning_functions_of(text) if _may_start_a_process(text) else frozenset()
+
+
+def spawning_functions_of(text: str) -> frozenset:
+    """`spawning_functions` of the source ``text``, always parsed (tests/test_conftest.py compares the two)."""
+    tree = ast.parse(text)
     functions = {n.name: n for n in tree.body if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef))}
-    # every name a function refers to (a call, ``pool.submit(helper)``) and every fixture it takes
-    uses = {name: {n.id for n in ast.walk(node) if isinstance(n, ast.Name)}
-            | {a.arg for a in node.args.args + node.args.kwonlyargs} for name, node in functions.items()}
-    spawning = {name for name, node in functions.items() if _starts_a_process(node) or uses[name] & PROCESS_FIXTURES}
+    walked = {name: _names_and_start(node) for name, node in functions.items()}
+    uses = {name: names for name, (names, _) in walked.items()}
+    spawning = {name for name, (names, starts) in walked.items() if starts or names & PROCESS_FIXTURES}
     growing = True
     while growing:  # through helpers and fixtures of the file, to a fixed point
         more = {name for name in functions if name not in spawning and uses[name] & spawning}
@@ -116,14 +160,19 @@ def spawning_functions(path: Path) -> frozenset:
     return frozenset(spawning)
 
 
+@functools.cache
+def _conftests(directory: Path) -> tuple:
+    """The conftest.py files of the tests/ directories from ``directory`` up (looked up once per directory)."""
+    return tuple(d / "conftest.py" for d in (directory, *directory.parents) if (d / "conftest.py").is_file()
+                 and d.is_relative_to(REPO / "tests"))
+
+
 def spawns_process(path: Path, test: str, fixturenames) -> bool:
     """Whether the test ``test`` of ``path`` (with its fixtures) starts a process (the `spawns_process` marker)."""
     fixtures = set(fixturenames)
     if fixtures & PROCESS_FIXTURES or test in spawning_functions(path):
         return True
-    conftests = [d / "conftest.py" for d in (path.parent, *path.parents) if (d / "conftest.py").is_file()
-                 and d.is_relative_to(REPO / "tests")]
-    return any(fixtures & spawning_functions(c) for c in (path, *conftests))
+    return any(fixtures & spawning_functions(c) for c in (path, *_conftests(path.parent)))
 
 
 def pytest_collection_modifyitems(config, items):
@@ -176,6 +225,13 @@ pytest_runtest_teardown = _recorded("teardown")
 def process_rule():
     """`spawns_process` (the rule of the ``spawns_process`` marker), for the test of the rule itself."""
     return spawns_process
+
+
+@pytest.fixture(scope="session")
+def process_rule_parts():
+    """`spawning_functions` (what marking reads) and `spawning_functions_of` (always parsed), for their comparison."""
+    return SimpleNamespace(spawning_functions=spawning_functions, spawning_functions_of=spawning_functions_of,
+                           may_start_a_process=_may_start_a_process)
 
 
 @pytest.fixture
