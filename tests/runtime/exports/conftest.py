@@ -1,14 +1,19 @@
 """Compiling the generated C in tests (fixture ``cc``): the system compiler, installed from Debian when missing.
 
+Each source is compiled once per worker and set of flags (`build` keeps the objects: the same table's C
+files are compiled for several tests, ~0.45 CPU-s each at -O2, ~1.4 under the sanitizers), then linked.
+
 The compact tables of the presets' mannequins (``compact_adult_180cm``, ``compact_child_115cm``), which the C
 controller and C table tests read, are tests/runtime/conftest.py's (test_compact_table.py checks them too).
 """
 
 from __future__ import annotations
 
+import hashlib
 import os
 import shutil
 import subprocess
+import tempfile
 from pathlib import Path
 from types import SimpleNamespace
 
@@ -29,12 +34,40 @@ def compiler() -> str:
     return found
 
 
+#: Objects compiled so far in this worker: key (flags, source, the headers beside it) -> object file.
+_OBJECTS: dict = {}
+_OBJECT_DIRECTORY: list = []
+
+
+def _compiled(source: Path, flags: list, include: list) -> Path:
+    """``source`` compiled (``-c``) with ``flags``, once per worker for the same source, headers and flags.
+
+    The key is the source's bytes, the bytes of every header in the include directories and the flags: the
+    same inputs give the same object (a test that compiles them again would see the same diagnostics).
+    """
+    headers = sorted((h.name, h.read_bytes()) for d in include for h in Path(d[2:]).glob("*.h"))
+    key = hashlib.sha256(repr((flags, Path(source).name, Path(source).read_bytes(), headers)).encode()).hexdigest()
+    if key not in _OBJECTS:
+        if not _OBJECT_DIRECTORY:
+            _OBJECT_DIRECTORY.append(Path(tempfile.mkdtemp(prefix="gaitdata-c-objects-")))
+        out = _OBJECT_DIRECTORY[0] / f"{Path(source).stem}-{key[:16]}.o"
+        command = [compiler(), *flags, *include, "-c", "-o", str(out), str(source)]
+        result = subprocess.run(command, capture_output=True, text=True, timeout=600)
+        assert result.returncode == 0 and not result.stderr.strip(), " ".join(command) + "\n" + result.stderr[-4000:]
+        _OBJECTS[key] = out
+    return _OBJECTS[key]
+
+
 def build(sources, out: Path, *, double: bool = False, optimise: str = "-O2", extra=(), strict: bool = True) -> Path:
-    """Compile and link ``sources`` into ``out`` with the export's warning flags; fail the test on any diagnostic."""
-    flags = list(C_FLAGS) if strict else ["-std=c99"]
+    """Compile and link ``sources`` into ``out`` with the export's warning flags; fail the test on any diagnostic.
+
+    Each source is compiled on its own (`_compiled`, kept for the worker's later builds) and the objects
+    linked with the same flags: what ``cc FLAGS -o out a.c b.c`` does, one translation unit at a time.
+    """
+    flags = [*(list(C_FLAGS) if strict else ["-std=c99"]), optimise, *(["-DGD_DOUBLE"] if double else []), *extra]
     include = sorted({f"-I{Path(source).parent}" for source in sources})   # the generated header beside its .c
-    command = [compiler(), *flags, optimise, *(["-DGD_DOUBLE"] if double else []), *extra, *include,
-               "-o", str(out), *map(str, sources), "-lm"]
+    objects = [_compiled(Path(source), flags, include) for source in sources]
+    command = [compiler(), *flags, "-o", str(out), *map(str, objects), "-lm"]
     result = subprocess.run(command, capture_output=True, text=True, timeout=600)
     assert result.returncode == 0 and not result.stderr.strip(), " ".join(command) + "\n" + result.stderr[-4000:]
     return out
@@ -52,19 +85,22 @@ def object_size(source: Path, out: Path, *, double: bool = False) -> int:
     return text + data
 
 
-def run(executable: Path, text: str = "", *, timeout: float = 120) -> str:
-    """Run a built program with ``text`` on stdin; its stdout (a non-zero exit or stderr output fails the test)."""
-    result = subprocess.run([str(executable)], input=text, capture_output=True, text=True, timeout=timeout)
+def run(executable: Path, text: str = "", *, timeout: float = 120, args=()) -> str:
+    """Run a built program (with ``args``) with ``text`` on stdin; its stdout (a non-zero exit or stderr fails)."""
+    result = subprocess.run([str(executable), *map(str, args)], input=text, capture_output=True, text=True,
+                            timeout=timeout)
     assert result.returncode == 0 and not result.stderr.strip(), result.stderr[-4000:]
     return result.stdout
 
 
 @pytest.fixture(scope="session")
-def cc():
+def cc(tmp_path_factory):
     """``compiler``, ``build``, ``object_size`` and ``run`` for the C tests (the compiler found or installed once)."""
     compiler()
+    if not _OBJECT_DIRECTORY:   # the kept objects in the run's temporary directory
+        _OBJECT_DIRECTORY.append(tmp_path_factory.mktemp("c-objects"))
     return SimpleNamespace(compiler=compiler, build=build, object_size=object_size, run=run, driver=DRIVER,
-                           history_text=history_text, run_python=run_python, run_c=run_c)
+                           history_text=history_text, run_python=run_python, run_c=run_c, text_rows=text_rows)
 
 
 # -- tick histories: the same commands through the C driver (c/driver.c) and GaitController ------------------
@@ -117,12 +153,26 @@ def run_python(table, history) -> list:
     return rows
 
 
-def run_c(program: Path, history) -> np.ndarray:
-    """The history through the compiled driver: one row per tick (status first), as an array.
+#: Numbers in a row of the driver (its comment lists them).
+ROW_COLUMNS = 30
 
-    The tick lines are those whose first word is an integer (the status); numpy's parser reads them (a Python
-    ``float`` per number took about 4 CPU-s over the 200,000 ticks of the C controller's histories, per build).
+
+def run_c(program: Path, history) -> np.ndarray:
+    """The history (or its `history_text`) through the compiled driver: one row per tick (status first), as an array.
+
+    The driver writes the rows to a file as doubles (``driver ROWS``), the very numbers of its text rows
+    (`text_rows`; tests/runtime/exports/test_c_controller.py compares the two): parsing the text took ~2.4
+    CPU-s per build over the C controller's 200,000 ticks (numpy's parser; a Python ``float`` per number ~4).
     """
-    lines = [line for line in run(program, history_text(history), timeout=600).splitlines()
+    text = history if isinstance(history, str) else history_text(history)
+    with tempfile.TemporaryDirectory(prefix="gaitdata-rows-") as directory:
+        rows = Path(directory) / "rows.f64"
+        run(program, text, timeout=600, args=[rows])
+        return np.fromfile(rows, dtype=np.float64).reshape(-1, ROW_COLUMNS)
+
+
+def text_rows(output: str) -> np.ndarray:
+    """The tick rows of the driver's text output (the lines whose first word is an integer, the status), as an array."""
+    lines = [line for line in output.splitlines()
              if line.split(None, 1)[:1] and line.split(None, 1)[0].lstrip("-").isdigit()]
     return np.loadtxt(lines, ndmin=2)

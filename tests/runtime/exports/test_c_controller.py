@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import re
 import subprocess
 from pathlib import Path
@@ -161,6 +162,12 @@ def python_rows(cc, tables, run_once):
     return rows
 
 
+@pytest.fixture(scope="module")
+def history_texts(cc):
+    """``history_texts(name)``: the driver's input of that history, written once for both builds (~1 CPU-s a build)."""
+    return functools.cache(lambda name: cc.history_text(HISTORIES[HISTORY_INDEX[name]][2]))
+
+
 @pytest.mark.parametrize("double", [False, True], ids=["float32", "float64"])
 def test_c_state_is_at_most_1_kb(cc, programs, double):
     """sizeof(gd_controller), the whole state, is <= 1024 bytes in both builds."""
@@ -176,10 +183,11 @@ def test_there_are_enough_histories():
 
 @pytest.mark.parametrize("double", [True, False], ids=["float64", "float32"])
 @pytest.mark.parametrize("name, population, history", HISTORIES, ids=[h[0] for h in HISTORIES])
-def test_c_controller_follows_the_python_controller(cc, python_rows, programs, name, population, history, double):
+def test_c_controller_follows_the_python_controller(cc, python_rows, programs, history_texts, name, population,
+                                                   history, double):
     """Every tick's six setpoints within 0.01 deg (float64) / 0.05 deg (float32); the same flags in float64."""
     python = python_rows(name, population, history)
-    c = np.array(cc.run_c(programs[population, double], history))
+    c = cc.run_c(programs[population, double], history_texts(name))
     assert c.shape == python.shape and (c[:, 0] == 0).all()
     difference = np.abs(c[:, ANGLES] - python[:, ANGLES])
     worst = int(np.argmax(difference.max(axis=1)))
@@ -199,6 +207,25 @@ def test_c_controller_follows_the_python_controller(cc, python_rows, programs, n
     low = min(lo for lo, _ in JOINT_RANGE_DEG.values())
     high = max(hi for _, hi in JOINT_RANGE_DEG.values())
     assert np.isfinite(c).all() and low <= c[:, ANGLES].min() and c[:, ANGLES].max() <= high
+
+
+@pytest.mark.parametrize("double", [False, True], ids=["float32", "float64"])
+def test_the_drivers_rows_as_doubles_are_its_text_rows(cc, programs, history_texts, double):
+    """The rows the comparison reads (doubles in a file) are the driver's text rows, number for number.
+
+    Through a NaN speed (a fault), a stop, an emergency stand and a reset, in both builds.
+    """
+    read = {}
+    for name in ("fault: NaN speed", "stop() with no input", "emergency stand 0.3 s", "reset mid-run"):
+        program = programs[HISTORIES[HISTORY_INDEX[name]][1], double]
+        text = cc.text_rows(cc.run(program, history_texts(name)))
+        read[name] = cc.run_c(program, history_texts(name))
+        assert read[name].shape == text.shape and text.shape[1] == 30, name
+        np.testing.assert_array_equal(read[name], text, err_msg=name)
+    # the flags came through too: the fault, the stopping and the emergency ticks
+    flags = {name: rows[:, FLAGS].max(axis=0) for name, rows in read.items()}
+    assert flags["fault: NaN speed"][5] == 1 and flags["stop() with no input"][2] == 1
+    assert flags["emergency stand 0.3 s"][4] == 1
 
 
 @pytest.mark.parametrize("double", [False, True], ids=["float32", "float64"])
