@@ -28,7 +28,7 @@ def compact_adult(model, run_once):
 
 @pytest.fixture(scope="session")
 def compact_child(model, run_once):
-    """The default compact table of the default child (1.154 m)."""
+    """The default compact table of the default child (no height given: the model's child, not `CHILD_CM`'s)."""
     return run_once("compact-child", lambda directory: build_compact_table(model, population="child"))
 
 
