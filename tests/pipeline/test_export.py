@@ -6,6 +6,7 @@ import contextlib
 import io
 import json
 
+import jsonschema
 import pytest
 
 from gaitdata import document as coefficient_file
@@ -72,8 +73,6 @@ def test_two_exports_are_byte_identical(fresh_export, tmp_path):
 
 def test_committed_file_matches_its_schema(coefficients_path):
     """The file validates against the schema written beside it."""
-    import jsonschema  # here, not at the top: its import (~2 CPU-s) would be paid by every worker's collection
-
     document = json.loads(coefficients_path.read_text(encoding="utf-8"))
     schema = json.loads((coefficients_path.parent / "gaitdata-coefficients.schema.json").read_text())
     jsonschema.validate(document, schema)
@@ -155,8 +154,6 @@ def test_reproduce_re_exports_the_presets_data(fresh_export, tmp_path):
 @pytest.mark.parametrize("key, value", [("definition", 5), ("sources", "x"), ("coefficient_order", "descending")])
 def test_a_document_off_the_schema_is_refused_where_jsonschema_says(document, key, value):
     """`validate_with_schema` (schema checked once per process) refuses as `jsonschema.validate` would, in one line."""
-    import jsonschema  # here, as above
-
     from gaitdata.errors import CoefficientFileError
 
     export.validate_with_schema(document)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import math
 
+import jsonschema
 import numpy as np
 import pytest
 
@@ -142,8 +143,6 @@ def test_refit_specs_have_exactly_the_contract_keys(specs):
 
 
 def test_refit_specs_validate_against_the_coefficient_schema(specs):
-    import jsonschema  # here, not at the top: its import (~2 CPU-s) would be paid by every worker's collection
-
     from gaitdata.pipeline import paths
 
     schema = json.loads((paths.fitted_dir() / paths.SCHEMA_FILENAME).read_text())

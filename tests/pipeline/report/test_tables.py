@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from scipy import stats
 
 from gaitdata.pipeline.report import tables as quality
 from gaitdata.scaling import G_MPS2
@@ -28,8 +29,6 @@ def test_interval_is_student_t_on_the_scipy_standard_error():
     s = 0.35 + 0.22 * v
     product = 0.02 + 1.04 * v + rng.normal(0, 0.03, v.size)
     f = product / s
-    from scipy import stats  # here: scipy.stats's import (~1 CPU-s) would be paid by every worker's collection
-
     result = quality.speed_product_regression(v, s, f, level=0.9)
     ref = stats.linregress(v, product)
     half = stats.t.ppf(0.95, v.size - 2) * ref.stderr
@@ -106,8 +105,6 @@ def test_ratio_interval_is_the_mean_s_t_interval_over_groups():
     speed = np.array([1.0, 1.2, 1.4, 1.6])
     length = np.array([0.50, 0.62, 0.69, 0.82])
     frequency = np.full(4, 2.0)
-    from scipy import stats  # here, as above
-
     ratio = length * frequency / speed
     half = stats.t.ppf(0.975, 3) * ratio.std(ddof=1) / 2.0
     result = quality.speed_product_regression(speed, length, frequency)
