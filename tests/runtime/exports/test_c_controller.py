@@ -213,19 +213,19 @@ def test_c_controller_follows_the_python_controller(cc, python_rows, programs, h
 def test_the_drivers_rows_as_doubles_are_its_text_rows(cc, programs, history_texts, double):
     """The rows the comparison reads (doubles in a file) are the driver's text rows, number for number.
 
-    Through a NaN speed (a fault), a stop, an emergency stand and a reset, in both builds.
+    Through a NaN speed (a fault), a stop, an emergency stand, motor limits and speeds beyond the table, in both
+    builds: every flag is set somewhere, so a column out of place would show.
     """
     read = {}
-    for name in ("fault: NaN speed", "stop() with no input", "emergency stand 0.3 s", "reset mid-run"):
+    for name in ("fault: NaN speed", "stop() with no input", "emergency stand 0.3 s",
+                 "motor limits 300 deg/s, 4000 deg/s^2", "beyond the table: 0 -> 6.5 m/s"):
         program = programs[HISTORIES[HISTORY_INDEX[name]][1], double]
         text = cc.text_rows(cc.run(program, history_texts(name)))
         read[name] = cc.run_c(program, history_texts(name))
         assert read[name].shape == text.shape and text.shape[1] == 30, name
         np.testing.assert_array_equal(read[name], text, err_msg=name)
-    # the flags came through too: the fault, the stopping and the emergency ticks
-    flags = {name: rows[:, FLAGS].max(axis=0) for name, rows in read.items()}
-    assert flags["fault: NaN speed"][5] == 1 and flags["stop() with no input"][2] == 1
-    assert flags["emergency stand 0.3 s"][4] == 1
+    flags = np.array([rows[:, FLAGS].max(axis=0) for rows in read.values()])   # history, flag
+    assert (flags.max(axis=0) == 1).all()        # limited, clipped, stopping, standing, emergency, fault
 
 
 @pytest.mark.parametrize("double", [False, True], ids=["float32", "float64"])
