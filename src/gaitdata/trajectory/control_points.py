@@ -15,7 +15,8 @@ from .._checks import plain
 from ..errors import InputValueError
 from ..parameters import JOINT_EXTREMA
 
-__all__ = ["STANDING_POSE_DEG", "HUMAN_RANGE_DEG", "JOINT_RANGE_DEG", "control_points", "cyclic_order"]
+__all__ = ["STANDING_POSE_DEG", "HUMAN_RANGE_DEG", "JOINT_RANGE_DEG", "control_points", "cyclic_order",
+           "segment_bounds_pct"]
 
 #: Standing pose, deg: thigh vertical, knee straight (the shoulders' standing rule makes them 0: arms hanging).
 STANDING_POSE_DEG: dict[str, float] = {"hip": 0.0, "knee": 0.0}
@@ -115,6 +116,23 @@ def cyclic_order(pct) -> np.ndarray:
     if np.isclose(gaps.sum(), 100.0) and (gaps > 0).all():
         return np.arange(pct.size)
     return np.argsort(pct % 100.0, kind="stable")
+
+
+def segment_bounds_pct(pct: np.ndarray) -> np.ndarray:
+    """Segment bounds ``0, ..., 100`` (% cycle after the first control point) of control phases in cyclic order.
+
+    Parameters
+    ----------
+    pct : ndarray, shape (N, K)
+        % gait cycle of the K control points at each of N speeds, in cyclic order.
+
+    Returns
+    -------
+    ndarray, shape (N, K + 1)
+        0, then each later control point's phase after the first modulo 100, then 100.
+    """
+    n = pct.shape[0]
+    return np.concatenate([np.zeros((n, 1)), (pct[:, 1:] - pct[:, :1]) % 100.0, np.full((n, 1), 100.0)], axis=1)
 
 
 # ---------------------------------------------------------------------------------------------

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .control_points import segment_bounds_pct
 from .layout import FusedInterpolant, Interpolant
 from .shapes import curvature_corrections
 
@@ -46,9 +47,8 @@ class CorrectionBlocks:
             if len(plan.gaits) == 2 else {next(iter(plan.gaits)): 1.0})
         pct = plan.pct[joint] if gait is None else plan.gait_pct[gait][joint]
         deg = plan.raw_deg[joint] if gait is None else plan.gait_deg[gait][joint]
-        bounds = np.concatenate([np.zeros((1, pct.shape[1])), (pct[1:] - pct[0]) % 100.0,
-                                 np.full((1, pct.shape[1]), 100.0)]) * 0.01
-        self.widths, self.rises = np.diff(bounds, axis=0).T, (np.roll(deg, -1, axis=0) - deg).T    # (G, K)
+        bounds = segment_bounds_pct(pct.T) * 0.01    # element-wise: the bits of the (K, G) layout's
+        self.widths, self.rises = np.diff(bounds, axis=-1), (np.roll(deg, -1, axis=0) - deg).T    # (G, K)
         nodes, count = self.widths.shape
         self.count = count
         self.terms = ("low", "c1", "c2", "c3") if nodes >= 3 else ("low", "c1")  # `Interpolant.of`: linear below 3

@@ -22,7 +22,7 @@ import numpy as np
 from ..scaling import G_MPS2
 from .arm import ArmSwing, check_shoulder
 from .control_points import STANDING_POSE_DEG
-from .corrections import ChainSteps, CorrectionBlocks
+from .corrections import CorrectionBlocks
 from .layout import (
     PIECES,
     Chunk,
@@ -35,14 +35,13 @@ from .layout import (
     Workspace,
     gait_runs,
 )
+from .node_cycles import NodeCycles
 from .output import COLUMNS
 from .planner import SpeedPlan, lerp
 from .shapes import (
     blend_weight,
-    corrected_pieces,
     correction_basis,
     cubic_in_place,
-    curvature_corrections,
     smootherstep,
 )
 
@@ -58,8 +57,6 @@ _MAX_GAIT_RUNS = 32
 _CORRECTION_BASIS = np.ascontiguousarray(correction_basis().reshape(8, PIECES))
 #: Where a plan keeps its `CorrectionBlocks` (gait, joint -> blocks), shared by its evaluators.
 _CORRECTIONS_ATTRIBUTE = "_correction_blocks"
-#: Grid nodes whose cycles are evaluated together (`PlanEvaluator.node_hip_cycle_means_deg`): 4 x 512 x K x 50 floats.
-_NODE_BLOCK = 512
 
 
 class PlanEvaluator:
@@ -84,9 +81,6 @@ class PlanEvaluator:
         self.plan = plan
         self.shoulder_factor = shoulder_factor
         self.shoulder_rule = "data" if check_shoulder(shoulder) == "data" and plan.arm else "paper"
-        self._arm = (ArmSwing(plan, shoulder_factor, self.hip_cycle_mean_deg,
-                              self.node_hip_cycle_means_deg)
-                     if self.shoulder_rule == "data" else None)
         self._workspace = Workspace()
         self._joints: dict | None = None
         self._gait_joints: dict | None = None
@@ -96,7 +90,10 @@ class PlanEvaluator:
         # times (its fits and checks, one evaluator each): they are kept on the plan, as the arm's
         # centre tables are (`gaitdata.trajectory.arm`), each block computed once.
         self._corrections: dict = vars(plan).setdefault(_CORRECTIONS_ATTRIBUTE, {})
-        self._chain_steps: dict = {}   # (gait, joint) -> `ChainSteps` (`_blended_pieces_at`)
+        self._node_cycles = NodeCycles(plan)   # constant-speed cycles and the hip's cycle means
+        self._arm = (ArmSwing(plan, shoulder_factor, self._node_cycles.hip_cycle_mean_deg,
+                              self._node_cycles.node_hip_cycle_means_deg)
+                     if self.shoulder_rule == "data" else None)
         self._cycles: dict = {}     # (joint, grid interval, weight, run weight) -> `_cycle_pieces` (constant chunks)
         # The stride frequency only enters the phase through its integral, which is C1 with a
         # linear stride frequency already; the run weight and the template coordinates, which the
@@ -221,50 +218,12 @@ class PlanEvaluator:
         return targets
 
     def hip_cycle_mean_deg(self, located: SpeedIndex, gait: str | None = None, *, raw: bool = False) -> float:
-        """The right hip's mean over one cycle (deg) at one speed (a constant-speed `SpeedIndex`).
-
-        The plan's hip as evaluated there; ``raw``: before the standing amplitude; ``gait``: that
-        gait's own hip (two-gait plans; before the amplitude).
-        """
-        index, weight, run_weight = (np.array([value]) for value in (located.index, located.weight,
-                                                                      located.run_weight))
-        return float(self._hip_cycle_means(index, weight, run_weight, gait, raw=raw)[0])
+        """The right hip's mean over one cycle (deg) at one speed: `NodeCycles.hip_cycle_mean_deg`."""
+        return self._node_cycles.hip_cycle_mean_deg(located, gait, raw=raw)
 
     def node_hip_cycle_means_deg(self, gait: str | None = None) -> np.ndarray:
-        """The right hip's cycle mean before the standing amplitude (deg) at every grid node, (G,).
-
-        `hip_cycle_mean_deg` (``raw``) at each node's constant-speed `SpeedIndex` (the last node is
-        the end of the last interval), the nodes evaluated together in blocks (a lookup table's
-        plan has thousands of nodes: one cycle each, one at a time, was most of its build).
-        """
-        grid = self.plan.grid_mps
-        nodes = np.arange(grid.size)
-        index = np.minimum(nodes, grid.size - 2)
-        weight = (nodes - index).astype(float)
-        run_weight = np.asarray(self.plan.run_weight, dtype=float)
-        means = [self._hip_cycle_means(index[part], weight[part], run_weight[part], gait, raw=True)
-                 for part in (slice(start, start + _NODE_BLOCK) for start in range(0, grid.size, _NODE_BLOCK))]
-        return np.concatenate(means)
-
-    def _hip_cycle_means(self, index, weight, run_weight, gait, *, raw: bool) -> np.ndarray:
-        """`hip_cycle_mean_deg` at constant speeds given by grid intervals, weights and run weights ((N,) each)."""
-        plan = self.plan
-        if gait is not None:
-            run_weight = np.full(index.shape, 1.0 if gait == "run" else 0.0)
-            pct, deg = plan.gait_pct[gait]["hip"], plan.gait_deg[gait]["hip"]
-        else:
-            pct, deg = plan.pct["hip"], (plan.raw_deg if raw else plan.deg)["hip"]
-        if plan.method == "template":
-            breaks, coefficients, _ = self._cycle_pieces_at("hip", index, weight, run_weight, (pct, deg))
-            a, b, c, d = coefficients
-            widths, values = np.diff(breaks, axis=-1), a + b / 2 + c / 3 + d / 4
-        else:
-            # straight lines and the smootherstep both average half the rise over a segment
-            pct, deg = lerp(pct, index, weight).T, lerp(deg, index, weight).T
-            widths = np.diff(_segment_bounds_pct(pct), axis=-1) * 0.01
-            values = 0.5 * (deg + np.roll(deg, -1, axis=-1))
-        # one dot product per speed, as a single speed's (a matrix product may sum in another order)
-        return np.array([np.dot(width, value) for width, value in zip(widths, values)])
+        """The right hip's raw cycle mean (deg) at every grid node: `NodeCycles.node_hip_cycle_means_deg`."""
+        return self._node_cycles.node_hip_cycle_means_deg(gait)
 
     def _fill_constant(self, joint: str, located: SpeedIndex, phase, targets: list) -> None:
         """One speed: the cycle as one periodic piecewise cubic in phase, evaluated per (row, shift)."""
@@ -314,50 +273,8 @@ class PlanEvaluator:
         """
         index, weight, run_weight = (np.array([value]) for value in (located.index, located.weight,
                                                                       located.run_weight))
-        breaks, coefficients, first = self._cycle_pieces_at(joint, index, weight, run_weight, points)
+        breaks, coefficients, first = self._node_cycles.pieces_at(joint, index, weight, run_weight, points)
         return breaks[0], coefficients[:, 0], first[0]
-
-    def _cycle_pieces_at(self, joint: str, index, weight, run_weight, points=None):
-        """`_cycle_pieces` at N constant speeds (grid intervals, weights, run weights: (N,) each).
-
-        Returns break points (N, K * m + 1), coefficients (4, N, K * m) and first phases (N,): each
-        speed's numbers are those of that speed alone (the same element-wise operations).
-        """
-        plan = self.plan
-        pct, deg = points if points is not None else (plan.pct[joint], plan.deg[joint])
-        pct, deg = lerp(pct, index, weight).T, lerp(deg, index, weight).T     # (N, K)
-        n, count = pct.shape
-        bounds = _segment_bounds_pct(pct) * 0.01
-        steps = np.arange(PIECES) / PIECES
-        widths = np.diff(bounds, axis=-1)
-        starts = (bounds[:, :-1, None] + widths[:, :, None] * steps).reshape(n, -1)
-        breaks = np.concatenate([starts, np.ones((n, 1))], axis=1)
-        pieces = self._blended_pieces_at(joint, index, weight, run_weight)           # (4, N, K, m)
-        level, rise = deg[..., None], (np.roll(deg, -1, axis=-1) - deg)[..., None]
-        coefficients = np.stack([level + rise * pieces[0], rise * pieces[1], rise * pieces[2],
-                                 rise * pieces[3]])
-        # C2: each side of a control point reaches the same acceleration (`shapes.curvature_corrections`)
-        coefficients = corrected_pieces(coefficients, *curvature_corrections(pieces, widths, rise[..., 0]))
-        return breaks, coefficients.reshape(4, n, -1), pct[:, 0] * 0.01
-
-    def _blended_pieces_at(self, joint: str, index, weight, run_weight) -> np.ndarray:
-        """Cubic pieces (4, N, K, m) of the shapes at N constant speeds, blended over the gaits, target order.
-
-        A gait of weight 0 at a speed adds nothing there (not even a 0 x its pieces).
-        """
-        plan = self.plan
-        total = np.zeros((4, index.size, len(plan.order[joint]), PIECES))
-        for g, w_g in (("walk", 1.0 - run_weight), ("run", run_weight)):
-            reached = w_g > 0.0
-            if g not in plan.gaits or not reached.any():
-                continue
-            chain = self._chain_steps.get((g, joint))
-            if chain is None:
-                chain = self._chain_steps[g, joint] = ChainSteps(plan.gaits[g], joint)
-            pieces = chain.pieces(lerp(plan.gaits[g].coordinate, index, weight))   # target segment order
-            pieces *= w_g[:, None, None]
-            np.add(total, pieces, out=total, where=reached[:, None, None])
-        return total
 
     def _chunk(self, located: SpeedIndex, n: int) -> Chunk:
         """What every joint of a varying-speed chunk shares: grid position, chain positions, gait runs."""
@@ -632,8 +549,3 @@ class PlanEvaluator:
                             for g, tables in self.plan.gaits.items() if tables.chain is not None}
         return self._shapes
 
-
-def _segment_bounds_pct(pct: np.ndarray) -> np.ndarray:
-    """Segment bounds (% cycle after the first control point) ``0, ..., 100`` of control phases ``pct`` (N, K)."""
-    n = pct.shape[0]
-    return np.concatenate([np.zeros((n, 1)), (pct[:, 1:] - pct[:, :1]) % 100.0, np.full((n, 1), 100.0)], axis=1)

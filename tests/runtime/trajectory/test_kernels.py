@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from gaitdata import trajectory as tr
-from gaitdata.trajectory import kernels
+from gaitdata.trajectory import node_cycles
 from gaitdata.trajectory.layout import SpeedIndex
 
 #: Phases a cycle mean is checked by, and the rectangle rule's error there (deg): about 1e-13 on the template
@@ -44,7 +44,7 @@ def test_node_means_are_each_nodes_own_cycle_mean(model, method, monkeypatch):
     gaits = [None] + sorted(plan.gait_pct)
     assert method != "template" or gaits == [None, "run", "walk"]
     whole = {g: evaluator.node_hip_cycle_means_deg(g) for g in gaits}
-    monkeypatch.setattr(kernels, "_NODE_BLOCK", 7)
+    monkeypatch.setattr(node_cycles, "NODE_BLOCK", 7)
     nodes = sorted({0, 6, 7, 8, plan.grid_mps.size // 2, plan.grid_mps.size - 2, plan.grid_mps.size - 1})
     for g in gaits:
         blocks = evaluator.node_hip_cycle_means_deg(g)
