@@ -29,6 +29,7 @@ from .limits import MotorLimiter, braking_speed
 from .loop import (
                    DISTANCE_JUMP_M,
                    MAX_DT_S,
+                   RESUME_ACCEL_MPS2,
                    SETTLE_S,
                    SPEED_FILTER_HZ,
                    SPEED_JUMP_MPS,
@@ -45,6 +46,6 @@ from .tracker import CarrierTracker
 __all__ = ["GaitController", "Setpoints", "MotorLimiter", "LookupTable", "TableReader", "build_table",
            "StandstillThresholds", "StandstillDetector", "CarrierTracker", "braking_speed", "SPEED_FILTER_HZ",
            "STANDSTILL_MPS", "MAX_DT_S", "SPEED_JUMP_MPS", "DISTANCE_JUMP_M", "START_BLEND_S", "SETTLE_S",
-           "STAND_TIME_S", "PHASE_POINTS", "TOLERANCE_DEG", "LEG_JOINTS", "TABLE_JOINTS", "CompactTable",
-           "CompactReader", "build_compact_table", "HARMONICS", "COMPACT_TOLERANCE_DEG", "MotorSetpoints",
-           "motor_setpoints"]
+           "RESUME_ACCEL_MPS2", "STAND_TIME_S", "PHASE_POINTS", "TOLERANCE_DEG", "LEG_JOINTS", "TABLE_JOINTS",
+           "CompactTable", "CompactReader", "build_compact_table", "HARMONICS", "COMPACT_TOLERANCE_DEG",
+           "MotorSetpoints", "motor_setpoints"]

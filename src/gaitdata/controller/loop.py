@@ -33,9 +33,12 @@ line by line; every constant is named once below, with its unit):
    number of cycles (an integer) and a fraction in ``[0, 1)``: it never loses resolution.
 6. **Shape speed** ``v_shape`` (picks the gait's shape and amplitude from the table): moving,
    ``clip(v_hat, 0, top)``, eased in over `START_BLEND_S` after a noisy sensor's start (``x smoothstep``);
-   stopping (`GaitController.stop`), at most the stop profile's speed; standing, from its value
-   at the stop to 0 over `SETTLE_S` (``1 - smoothstep``), then 0: every joint is at the standing
-   pose, and stays there exactly while the carrier stands.
+   stopping (`GaitController.stop`), at most the stop profile's speed; after `GaitController.resume`,
+   the rest of a start from standing to ``v_hat`` (`gaitdata.controller.resume`: ``v_hat smoothstep(x)``,
+   ``x`` from where that start is at the shape speed of the resume, rising at `RESUME_ACCEL_MPS2` / the
+   first tick's ``v_hat``), the legs' distance then gaining at most the shape speed's; standing, from
+   its value at the stop to 0 over `SETTLE_S` (``1 - smoothstep``), then 0: every joint is at the
+   standing pose, and stays there exactly while the carrier stands.
 7. **Targets and limits.** ``angles(v_shape, fraction)`` from the table's reader; with motor limits
    the braking follower (`MotorLimiter`) keeps each setpoint inside the gait's envelope at
    ``v_shape`` (`TableReader.envelope_deg`). In an emergency stop the targets are not read:
@@ -93,18 +96,19 @@ from .inputs import (
     MIN_DT_S,
     SPEED_JUMP_MPS,
     CarrierInput,
-    finite_number,
     odd_dt,
     split_phase,
 )
 from .limits import MotorLimiter, joint_limits
+from .queries import TableQueries
+from .resume import RESUME_ACCEL_MPS2, ResumeEasing, smoothstep
 from .setpoints import Setpoints
 from .standstill import StandstillDetector, StandstillThresholds
 from .table import PHASE_POINTS, TOLERANCE_DEG, LookupTable, build_table
 from .tracker import CarrierTracker
 
 __all__ = ["GaitController", "Setpoints", "SPEED_FILTER_HZ", "STANDSTILL_MPS", "MAX_DT_S", "MIN_DT_S", "SPEED_JUMP_MPS",
-           "DISTANCE_JUMP_M", "START_BLEND_S", "SETTLE_S", "STAND_TIME_S", "MAX_PHASE_CYCLES"]
+           "DISTANCE_JUMP_M", "START_BLEND_S", "SETTLE_S", "STAND_TIME_S", "MAX_PHASE_CYCLES", "RESUME_ACCEL_MPS2"]
 
 #: Default pole frequency of the carrier tracker, Hz (error time constant 1 / (2 pi f) = 32 ms).
 SPEED_FILTER_HZ = 5.0
@@ -119,7 +123,7 @@ _INF = math.inf
 _new_setpoints = tuple.__new__
 
 
-class GaitController(CarrierInput, EmergencyStop):
+class GaitController(CarrierInput, EmergencyStop, TableQueries):
     """Leg, knee and shoulder setpoints that follow a carrier's measured speed or distance in real time.
 
     Parameters
@@ -197,6 +201,7 @@ class GaitController(CarrierInput, EmergencyStop):
         self._tracker = CarrierTracker(omega) if omega is not None else None
         self._detector = StandstillDetector(self._thresholds)
         self._whole, self._fraction = start
+        self._resume = ResumeEasing()
         self.reset()
 
     # -- properties ------------------------------------------------------------------------
@@ -296,6 +301,7 @@ class GaitController(CarrierInput, EmergencyStop):
         self._waiting = False
         self._settle_from, self._since_stop = 0.0, SETTLE_S
         self._stopping, self._stop, self._stop_elapsed = False, None, 0.0
+        self._resume.end()
         self._emergency, self._fault, self._emergency_time = None, False, 0.0
         self._stand_accel = [0.0] * len(JOINTS)
         self._limit_delay, self._targets_stood_at = 0.0, None
@@ -363,11 +369,20 @@ class GaitController(CarrierInput, EmergencyStop):
                                                    profile.acceleration_mps2.tolist())
         self._stop_elapsed = 0.0
         self._stopping = True
+        self._resume.end()
         return length
 
     def resume(self) -> None:
-        """Follow the measured speed again after `stop`."""
-        self._stopping = False
+        """Follow the measured speed again after `stop`, easing the gait back in as a start from standing would.
+
+        The shape speed rises from its value now (0 if the legs stand) to the carrier's along the
+        rest of a start from standing (`gaitdata.controller.resume`: mean acceleration
+        `RESUME_ACCEL_MPS2`, continuous during a stop), the cadence the gait's own at that speed;
+        then the legs follow the carrier's distance again. Without `stop` in force, nothing changes.
+        """
+        if self._stopping:
+            self._stopping = False
+            self._resume.begin(self._shape)
 
     # -- one tick ------------------------------------------------------------------------------
     def update(self, dt_s: float, speed_mps: float | None = None, distance_m: float | None = None) -> Setpoints:
@@ -425,6 +440,7 @@ class GaitController(CarrierInput, EmergencyStop):
                 self._waiting = tracked < self._legs
             else:                                     # a stop: settle from here
                 self._settle_from, self._since_stop = self._shape, 0.0
+                self._resume.end()
                 if tracker is not None:
                     tracker.reset(self._carrier, 0.0)
         shape, gained = self._advance(dt, estimate, tracked)
@@ -455,11 +471,14 @@ class GaitController(CarrierInput, EmergencyStop):
             self._since_stop += dt
             if self._since_stop >= SETTLE_S:
                 return 0.0, 0.0
-            return self._settle_from * (1.0 - _smoothstep(self._since_stop / SETTLE_S)), 0.0
+            return self._settle_from * (1.0 - smoothstep(self._since_stop / SETTLE_S)), 0.0
         shape = 0.0 if estimate < 0.0 else (self._top if estimate > self._top else estimate)
         if self._since_start < START_BLEND_S:
             self._since_start += dt
-            shape *= _smoothstep(self._since_start / START_BLEND_S)
+            shape *= smoothstep(self._since_start / START_BLEND_S)
+        resuming = self._resume.active
+        if resuming:
+            shape = self._resume.shape_mps(shape, dt)
         if self._omega is not None:
             if dt != self._decay_dt:
                 self._decay_dt, self._decay = dt, math.exp(-self._omega * dt)
@@ -468,6 +487,8 @@ class GaitController(CarrierInput, EmergencyStop):
             new = tracked
         gained = new - self._legs if new > self._legs else 0.0
         self._legs += gained
+        if resuming:        # the legs walk at the eased shape speed (the gait's cadence), as in a start
+            gained = min(gained, 0.5 * (self._shape + shape) * dt)
         if self._stopping:
             before = self._stop_speed()
             self._stop_elapsed += dt
@@ -546,45 +567,6 @@ class GaitController(CarrierInput, EmergencyStop):
                                           out[2], out[3], out[4], out[5], measured, limited, clipped, self._stopping,
                                           self._standing, self._emergency is not None, self._fault, u[0], u[1], u[2],
                                           u[3], u[4], u[5], a[0], a[1], a[2], a[3], a[4], a[5]))
-
-    # -- reading the table without state -------------------------------------------------------
-    def angles_at(self, speed_mps, phase) -> dict:
-        """The table's setpoints (deg) at speeds (m/s, clipped to [0, top]) and phases (cycles); no state.
-
-        Parameters
-        ----------
-        speed_mps, phase : float or array_like
-            One speed and phase, or arrays of the same shape.
-
-        Returns
-        -------
-        dict
-            ``"<joint>_deg"`` for each of `JOINTS`: a float, or an array of the inputs' shape.
-        """
-        import numpy as np
-
-        if np.ndim(speed_mps) == 0 and np.ndim(phase) == 0:
-            speed = min(max(finite_number(speed_mps, "speed", "m/s"), 0.0), self._top)
-            values = self._reader.angles(speed, finite_number(phase, "phase", "cycles"))
-            return {f"{joint}_deg": value for joint, value in zip(JOINTS, values)}
-        speeds, phases = np.broadcast_arrays(np.asarray(speed_mps, dtype=float), np.asarray(phase, dtype=float))
-        if not (np.isfinite(speeds).all() and np.isfinite(phases).all()):
-            raise InputValueError("speeds and phases must be finite numbers (m/s, cycles)")
-        clipped = np.clip(speeds, 0.0, self._top).ravel().tolist()
-        rows = np.array([self._reader.angles(v, p) for v, p in zip(clipped, phases.ravel().tolist())]).reshape(
-            speeds.shape + (len(JOINTS),))
-        return {f"{joint}_deg": rows[..., k] for k, joint in enumerate(JOINTS)}
-
-    def stride_frequency_hz(self, speed_mps: float) -> float:
-        """Stride frequency (Hz) at a speed (m/s, clipped to [0, top])."""
-        return self._reader.stride_frequency_hz(min(max(finite_number(speed_mps, "speed", "m/s"), 0.0), self._top))
-
-
-def _smoothstep(x: float) -> float:
-    """``3 x^2 - 2 x^3`` for x in [0, 1] (clipped)."""
-    if x >= 1.0:
-        return 1.0
-    return x * x * (3.0 - 2.0 * x) if x > 0.0 else 0.0
 
 
 def _controller_request(request, options: dict) -> PlanRequest:

@@ -3,7 +3,8 @@
 - `HEADER_CONTROLLER`: the ``.h`` part: return codes, `gd_config`, `gd_setpoints`, `gd_controller`, the entry points;
 - `C_BLOCKS`: the carrier tracker (`gaitdata.controller.tracker`), the standstill detector
   (`gaitdata.controller.standstill`), the motor limits' follower (`gaitdata.controller.limits.follow`) and
-  the stop profile (`gaitdata.trajectory.stop`), each a port of the Python, step by step;
+  the stop profile (`gaitdata.trajectory.stop`) and the resume's easing (`gaitdata.controller.resume`), each a
+  port of the Python, step by step;
 - `C_EMERGENCY`: the emergency stop (`GaitController.emergency_stop`: hold, stand and a fault's hold).
 
 The ``@NAME@`` marks are the constants `c_controller` fills in (each named once, in the Python).
@@ -55,7 +56,7 @@ typedef struct {                    /* the whole state; the caller owns it (no h
     gd_real trk_v, trk_a, trk_j, trk_dt, trk_rho, trk_g[4];
     gd_real rise, fall, covered, quiet, zero, previous_dt;
     gd_real previous_speed, previous_distance, previous_increment;
-    gd_real shape, inverse_length, since_start, settle_from, since_stop;
+    gd_real shape, inverse_length, since_start, settle_from, since_stop, resume_from, resume_x, resume_rate;
     gd_real stop_t[4], stop_v[4], stop_a0, stop_elapsed, emergency_time, limit_delay, stood_at;
     gd_real fraction, fraction_error, last_measured, phase_rate, shape_rate;
     gd_real output[GD_JOINTS], velocity[GD_JOINTS], limiter_velocity[GD_JOINTS], previous_target[GD_JOINTS];
@@ -204,6 +205,34 @@ static gd_real gd_stop_speed(const gd_controller *c) {
           + ((s - GD_R(2.0)) * s + GD_R(1.0)) * s * h * slope0
           + (GD_R(3.0) - GD_R(2.0) * s) * s * s * speeds[k + 1] + (s - GD_R(1.0)) * s * s * h * slope1;
     return value > GD_R(0.0) ? value : GD_R(0.0);
+}
+
+/* ---- the resume (gaitdata.controller.resume.ResumeEasing) -------------------------------------- */
+static gd_real gd_inverse_smoothstep(gd_real y) {      /* the x in [0, 1] of smoothstep(x) = y, y in [0, 1] */
+    return GD_R(0.5) - GD_SIN(GD_ASIN(GD_R(1.0) - GD_R(2.0) * y) / GD_R(3.0));
+}
+
+/* After a stop: the rest of a start from standing (gaitdata.controller.resume); nothing without a stop. */
+void gd_resume(gd_controller *c) {
+    if (!c->stopping) return;
+    c->stopping = 0;
+    c->resume_from = c->shape;      /* resuming while resume_x < 1 (ResumeEasing.active) */
+    c->resume_x = c->resume_rate = GD_R(0.0);
+}
+
+/* ResumeEasing.shape_mps: the shape speed of a tick of the resume, from the clipped tracked speed. */
+static gd_real gd_resume_shape(gd_controller *c, gd_real target, gd_real dt) {
+    if (c->resume_rate == GD_R(0.0)) {     /* the first tick after the resume: where in a start the shape speed is */
+        if (target <= c->resume_from) {
+            c->resume_x = GD_R(1.0);
+            return target;
+        }
+        c->resume_x = gd_inverse_smoothstep(c->resume_from / target);
+        c->resume_rate = GD_RESUME_ACCEL_MPS2 / target;
+    }
+    c->resume_x += dt * c->resume_rate;
+    if (c->resume_x >= GD_R(1.0)) return target;
+    return target * gd_smoothstep(c->resume_x);
 }
 
 """

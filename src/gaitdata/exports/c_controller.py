@@ -56,6 +56,7 @@ _SOURCE_CONTROLLER = r"""
 #define GD_SPEED_JUMP_MPS @SPEED_JUMP_MPS@
 #define GD_DISTANCE_JUMP_M @DISTANCE_JUMP_M@
 #define GD_START_BLEND_S @START_BLEND_S@
+#define GD_RESUME_ACCEL_MPS2 @RESUME_ACCEL_MPS2@
 #define GD_SETTLE_S @SETTLE_S@
 #define GD_STAND_TIME_S @STAND_TIME_S@
 #define GD_MAX_PHASE_CYCLES @MAX_PHASE_CYCLES@
@@ -67,6 +68,11 @@ _SOURCE_CONTROLLER = r"""
 #define GD_EASING_JERK_MPS3 @EASING_JERK_MPS3@
 #define GD_EASING_S @EASING_S@
 #define GD_INF ((gd_real)INFINITY)
+#ifdef GD_DOUBLE
+#define GD_ASIN asin
+#else
+#define GD_ASIN asinf
+#endif
 static const float gd_joint_low_deg[GD_JOINTS] = {@JOINT_LOW@};     /* JOINT_RANGE_DEG */
 static const float gd_joint_high_deg[GD_JOINTS] = {@JOINT_HIGH@};
 
@@ -231,6 +237,8 @@ int gd_reset(gd_controller *c, gd_real speed_mps, gd_real phase) {
     c->stopping = 0;
     c->stop_nodes = 0;
     c->stop_elapsed = GD_R(0.0);
+    c->resume_from = c->resume_rate = GD_R(0.0);
+    c->resume_x = GD_R(1.0);        /* no resume */
     c->emergency = 0;
     c->fault = 0;
     c->emergency_time = GD_R(0.0);
@@ -286,10 +294,9 @@ gd_real gd_stop(gd_controller *c, gd_real stop_time_s) {
     }
     c->stop_elapsed = GD_R(0.0);
     c->stopping = 1;
+    c->resume_x = GD_R(1.0);
     return length;
 }
-
-void gd_resume(gd_controller *c) { c->stopping = 0; }
 
 @EMERGENCY@/* One tick's reading: increment (m), exact zero, measured speed (clipped), clipped; 0 for a fault. */
 typedef struct { gd_real increment, measured; int exact_zero, clipped; } gd_reading;
@@ -342,6 +349,7 @@ static void gd_from_stop(gd_controller *c, gd_real dt, gd_reading *r) {
 /* Steps 5 and 6: the shape speed, and the legs' distance gained this tick (*gained). */
 static gd_real gd_advance(gd_controller *c, gd_real dt, gd_real estimate, gd_real tracked, gd_real *gained) {
     gd_real shape, fresh;
+    int resuming;
     *gained = GD_R(0.0);
     if (c->waiting && tracked >= c->legs_offset) {
         c->waiting = 0;
@@ -358,6 +366,8 @@ static gd_real gd_advance(gd_controller *c, gd_real dt, gd_real estimate, gd_rea
         c->since_start += dt;
         shape *= gd_smoothstep(c->since_start / GD_START_BLEND_S);
     }
+    resuming = c->resume_x < GD_R(1.0);
+    if (resuming) shape = gd_resume_shape(c, shape, dt);
     if (c->omega > GD_R(0.0)) {
         fresh = tracked + (c->legs_offset + estimate * dt - tracked) * c->trk_rho;   /* rho = exp(-omega dt) */
     } else {
@@ -365,6 +375,7 @@ static gd_real gd_advance(gd_controller *c, gd_real dt, gd_real estimate, gd_rea
     }
     *gained = fresh > c->legs_offset ? fresh - c->legs_offset : GD_R(0.0);
     c->legs_offset += *gained;
+    if (resuming) *gained = gd_min(*gained, GD_R(0.5) * (c->shape + shape) * dt);   /* the legs at the shape speed */
     if (c->stopping) {
         gd_real before = gd_stop_speed(c), after;
         c->stop_elapsed += dt;
@@ -445,6 +456,7 @@ static int gd_tick(gd_controller *c, gd_real dt, int kind, gd_real value, gd_set
         } else {
             c->settle_from = c->shape;
             c->since_stop = GD_R(0.0);
+            c->resume_x = GD_R(1.0);
             if (c->omega > GD_R(0.0)) {
                 c->tracked_offset = GD_R(0.0);
                 c->trk_v = c->trk_a = c->trk_j = GD_R(0.0);
@@ -533,6 +545,7 @@ def _constants() -> dict:
         "MAX_DT_S": real_literal(loop.MAX_DT_S), "MIN_DT_S": real_literal(loop.MIN_DT_S),
         "SPEED_JUMP_MPS": real_literal(loop.SPEED_JUMP_MPS),
         "DISTANCE_JUMP_M": real_literal(loop.DISTANCE_JUMP_M), "START_BLEND_S": real_literal(loop.START_BLEND_S),
+        "RESUME_ACCEL_MPS2": real_literal(loop.RESUME_ACCEL_MPS2),
         "SETTLE_S": real_literal(loop.SETTLE_S), "STAND_TIME_S": real_literal(loop.STAND_TIME_S),
         "MAX_PHASE_CYCLES": real_literal(loop.MAX_PHASE_CYCLES), "STAND_MARGIN": real_literal(stand_margin),
         "STAND_ITERATIONS": int(emergency_module._STAND_ITERATIONS), "MAX_ACCEL_MPS2": real_literal(MAX_ACCEL_MPS2),
