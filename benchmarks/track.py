@@ -11,6 +11,9 @@ from the repository root. One table, a row per figure, each with its target and 
   joint is within 0.5 deg of standing and slower than 5 deg/s; the motion left once standing;
 - standstill: 60 s of white speed noise (sigma 0.1 m/s) and of encoder jitter (+-2 counts at
   1 mm): the largest setpoint, the share of ticks `standing`; the start of a 0.5 m/s^2 ramp;
+- resume: `stop` with the carrier going on, `resume` once standing or 0.15 s into the stop (8
+  phases): the largest joint velocity (per joint pair, from the setpoints' steps) over a start's from
+  standing (within 1 m / 1.5 m, 8 phases, and a stride of steady gait), and the legs' distance left behind;
 - emergency stop: hold (emergency acceleration 5,000 deg/s^2) and stand (0.3 s) times;
 - limiter: envelope excursion (300 deg/s, 4,000 deg/s^2 at 5 km/h; the run's own peaks at
   8 km/h), catch-up time against ruckig's (if installed);
@@ -136,6 +139,49 @@ def stop_rows(ctx: Context) -> list[Row]:
             rows.append(Row("stop: time to within 0.5 deg and < 5 deg/s after the carrier, s", case, f"{latest:.3f}",
                             "<= 0.1", latest <= 0.1))
             rows.append(Row("stop: motion once standing, deg", case, f"{residual:.3g}", "0", residual == 0.0))
+    return rows
+
+
+def _pair_peaks(ticks) -> np.ndarray:
+    """Largest |step| / dt of the hip, knee and shoulder pairs, deg/s."""
+    return (np.abs(np.diff(_angles(ticks), axis=0)).max(axis=0) / DT).reshape(3, 2).max(axis=1)
+
+
+def _resume_peaks(table, speed: float, phase: float, during_s: float | None) -> tuple[np.ndarray, float]:
+    """The pairs' peaks after `resume` (once standing, or ``during_s`` into the stop) and the gap it added, m."""
+    controller = GaitController(table=table, start_phase=phase)
+    controller.reset(speed_mps=speed)
+    _feed(controller, speeds=[speed] * 50)
+    controller.stop(stop_time_s=0.3 if during_s is None else None)
+    ticks = _feed(controller, speeds=[speed] * (1 if during_s is None else int(round(during_s / DT))))
+    while during_s is None and not controller.standing:
+        ticks += _feed(controller, speeds=[speed])
+    gap = controller.carrier_distance_m - controller.legs_distance_m
+    controller.resume()
+    ticks = ticks[-1:] + _feed(controller, speeds=[speed] * (int(speed / DT) + 1200))
+    return _pair_peaks(ticks), controller.carrier_distance_m - controller.legs_distance_m - gap
+
+
+def resume_rows(ctx: Context) -> list[Row]:
+    rows = []
+    phases = np.arange(4 if ctx.quick else 8) / (4 if ctx.quick else 8)
+    for body, table in ctx.tables.items():
+        for kmh in SPEEDS_KMH:
+            speed = kmh / 3.6
+            stride_s = 1.0 / GaitController(table=table).stride_frequency_hz(speed)
+            profile, edges = motion_profile(speed, duration_s=8.0, start_distance_m=START_M[kmh], stand_before_s=0.05)
+            times = np.arange(1, int((edges["steady_s"][0] + stride_s + 0.05) / DT)) * DT
+            start = np.max([_pair_peaks(_feed(GaitController(table=table, start_phase=float(p)),
+                                              speeds=profile.speed_at(times))) for p in phases], axis=0)
+            case = f"{body} {kmh} km/h"
+            for what, during in (("once standing", None), ("0.15 s into the stop", 0.15)):
+                runs = [_resume_peaks(table, speed, float(p), during) for p in phases]
+                ratio = float(np.max([peaks / start for peaks, _ in runs]))
+                peak = float(np.max([peaks.max() for peaks, _ in runs]))
+                rows.append(Row(f"resume {what}: peak joint velocity / a start's (peak, deg/s)", case,
+                                f"{ratio:.2f} ({peak:,.0f})", "<= 1.01", ratio <= 1.01))
+                rows.append(Row(f"resume {what}: legs' distance left behind, m", case,
+                                f"{max(gap for _, gap in runs):.3f}", "", True))
     return rows
 
 
@@ -375,8 +421,8 @@ def c_rows(ctx: Context) -> list[Row]:
 
 
 #: The table's rows, in order (append functions returning `Row`s for more).
-ROWS = [distance_rows, stop_rows, standstill_rows, emergency_rows, limiter_rows, offline_rows, offline_cause_rows,
-        timing_rows, c_rows]
+ROWS = [distance_rows, stop_rows, resume_rows, standstill_rows, emergency_rows, limiter_rows, offline_rows,
+        offline_cause_rows, timing_rows, c_rows]
 
 
 def figure(ctx: Context, path: Path) -> str:

@@ -5,7 +5,7 @@ from standing with the carrier reaching the speed within 1 m (5 km/h) or 1.5 m (
 profiles of `test_controller_track.py`, and a stride of steady gait after it, from four start phases;
 the resumes are at four phases too. Peaks are of the setpoints' own tick-to-tick steps, per joint
 pair (hip, knee, shoulder), at 1 kHz. (Main: the shape speed jumped to the carrier's in one tick,
-35,000-74,000 deg/s.)
+61,000-99,000 deg/s.)
 """
 
 from __future__ import annotations

@@ -3,8 +3,8 @@
 After `GaitController.stop` the legs follow the lower of the carrier and the stop profile; when the
 profile ends first, they stand while the carrier goes on. Lifting the stop at once made the shape
 speed jump from its value then (0 when standing) to the carrier's speed in one tick: the gait's
-whole amplitude within a millisecond (13,700-74,200 deg/s at 5 and 8 km/h, the 1.80 m adult and
-the 1.154 m child, 1 kHz). `ResumeEasing` instead runs **the rest of a start from standing**:
+whole amplitude within a millisecond (61,000-99,000 deg/s at 5 and 8 km/h, the 1.80 m adult and
+the 1.154 m child, 1 kHz, 8 phases: `benchmarks/track.py`). `ResumeEasing` instead runs **the rest of a start from standing**:
 
     v_shape = v * smoothstep(x),    x = x0 + (t - t_resume) / T,    T = v_1 / RESUME_ACCEL_MPS2
 
