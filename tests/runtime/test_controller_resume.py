@@ -38,7 +38,8 @@ def _pair_peaks(angles: np.ndarray) -> np.ndarray:
 def _record(controller, speed: float, count: int, rows: list) -> None:
     for _ in range(count):
         s = controller.update(DT, speed_mps=speed)
-        rows.append((*s[3:9], s.speed_mps, s.phase, controller.legs_distance_m, controller.carrier_distance_m))
+        rows.append((*s[3:9], s.speed_mps, s.phase, controller.legs_distance_m, controller.carrier_distance_m,
+                     *s.velocity_dps))
 
 
 def _start_peaks(table, kmh: int) -> np.ndarray:
@@ -58,8 +59,8 @@ def _start_peaks(table, kmh: int) -> np.ndarray:
 def _resume(table, kmh: int, phase: float, *, during_stop_s: float | None = None) -> tuple[np.ndarray, int]:
     """A carrier steady at the speed, stop(), resume() once standing (or ``during_stop_s`` into the stop).
 
-    Returns every tick's row (angles, shape speed, phase, legs' and carrier's distance) and the index of
-    the first tick after the resume.
+    Returns every tick's row (angles, shape speed, phase, legs' and carrier's distance, feed-forward
+    velocities) and the index of the first tick after the resume.
     """
     speed = KMH[kmh]
     controller = GaitController(table=table, start_phase=phase)
@@ -89,7 +90,7 @@ def runs(tables):
         if (population, kmh) not in kept:
             table = tables[population]
             kept[population, kmh] = (_start_peaks(table, kmh), [_resume(table, kmh, p) for p in PHASES],
-                                     [_resume(table, kmh, p, during_stop_s=0.15) for p in PHASES[::2]])
+                                     [_resume(table, kmh, p, during_stop_s=d) for p, d in ((0.0, 0.05), (0.5, 0.15))])
         return kept[population, kmh]
     return run
 
@@ -105,10 +106,11 @@ def test_a_resume_after_the_stop_moves_the_joints_no_faster_than_a_start(runs, p
 
 @pytest.mark.parametrize("population, kmh", CASES)
 def test_a_resume_during_the_stop_is_continuous(runs, population, kmh):
-    """resume() 0.15 s into a stop: the shape speed moves at most MAX_ACCEL_MPS2 dt a tick, the joints within a start's.
+    """resume() 0.05 / 0.15 s into a stop: the shape speed moves <= MAX_ACCEL_MPS2 dt a tick, joints within a start's.
 
-    (The shape speed's slope does step, from the stop's deceleration to the start's acceleration: the
-    feed-forward velocity then steps by up to 40 % of its steady peak in that tick, docs/driving.md.)
+    The feed-forward velocity changes across the resume by at most 1.5x its largest tick-to-tick
+    change before it (steady gait and stop): the slope of the shape speed is continuous too. (Without
+    the slope's fade, `SLOPE_FADE_S`, it stepped by up to 201 deg/s, 11x, in the resume's tick.)
     """
     start, _, during = runs(population, kmh)
     for rows, resumed in during:
@@ -116,6 +118,8 @@ def test_a_resume_during_the_stop_is_continuous(runs, population, kmh):
         assert shape[resumed - 1] > 0.5 * KMH[kmh]               # the stop was under way
         assert np.abs(np.diff(shape)).max() <= MAX_ACCEL_MPS2 * DT
         assert (_pair_peaks(rows[resumed - 1:, :6]) <= 1.01 * start).all()
+        velocity_steps = np.abs(np.diff(rows[:, 10:16], axis=0)).max(axis=1)
+        assert velocity_steps[resumed - 2:resumed + 3].max() <= 1.5 * velocity_steps[:resumed - 2].max()
 
 
 @pytest.mark.parametrize("population, kmh", CASES)

@@ -31,6 +31,7 @@ from .loop import (
                    MAX_DT_S,
                    RESUME_ACCEL_MPS2,
                    SETTLE_S,
+                   SLOPE_FADE_S,
                    SPEED_FILTER_HZ,
                    SPEED_JUMP_MPS,
                    STAND_TIME_S,
@@ -46,6 +47,6 @@ from .tracker import CarrierTracker
 __all__ = ["GaitController", "Setpoints", "MotorLimiter", "LookupTable", "TableReader", "build_table",
            "StandstillThresholds", "StandstillDetector", "CarrierTracker", "braking_speed", "SPEED_FILTER_HZ",
            "STANDSTILL_MPS", "MAX_DT_S", "SPEED_JUMP_MPS", "DISTANCE_JUMP_M", "START_BLEND_S", "SETTLE_S",
-           "RESUME_ACCEL_MPS2", "STAND_TIME_S", "PHASE_POINTS", "TOLERANCE_DEG", "LEG_JOINTS", "TABLE_JOINTS",
-           "CompactTable", "CompactReader", "build_compact_table", "HARMONICS", "COMPACT_TOLERANCE_DEG",
-           "MotorSetpoints", "motor_setpoints"]
+           "RESUME_ACCEL_MPS2", "SLOPE_FADE_S", "STAND_TIME_S", "PHASE_POINTS", "TOLERANCE_DEG", "LEG_JOINTS",
+           "TABLE_JOINTS", "CompactTable", "CompactReader", "build_compact_table", "HARMONICS",
+           "COMPACT_TOLERANCE_DEG", "MotorSetpoints", "motor_setpoints"]

@@ -36,7 +36,8 @@ line by line; every constant is named once below, with its unit):
    stopping (`GaitController.stop`), at most the stop profile's speed; after `GaitController.resume`,
    the rest of a start from standing to ``v_hat`` (`gaitdata.controller.resume`: ``v_hat smoothstep(x)``,
    ``x`` from where that start is at the shape speed of the resume, rising at `RESUME_ACCEL_MPS2` / the
-   first tick's ``v_hat``), the legs' distance then gaining at most the shape speed's; standing, from
+   first tick's ``v_hat``; the slope at the resume fading into the start's over `SLOPE_FADE_S`), the
+   legs' distance then gaining at most the shape speed's; standing, from
    its value at the stop to 0 over `SETTLE_S` (``1 - smoothstep``), then 0: every joint is at the
    standing pose, and stays there exactly while the carrier stands.
 7. **Targets and limits.** ``angles(v_shape, fraction)`` from the table's reader; with motor limits
@@ -101,14 +102,15 @@ from .inputs import (
 )
 from .limits import MotorLimiter, joint_limits
 from .queries import TableQueries
-from .resume import RESUME_ACCEL_MPS2, ResumeEasing, smoothstep
+from .resume import RESUME_ACCEL_MPS2, SLOPE_FADE_S, ResumeEasing, smoothstep
 from .setpoints import Setpoints
 from .standstill import StandstillDetector, StandstillThresholds
 from .table import PHASE_POINTS, TOLERANCE_DEG, LookupTable, build_table
 from .tracker import CarrierTracker
 
 __all__ = ["GaitController", "Setpoints", "SPEED_FILTER_HZ", "STANDSTILL_MPS", "MAX_DT_S", "MIN_DT_S", "SPEED_JUMP_MPS",
-           "DISTANCE_JUMP_M", "START_BLEND_S", "SETTLE_S", "STAND_TIME_S", "MAX_PHASE_CYCLES", "RESUME_ACCEL_MPS2"]
+           "DISTANCE_JUMP_M", "START_BLEND_S", "SETTLE_S", "STAND_TIME_S", "MAX_PHASE_CYCLES", "RESUME_ACCEL_MPS2",
+           "SLOPE_FADE_S"]
 
 #: Default pole frequency of the carrier tracker, Hz (error time constant 1 / (2 pi f) = 32 ms).
 SPEED_FILTER_HZ = 5.0
@@ -382,7 +384,7 @@ class GaitController(CarrierInput, EmergencyStop, TableQueries):
         """
         if self._stopping:
             self._stopping = False
-            self._resume.begin(self._shape)
+            self._resume.begin(self._shape, self._shape_rate)
 
     # -- one tick ------------------------------------------------------------------------------
     def update(self, dt_s: float, speed_mps: float | None = None, distance_m: float | None = None) -> Setpoints:

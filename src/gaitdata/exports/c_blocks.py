@@ -56,7 +56,8 @@ typedef struct {                    /* the whole state; the caller owns it (no h
     gd_real trk_v, trk_a, trk_j, trk_dt, trk_rho, trk_g[4];
     gd_real rise, fall, covered, quiet, zero, previous_dt;
     gd_real previous_speed, previous_distance, previous_increment;
-    gd_real shape, inverse_length, since_start, settle_from, since_stop, resume_from, resume_x, resume_rate;
+    gd_real shape, inverse_length, since_start, settle_from, since_stop;
+    gd_real resume_from, resume_slope, resume_x, resume_rate;    /* resume_from: from its first tick, the time since */
     gd_real stop_t[4], stop_v[4], stop_a0, stop_elapsed, emergency_time, limit_delay, stood_at;
     gd_real fraction, fraction_error, last_measured, phase_rate, shape_rate;
     gd_real output[GD_JOINTS], velocity[GD_JOINTS], limiter_velocity[GD_JOINTS], previous_target[GD_JOINTS];
@@ -212,27 +213,49 @@ static gd_real gd_inverse_smoothstep(gd_real y) {      /* the x in [0, 1] of smo
     return GD_R(0.5) - GD_SIN(GD_ASIN(GD_R(1.0) - GD_R(2.0) * y) / GD_R(3.0));
 }
 
+/* No easing (ResumeEasing.end): a stop, the carrier's stop, a reset. */
+static void gd_resume_end(gd_controller *c) {
+    c->resume_x = GD_R(1.0);
+    c->resume_from = GD_SLOPE_FADE_S;
+    c->resume_slope = c->resume_rate = GD_R(0.0);
+}
+
+/* ResumeEasing.active: easing while x < 1 or the slope still fades (resume_from is the time since then). */
+static int gd_resuming(const gd_controller *c) {
+    return c->resume_x < GD_R(1.0) || c->resume_from < GD_SLOPE_FADE_S;
+}
+
 /* After a stop: the rest of a start from standing (gaitdata.controller.resume); nothing without a stop. */
 void gd_resume(gd_controller *c) {
     if (!c->stopping) return;
     c->stopping = 0;
-    c->resume_from = c->shape;      /* resuming while resume_x < 1 (ResumeEasing.active) */
+    c->resume_from = c->shape;
+    c->resume_slope = c->shape_rate;
     c->resume_x = c->resume_rate = GD_R(0.0);
 }
 
 /* ResumeEasing.shape_mps: the shape speed of a tick of the resume, from the clipped tracked speed. */
 static gd_real gd_resume_shape(gd_controller *c, gd_real target, gd_real dt) {
+    gd_real shape, rest;
     if (c->resume_rate == GD_R(0.0)) {     /* the first tick after the resume: where in a start the shape speed is */
         if (target <= c->resume_from) {
-            c->resume_x = GD_R(1.0);
+            gd_resume_end(c);
             return target;
         }
         c->resume_x = gd_inverse_smoothstep(c->resume_from / target);
         c->resume_rate = GD_RESUME_ACCEL_MPS2 / target;
+        c->resume_slope -= GD_R(6.0) * GD_RESUME_ACCEL_MPS2 * c->resume_x * (GD_R(1.0) - c->resume_x);    /* k */
+        c->resume_from = GD_R(0.0);
     }
     c->resume_x += dt * c->resume_rate;
-    if (c->resume_x >= GD_R(1.0)) return target;
-    return target * gd_smoothstep(c->resume_x);
+    c->resume_from += dt;
+    shape = target * gd_smoothstep(c->resume_x);
+    if (c->resume_from < GD_SLOPE_FADE_S) {
+        rest = GD_R(1.0) - c->resume_from / GD_SLOPE_FADE_S;
+        shape += c->resume_slope * c->resume_from * rest * rest;
+        return shape < GD_R(0.0) ? GD_R(0.0) : gd_min(shape, target);
+    }
+    return shape;
 }
 
 """

@@ -57,6 +57,7 @@ _SOURCE_CONTROLLER = r"""
 #define GD_DISTANCE_JUMP_M @DISTANCE_JUMP_M@
 #define GD_START_BLEND_S @START_BLEND_S@
 #define GD_RESUME_ACCEL_MPS2 @RESUME_ACCEL_MPS2@
+#define GD_SLOPE_FADE_S @SLOPE_FADE_S@
 #define GD_SETTLE_S @SETTLE_S@
 #define GD_STAND_TIME_S @STAND_TIME_S@
 #define GD_MAX_PHASE_CYCLES @MAX_PHASE_CYCLES@
@@ -237,8 +238,7 @@ int gd_reset(gd_controller *c, gd_real speed_mps, gd_real phase) {
     c->stopping = 0;
     c->stop_nodes = 0;
     c->stop_elapsed = GD_R(0.0);
-    c->resume_from = c->resume_rate = GD_R(0.0);
-    c->resume_x = GD_R(1.0);        /* no resume */
+    gd_resume_end(c);
     c->emergency = 0;
     c->fault = 0;
     c->emergency_time = GD_R(0.0);
@@ -294,7 +294,7 @@ gd_real gd_stop(gd_controller *c, gd_real stop_time_s) {
     }
     c->stop_elapsed = GD_R(0.0);
     c->stopping = 1;
-    c->resume_x = GD_R(1.0);
+    gd_resume_end(c);
     return length;
 }
 
@@ -366,7 +366,7 @@ static gd_real gd_advance(gd_controller *c, gd_real dt, gd_real estimate, gd_rea
         c->since_start += dt;
         shape *= gd_smoothstep(c->since_start / GD_START_BLEND_S);
     }
-    resuming = c->resume_x < GD_R(1.0);
+    resuming = gd_resuming(c);
     if (resuming) shape = gd_resume_shape(c, shape, dt);
     if (c->omega > GD_R(0.0)) {
         fresh = tracked + (c->legs_offset + estimate * dt - tracked) * c->trk_rho;   /* rho = exp(-omega dt) */
@@ -456,7 +456,7 @@ static int gd_tick(gd_controller *c, gd_real dt, int kind, gd_real value, gd_set
         } else {
             c->settle_from = c->shape;
             c->since_stop = GD_R(0.0);
-            c->resume_x = GD_R(1.0);
+            gd_resume_end(c);
             if (c->omega > GD_R(0.0)) {
                 c->tracked_offset = GD_R(0.0);
                 c->trk_v = c->trk_a = c->trk_j = GD_R(0.0);
@@ -545,7 +545,7 @@ def _constants() -> dict:
         "MAX_DT_S": real_literal(loop.MAX_DT_S), "MIN_DT_S": real_literal(loop.MIN_DT_S),
         "SPEED_JUMP_MPS": real_literal(loop.SPEED_JUMP_MPS),
         "DISTANCE_JUMP_M": real_literal(loop.DISTANCE_JUMP_M), "START_BLEND_S": real_literal(loop.START_BLEND_S),
-        "RESUME_ACCEL_MPS2": real_literal(loop.RESUME_ACCEL_MPS2),
+        "RESUME_ACCEL_MPS2": real_literal(loop.RESUME_ACCEL_MPS2), "SLOPE_FADE_S": real_literal(loop.SLOPE_FADE_S),
         "SETTLE_S": real_literal(loop.SETTLE_S), "STAND_TIME_S": real_literal(loop.STAND_TIME_S),
         "MAX_PHASE_CYCLES": real_literal(loop.MAX_PHASE_CYCLES), "STAND_MARGIN": real_literal(stand_margin),
         "STAND_ITERATIONS": int(emergency_module._STAND_ITERATIONS), "MAX_ACCEL_MPS2": real_literal(MAX_ACCEL_MPS2),
