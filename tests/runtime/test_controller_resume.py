@@ -202,3 +202,23 @@ def test_stop_during_a_resume_starts_from_the_eased_speed(tables):
     shapes += [t.speed_mps for t in ticks]
     assert 0.3 < shapes[799] < 1.9 and np.abs(np.diff(shapes)).max() <= MAX_ACCEL_MPS2 * DT
     assert ticks[-1].standing and ticks[-1][3:9] == (0.0,) * 6
+
+
+def test_a_resume_with_the_carrier_below_the_stop_profile_follows_it_at_once(tables):
+    """A long stop, the carrier braking below its profile: after resume() the shape speed is the carrier's at once.
+
+    (The easing ends on its first tick: the stop did not hold the shape speed back.) A twin that never
+    stopped, given the same speeds, has the same shape speed on every tick after the resume.
+    """
+    stopped, twin = GaitController(table=tables["adult"]), GaitController(table=tables["adult"])
+    for controller in (stopped, twin):
+        controller.reset(speed_mps=1.4)
+    stopped.stop(stop_time_s=5.0)
+    speeds = np.maximum(0.6, 1.4 - 4.0 * DT * np.arange(1, 400))
+    for v in speeds:
+        held, free = stopped.update(DT, speed_mps=float(v)), twin.update(DT, speed_mps=float(v))
+    assert held.stopping and held.speed_mps == free.speed_mps == pytest.approx(0.6, abs=0.02)
+    stopped.resume()
+    for _ in range(50):
+        after, free = stopped.update(DT, speed_mps=0.6), twin.update(DT, speed_mps=0.6)
+        assert not after.stopping and after.speed_mps == free.speed_mps
