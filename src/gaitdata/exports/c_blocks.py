@@ -75,7 +75,7 @@ int gd_update_speed(gd_controller *c, gd_real dt_s, gd_real speed_mps, gd_setpoi
 int gd_update_distance(gd_controller *c, gd_real dt_s, gd_real distance_m, gd_setpoints *out);
 int gd_update(gd_controller *c, gd_real dt_s, gd_setpoints *out);   /* no input: stopping or emergency */
 gd_real gd_stop(gd_controller *c, gd_real stop_time_s);   /* s; <= 0 or NaN: one stride; returns the time used */
-void gd_resume(gd_controller *c);
+void gd_resume(gd_controller *c);                          /* after gd_stop: the gait eased in as a start */
 gd_real gd_emergency_stop(gd_controller *c, int mode, gd_real stand_time_s);   /* returns the time it takes, s */
 void gd_setpoints_now(const gd_controller *c, gd_setpoints *out);
 """
