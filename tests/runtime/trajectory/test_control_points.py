@@ -1,4 +1,4 @@
-"""`control_points` and `cyclic_order`: names, the yi2013 range assumptions, plain numbers in messages."""
+"""`control_points`, `cyclic_order`, `segment_bounds_pct`: names, the yi2013 ranges, plain numbers in messages."""
 
 from __future__ import annotations
 
@@ -7,6 +7,7 @@ import pytest
 
 from gaitdata import trajectory as tr
 from gaitdata.errors import InputValueError
+from gaitdata.trajectory.control_points import segment_bounds_pct
 
 
 def test_yi2013_ranges_use_the_papers_assumptions(model):
@@ -50,3 +51,11 @@ def test_standing_is_thigh_vertical_and_knee_straight(model):
     run = tr.plan_trajectory(model, 0.0, 100, duration_s=0.1)
     for joint in ("hip_left", "hip_right", "knee_left", "knee_right"):
         assert (run[f"{joint}_deg"] == 0.0).all(), joint
+
+
+def test_segment_bounds_are_the_later_points_after_the_first_modulo_100():
+    """`segment_bounds_pct`: 0, each later control point after the first modulo 100 (a point past 100 % wraps), 100."""
+    pct = np.array([[10.0, 40.0, 75.0], [80.0, 110.0, 140.0], [60.0, 95.0, 20.0]])
+    assert segment_bounds_pct(pct).tolist() == [[0.0, 30.0, 65.0, 100.0],
+                                                                         [0.0, 30.0, 60.0, 100.0],
+                                                                         [0.0, 35.0, 60.0, 100.0]]
