@@ -38,6 +38,7 @@ from ..trajectory.control_points import JOINT_RANGE_DEG
 from ..trajectory.output import JOINTS
 from ..trajectory.profiles import MAX_ACCEL_MPS2
 from .c_blocks import C_BLOCKS, C_EMERGENCY, HEADER_CONTROLLER
+from .c_joint_map import joint_map_header, joint_map_source
 from .c_source import comment_block, fill, float_literal, guard_name
 from .c_table import REAL_MACROS_C, REAL_TYPES_H, describe, table_header, table_source
 
@@ -563,16 +564,23 @@ def _constants() -> dict:
     }
 
 
-def c_files(table: CompactTable, metadata: dict, header_name: str, stem: str) -> tuple[str, str]:
-    """The ``.c`` and ``.h`` texts: the compact table's data and reads, then the controller."""
+def c_files(table: CompactTable, metadata: dict, header_name: str, stem: str, *,
+            joint_map=None) -> tuple[str, str]:
+    """The ``.c`` and ``.h`` texts: the compact table's data and reads, then the controller.
+
+    ``joint_map`` (a `JointMap`, optional) adds the drives' map after the controller: its constants
+    and ``gd_motor`` (`gaitdata.exports.c_joint_map`); without it the texts are those of before.
+    """
     assert limits_module.follow is not None     # the follower the C ports (gaitdata.controller.limits.follow)
     lines = ["gaitdata C controller for a mannequin (GaitController's algorithm and its compact table).",
              "Generated; do not edit. C99, no heap; float (default) or double (-DGD_DOUBLE) arithmetic.",
              *describe(table)]
     head = comment_block(lines, metadata)
     guard = guard_name(stem)
+    mapped = joint_map is not None
     header = "".join([head, f"#ifndef {guard}\n#define {guard}\n\n", REAL_TYPES_H, table_header(table),
-                      HEADER_CONTROLLER, f"\n#endif /* {guard} */\n"])
+                      HEADER_CONTROLLER, joint_map_header() if mapped else "", f"\n#endif /* {guard} */\n"])
     source = "".join([head, "#include <math.h>\n", f'#include "{header_name}"\n\n', REAL_MACROS_C,
-                      table_source(table), fill(_SOURCE_CONTROLLER, **_constants())])
+                      table_source(table), fill(_SOURCE_CONTROLLER, **_constants()),
+                      joint_map_source(joint_map) if mapped else ""])
     return source, header
