@@ -27,7 +27,11 @@ def chromium():
 
 @pytest.fixture(scope="module")
 def reports(build, chromium):
-    return browser.check_report(build.build_dir)
+    # No screenshots of the shared build: what is checked of them (a PNG per screen view at its width, the page
+    # printed as a PDF, the height cap) does not depend on the pages, and test_screenshots_are_written checks it on
+    # a small build; they were ~15 of the ~57 CPU-s Chromium spent here. Every page is still laid out and checked
+    # in every view (the reports are the same with and without them).
+    return browser.check_report(build.build_dir, screenshots=None)
 
 
 def test_every_page_is_checked(build, reports):
@@ -58,14 +62,51 @@ def test_every_figure_loaded_on_the_index(build, reports):
     assert reports[0].images == len(list((build.build_dir / "figures").glob("*.png")))
 
 
-def test_screenshots_are_written(reports):
-    """A full-page PNG per screen view at its width, and the page printed on A4 as a PDF."""
-    for r in reports:
+def test_the_shared_build_is_checked_without_screenshots(build, reports):
+    """The shared build's check takes no screenshots (`reports`): none listed, no screenshots directory."""
+    assert all(r.screenshots == {} and r.screenshot is None for r in reports)
+    assert not (build.build_dir / "screenshots").exists()
+
+
+def _png_size(data: bytes) -> tuple[int, int]:
+    assert data[:8] == PNG_SIGNATURE
+    return int.from_bytes(data[16:20], "big"), int.from_bytes(data[20:24], "big")
+
+
+def test_screenshots_are_written(tmp_path, chromium):
+    """A full-page PNG per screen view at its width (the whole page, at most `SCREENSHOT_MAX_HEIGHT_PX` tall), and
+    the page printed on A4 as a PDF, for every page, under ``<build>/screenshots/<view>/`` by default.
+
+    On a small build (an index and a notebook page taller than the cap): what is checked does not depend on
+    what the pages hold, and the report's own pages are laid out in every view by `reports`.
+    """
+    build = tmp_path / "build"
+    (build / "html").mkdir(parents=True)
+    head = "<!DOCTYPE html><html lang='en'><head><meta name='viewport' content='width=device-width, initial-scale=1'>"
+    (build / "index.html").write_text(head + "<title>short</title></head><body><main><p>a short page</p>"
+                                      "<a href='html/long.html'>long</a></main></body></html>", encoding="utf-8")
+    tall_px = browser.SCREENSHOT_MAX_HEIGHT_PX + 2000
+    (build / "html" / "long.html").write_text(head + f"<title>long</title></head><body><main><div style='height:"
+                                              f"{tall_px}px'>a tall page</div><a href='../index.html'>back</a>"
+                                              "</main></body></html>", encoding="utf-8")
+    reports = browser.check_report(build, accessibility=False)
+    assert [r.page for r in reports] == ["index.html", "html/long.html"]
+    for r, stem in zip(reports, ("index", "html_long")):
+        assert r.problems == [], r.page
+        assert set(r.screenshots) == {view.name for view in browser.VIEWS}
+        heights = []
         for view, width in (("desktop", browser.WIDTH_PX), ("phone", browser.PHONE_WIDTH_PX)):
-            data = r.screenshots[view].read_bytes()
-            assert data[:8] == PNG_SIGNATURE
-            assert int.from_bytes(data[16:20], "big") == width, (r.page, view)
+            assert r.screenshots[view] == build / "screenshots" / view / f"{stem}.png"
+            png_width, png_height = _png_size(r.screenshots[view].read_bytes())
+            assert png_width == width, (r.page, view)
+            heights.append(png_height)
+        assert r.screenshot == r.screenshots["desktop"]
+        assert r.screenshots["print"] == build / "screenshots" / "print" / f"{stem}.pdf"
         assert r.screenshots["print"].read_bytes()[:5] == b"%PDF-", r.page
+        if stem == "index":  # a page shorter than the window: the window's height
+            assert heights == [view.height_px for view in browser.VIEWS if not view.paper], heights
+        else:                # a page taller than the cap stops at the cap
+            assert heights == [browser.SCREENSHOT_MAX_HEIGHT_PX] * 2, heights
 
 
 def test_the_check_finds_broken_pages(tmp_path, chromium):
