@@ -5,6 +5,7 @@ from __future__ import annotations
 from ..errors import InputValueError
 from ..trajectory.output import JOINTS
 from .inputs import finite_number
+from .table import TableReader
 
 __all__ = ["TableQueries"]
 
@@ -14,6 +15,9 @@ class TableQueries:
 
     A mixin of `GaitController`: it reads the controller's ``_reader`` (`TableReader`) and ``_top`` (m/s).
     """
+
+    _reader: TableReader
+    _top: float
 
     def angles_at(self, speed_mps, phase) -> dict:
         """The table's setpoints (deg) at speeds (m/s, clipped to [0, top]) and phases (cycles); no state.
