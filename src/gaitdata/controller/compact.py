@@ -40,13 +40,14 @@ speeds); `build_compact_table` records it and the data size (``info["max_error_d
 from __future__ import annotations
 
 import math
+import warnings
 from bisect import bisect_right
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from .._checks import check_positive
-from ..errors import InputValueError
+from ..errors import GaitDataWarning, InputValueError
 from ..scaling import G_MPS2
 from ..trajectory import PlanEvaluator, check_shoulder_factor, plan_angles, plan_speed_grid
 from ..trajectory.arm import SHOULDER_RULE_TEXT, fallback_note
@@ -79,6 +80,11 @@ _CHECK_POINTS = 1024
 #: Start spacing of the speed nodes between two kinks, m/s; most halvings of one interval.
 _START_STEP_MPS = 0.25
 _MAX_REFINEMENTS = 12
+#: Refinement stops when its worst check error has not fallen by this share over two rounds: the
+#: harmonics in phase, not the speed nodes, then hold the table back (more nodes only grow it).
+_STALL_SHARE = 0.1
+#: Refinement checks evaluated at once (speeds), so that memory stays bounded however many nodes.
+_CHECK_BLOCK = 768
 #: Speed (fraction of v_lo) at which the angles divided by the amplitude are taken for speed 0.
 _REST_FRACTION = 1e-6
 
@@ -374,18 +380,24 @@ def build_compact_table(model, *, request: PlanRequest | None = None, max_speed_
         lowest = float(np.nextafter(np.float32(plan.lowest_speed_mps), np.float32(0.0)))
     kinks = _kinks(plan, top32, lowest)
     nodes = _start_nodes(kinks)
+    worst: list[float] = []
     for _ in range(_MAX_REFINEMENTS):
         table = _fit(plan, nodes, kinks, orders, lowest, sampling)
-        split = _intervals_to_split(table, plan, sampling, tolerance)
-        if not split.any():
+        split, error = _intervals_to_split(table, plan, sampling, tolerance)
+        worst.append(error)
+        if not split.any() or (len(worst) >= 3 and error > (1.0 - _STALL_SHARE) * worst[-3]):
             break
         nodes = _f32(np.unique(np.concatenate([nodes, 0.5 * (nodes[:-1] + nodes[1:])[split]])))
     info = dict(plan.info, coefficients=coefficients_record(model), shoulder_factor=factor, shoulder=shoulder,
                 shoulder_rule=SHOULDER_RULE_TEXT[rule], harmonics=dict(orders), tolerance_deg=tolerance,
                 top_speed_mps=top32, height_cm=height_cm, leg_length_option_m=leg_length_m,
                 extrapolate=bool(extrapolate))
-    if rule != shoulder:
-        info["notes"] = [fallback_note(info)]
+    notes = [fallback_note(info)] if rule != shoulder else []
+    if split.any():
+        notes.append(_tolerance_note(orders, tolerance, worst, table.speeds_mps.size))
+        warnings.warn(GaitDataWarning(notes[-1]), stacklevel=2)
+    if notes:
+        info["notes"] = notes
     low, high = _envelope(table)
     table = CompactTable(table.speeds_mps, table.harmonics, table.codes, table.scales, table.stride_frequency_hz,
                          table.break_nodes, table.lowest_speed_mps, low, high, factor, shoulder, info, plan)
@@ -455,13 +467,25 @@ def _fit(plan, nodes: np.ndarray, kinks: np.ndarray, orders: dict, lowest: float
     return CompactTable(nodes, dict(orders), codes, scales, stride, breaks, lowest, empty, empty, 1.0)
 
 
-def _intervals_to_split(table: CompactTable, plan, sampling: dict, tolerance: float) -> np.ndarray:
-    """Intervals where the table is further than ``tolerance`` from the planner a quarter, half or 3/4 in."""
+def _intervals_to_split(table: CompactTable, plan, sampling: dict, tolerance: float) -> tuple[np.ndarray, float]:
+    """Intervals further than ``tolerance`` from the planner a quarter, half or 3/4 in; the worst check (deg)."""
     nodes = table.speeds_mps
     inside = np.stack([nodes[:-1] + f * np.diff(nodes) for f in (0.25, 0.5, 0.75)], axis=1).ravel()
     phases = (np.arange(_REFINE_POINTS) + 0.5) / _REFINE_POINTS
-    error = _error(table, plan, sampling, inside, phases)
-    return error.reshape(-1, 3).max(axis=1) > tolerance
+    error = np.concatenate([_error(table, plan, sampling, inside[begin:begin + _CHECK_BLOCK], phases)
+                            for begin in range(0, inside.size, _CHECK_BLOCK)])
+    return error.reshape(-1, 3).max(axis=1) > tolerance, float(error.max())
+
+
+def _tolerance_note(orders: dict, tolerance: float, worst: list, nodes: int) -> str:
+    """Why a compact table stays further than its tolerance from the planner, and what would bring it closer."""
+    given = ", ".join(f"{joint} {k}" for joint, k in orders.items())
+    how = (f"more speed nodes no longer bring it closer (the worst check {worst[-3]:.3g} -> {worst[-1]:.3g} deg "
+           "over the last two refinements): the harmonics in phase limit it" if len(worst) >= 3
+           and worst[-1] > (1.0 - _STALL_SHARE) * worst[-3] else f"after {len(worst)} refinements")
+    return (f"the compact table is {worst[-1]:.3g} deg from the planner at its refinement checks, more than the "
+            f"tolerance {tolerance:g} deg, with {nodes} speed nodes: {how}; give more harmonics (now {given}) "
+            f"or a tolerance of at least {worst[-1]:.2g} deg")
 
 
 def _error(table: CompactTable, plan, sampling: dict, speeds: np.ndarray, phases: np.ndarray) -> np.ndarray:
