@@ -56,6 +56,17 @@ def _start_peaks(table, kmh: int) -> np.ndarray:
     return np.max(peaks, axis=0)
 
 
+def _resumed_after_standing(table, speed: float) -> GaitController:
+    """A controller stopped to standing with the carrier at ``speed`` (m/s) going on, then resumed."""
+    controller = GaitController(table=table)
+    controller.reset(speed_mps=speed)
+    controller.stop(stop_time_s=0.3)
+    while not controller.standing:
+        controller.update(DT, speed_mps=speed)
+    controller.resume()
+    return controller
+
+
 def _resume(table, kmh: int, phase: float, *, during_stop_s: float | None = None) -> tuple[np.ndarray, int]:
     """A carrier steady at the speed, stop(), resume() once standing (or ``during_stop_s`` into the stop).
 
@@ -172,12 +183,7 @@ def test_resume_without_a_stop_changes_nothing(tables):
 
 def test_the_carrier_stopping_during_a_resume_stands_the_legs(tables):
     """The carrier brakes to 0 during the easing: the legs stand within 0.1 s of it and stay standing."""
-    controller = GaitController(table=tables["child"])
-    controller.reset(speed_mps=1.4)
-    controller.stop(stop_time_s=0.3)
-    while not controller.standing:
-        controller.update(DT, speed_mps=1.4)
-    controller.resume()
+    controller = _resumed_after_standing(tables["child"], 1.4)
     for _ in range(500):
         controller.update(DT, speed_mps=1.4)
     assert 0.0 < controller.update(DT, speed_mps=1.4).speed_mps < 1.4        # still easing
@@ -190,12 +196,7 @@ def test_the_carrier_stopping_during_a_resume_stands_the_legs(tables):
 
 def test_stop_during_a_resume_starts_from_the_eased_speed(tables):
     """stop() during the easing: the shape speed goes on from where it was (no step) and the legs stand."""
-    controller = GaitController(table=tables["adult"])
-    controller.reset(speed_mps=2.0)
-    controller.stop(stop_time_s=0.3)
-    while not controller.standing:
-        controller.update(DT, speed_mps=2.0)
-    controller.resume()
+    controller = _resumed_after_standing(tables["adult"], 2.0)
     shapes = [controller.update(DT, speed_mps=2.0).speed_mps for _ in range(800)]
     controller.stop()
     ticks = [controller.update(DT, speed_mps=2.0) for _ in range(3000)]
