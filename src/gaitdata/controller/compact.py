@@ -385,7 +385,7 @@ def build_compact_table(model, *, request: PlanRequest | None = None, max_speed_
         table = _fit(plan, nodes, kinks, orders, lowest, sampling)
         split, error = _intervals_to_split(table, plan, sampling, tolerance)
         worst.append(error)
-        if not split.any() or (len(worst) >= 3 and error > (1.0 - _STALL_SHARE) * worst[-3]):
+        if not split.any() or _stalled(worst):
             break
         nodes = _f32(np.unique(np.concatenate([nodes, 0.5 * (nodes[:-1] + nodes[1:])[split]])))
     info = dict(plan.info, coefficients=coefficients_record(model), shoulder_factor=factor, shoulder=shoulder,
@@ -477,12 +477,17 @@ def _intervals_to_split(table: CompactTable, plan, sampling: dict, tolerance: fl
     return error.reshape(-1, 3).max(axis=1) > tolerance, float(error.max())
 
 
+def _stalled(worst: list) -> bool:
+    """Whether the refinement's worst check (deg, one per round) has not fallen by `_STALL_SHARE` over two rounds."""
+    return len(worst) >= 3 and worst[-1] > (1.0 - _STALL_SHARE) * worst[-3]
+
+
 def _tolerance_note(orders: dict, tolerance: float, worst: list, nodes: int) -> str:
     """Why a compact table stays further than its tolerance from the planner, and what would bring it closer."""
     given = ", ".join(f"{joint} {k}" for joint, k in orders.items())
     how = (f"more speed nodes no longer bring it closer (the worst check {worst[-3]:.3g} -> {worst[-1]:.3g} deg "
-           "over the last two refinements): the harmonics in phase limit it" if len(worst) >= 3
-           and worst[-1] > (1.0 - _STALL_SHARE) * worst[-3] else f"after {len(worst)} refinements")
+           "over the last two refinements): the harmonics in phase limit it" if _stalled(worst)
+           else f"after {len(worst)} refinements")
     return (f"the compact table is {worst[-1]:.3g} deg from the planner at its refinement checks, more than the "
             f"tolerance {tolerance:g} deg, with {nodes} speed nodes: {how}; give more harmonics (now {given}) "
             f"or a tolerance of at least {worst[-1]:.2g} deg")
