@@ -11,7 +11,7 @@ metadata.
 
 from __future__ import annotations
 
-__all__ = ["target_motion", "FEED_FORWARD_RULE"]
+__all__ = ["target_motion", "motion_rates_of", "FEED_FORWARD_RULE"]
 
 #: How a controller gets the feed-forward from a table (the exports' metadata ``feed_forward``).
 FEED_FORWARD_RULE = (
@@ -49,3 +49,22 @@ def target_motion(motion: tuple, phase_rate: float, shape_rate: float, phase_acc
     accel = [c * p2 + x * pv + e * v2 + a * phase_accel + b * shape_accel
              for a, b, c, x, e in zip(d_phase, d_speed, d_phase2, d_cross, d_speed2)]
     return velocity, accel
+
+
+def motion_rates_of(reader):
+    """A reader's ``motion_rates(v, phase, p', v', p'', v'')``: (angles, velocities, accelerations), `JOINTS` order.
+
+    A reader that has it (`TableReader.motion_rates`, `CompactReader.motion_rates`) reads the three
+    lists in one pass; for any other (a table's ``reader()`` with only `TableReader`'s documented
+    members) ``motion`` and `target_motion`, which give the same numbers.
+    """
+    fused = getattr(reader, "motion_rates", None)
+    if fused is not None:
+        return fused
+    motion = reader.motion
+
+    def motion_rates(speed_mps: float, phase: float, phase_rate: float, shape_rate: float, phase_accel: float,
+                     shape_accel: float) -> tuple[list, list, list]:
+        partials = motion(speed_mps, phase)
+        return (partials[0], *target_motion(partials, phase_rate, shape_rate, phase_accel, shape_accel))
+    return motion_rates

@@ -89,7 +89,7 @@ from .emergency import (
     EmergencyStop,
     keep_in_range,
 )
-from .feedforward import target_motion
+from .feedforward import motion_rates_of, target_motion
 from .inputs import (
     DISTANCE_JUMP_M,
     MAX_DT_S,
@@ -198,6 +198,7 @@ class GaitController(CarrierInput, EmergencyStop, TableQueries):
         self._emergency_velocity = velocity or [_INF] * len(JOINTS)
         self._emergency_accel = accel or [_INF] * len(JOINTS)
         self._reader = table.reader()
+        self._motion_rates = motion_rates_of(self._reader)
         self._top = self._reader.top_speed_mps
         self._standing_pose = self._reader.angles(0.0, 0.0)
         self._tracker = CarrierTracker(omega) if omega is not None else None
@@ -447,11 +448,9 @@ class GaitController(CarrierInput, EmergencyStop, TableQueries):
                     tracker.reset(self._carrier, 0.0)
         shape, gained = self._advance(dt, estimate, tracked)
         advance = self._walk(shape, gained)
-        motion = self._reader.motion(shape, self._fraction)
-        self._ff_velocity, self._ff_accel = self._target_rates(motion, dt, shape, advance)
+        targets, self._ff_velocity, self._ff_accel = self._target_rates(dt, shape, advance)
         self._shape = shape
         self._time += dt
-        targets = motion[0]
         limited = False
         if self._limiter is not None:
             lows, highs = self._reader.envelope_deg(shape)
@@ -512,12 +511,12 @@ class GaitController(CarrierInput, EmergencyStop, TableQueries):
             self._fraction -= whole
         return advance
 
-    def _target_rates(self, motion: tuple, dt: float, shape: float, advance: float) -> tuple[list, list]:
-        """Step 8: the targets' velocities and accelerations from this tick's rates (and keep the rates)."""
+    def _target_rates(self, dt: float, shape: float, advance: float) -> tuple[list, list, list]:
+        """Steps 7-8: the targets, their velocities and accelerations from this tick's rates (and keep the rates)."""
         phase_rate, shape_rate = advance / dt, (shape - self._shape) / dt
         phase_accel, shape_accel = (phase_rate - self._phase_rate) / dt, (shape_rate - self._shape_rate) / dt
         self._phase_rate, self._shape_rate = phase_rate, shape_rate
-        return target_motion(motion, phase_rate, shape_rate, phase_accel, shape_accel)
+        return self._motion_rates(shape, self._fraction, phase_rate, shape_rate, phase_accel, shape_accel)
 
     def _limited_motion(self, previous: list, dt: float) -> None:
         """Step 8: a limited joint's feed-forward is the follower's motion (its velocity changes by at most A dt)."""

@@ -337,8 +337,10 @@ class TableReader:
                     dy = y[k] - y[j]
                     coefficients += (y[j], m[j], 3 * dy - 2 * m[j] - m[k], m[j] + m[k] - 2 * dy)
         self._coefficients = coefficients
-        # the same cubics as 4-tuples (one index each), for `motion`: (node, joint, phase interval)
-        self._cubics = [tuple(coefficients[k:k + 4]) for k in range(0, len(coefficients), 4)]
+        # the same cubics as tuples (one index each), for `motion`: (node, joint, phase interval) -> c0, c1, c2,
+        # c3 and the derivatives' 2 c2 and 3 c3 (the very products `motion` would form each tick: the same bits)
+        self._cubics = [(c0, c1, c2, c3, 2.0 * c2, 3.0 * c3) for c0, c1, c2, c3 in
+                        (coefficients[k:k + 4] for k in range(0, len(coefficients), 4))]
         self._node_stride = 4 * points * len(TABLE_JOINTS)
         self._half_cycle = 0.5 * points
         self._knee_offset = 4 * points   # the knee's coefficients follow the hip's at each speed node
@@ -426,6 +428,24 @@ class TableReader:
         in speed, the table's curvature in speed is the step of the speed slope to the nearer
         neighbouring interval over the distance between the intervals' middles.
         """
+        return self._read(speed_mps, phase, None)
+
+    def motion_rates(self, speed_mps: float, phase: float, phase_rate: float, shape_rate: float,
+                     phase_accel: float, shape_accel: float) -> tuple[list, list, list]:
+        """The setpoints (deg), their velocities (deg/s) and accelerations (deg/s^2) at a speed and phase.
+
+        Bit for bit ``target_motion(motion(speed_mps, phase), phase_rate, shape_rate, phase_accel,
+        shape_accel)`` with the angles first (`gaitdata.controller.feedforward`: the rates in cycles/s,
+        m/s^2, cycles/s^2 and m/s^3), without building the six lists of partials: what a tick reads.
+        """
+        return self._read(speed_mps, phase, (phase_rate, shape_rate, phase_accel, shape_accel))
+
+    def _read(self, speed_mps: float, phase: float, rates: tuple | None) -> tuple:
+        """`motion` (``rates`` None: the six partials) or `motion_rates` (the angles and the chain rule's rates).
+
+        One pass over the six joints for both, so that the arithmetic is written once: per joint the
+        cubic at speed nodes i and i + 1 (and the neighbour's, for d^2/d speed^2), then either form.
+        """
         i, w = self._interval(speed_mps)
         inverse = self._inverse[i]
         points = self._points
@@ -435,33 +455,44 @@ class TableReader:
         cubics, up = self._cubics, self._node_stride // 4
         cells = ((jl, tl, tl * tl), (j, t, t * t))     # JOINTS order: the left side first
         base, shift = i * up, (extra - i) * up
-        angle, slope, curvature, by_speed, slope_by_speed, by_speed2 = [], [], [], [], [], []
+        if rates is None:
+            out: tuple = ([], [], [], [], [], [])
+        else:       # the chain rule of `target_motion`, its products in its order
+            phase_rate, shape_rate, phase_accel, shape_accel = rates
+            p2, pv, v2 = phase_rate * phase_rate, 2.0 * phase_rate * shape_rate, shape_rate * shape_rate
+            out = ([], [], [])
         for offset in (0, points, 2 * points):
             for cell, x, xx in cells:
                 o = base + offset + cell
-                c0, c1, c2, c3 = cubics[o]
+                c0, c1, c2, c3, d2, d3 = cubics[o]
                 a = c0 + x * (c1 + x * (c2 + x * c3))      # as `angles` (the same rounding)
-                da = c1 + 2.0 * c2 * x + 3.0 * c3 * xx
-                dda = c2 + 3.0 * c3 * x
-                c0, c1, c2, c3 = cubics[o + up]
+                da = c1 + d2 * x + d3 * xx
+                dda = c2 + d3 * x
+                c0, c1, c2, c3, d2, d3 = cubics[o + up]
                 b = c0 + x * (c1 + x * (c2 + x * c3))
-                db = c1 + 2.0 * c2 * x + 3.0 * c3 * xx
-                ddb = c2 + 3.0 * c3 * x
-                angle.append(a + w * (b - a))
-                slope.append((da + w * (db - da)) * points)
-                curvature.append((dda + w * (ddb - dda)) * square)
+                db = c1 + d2 * x + d3 * xx
+                ddb = c2 + d3 * x
+                slope = (da + w * (db - da)) * points
+                curvature = (dda + w * (ddb - dda)) * square
                 here = (b - a) * inverse
-                by_speed.append(here)
-                slope_by_speed.append((db - da) * points * inverse)
+                slope_by_speed = (db - da) * points * inverse
                 if sign:
-                    c0, c1, c2, c3 = cubics[o + shift]
+                    c0, c1, c2, c3, _, _ = cubics[o + shift]
                     e = c0 + x * (c1 + x * (c2 + x * c3))
                     there = ((e - b) if sign > 0.0 else (a - e)) * other_inverse
-                    by_speed2.append((there - here) * curvature_scale)
+                    by_speed2 = (there - here) * curvature_scale
                 else:
-                    by_speed2.append(0.0)
-        return angle, slope, curvature, by_speed, slope_by_speed, by_speed2
-
+                    by_speed2 = 0.0
+                if rates is None:
+                    for column, value in zip(out, (a + w * (b - a), slope, curvature, here, slope_by_speed,
+                                                   by_speed2)):
+                        column.append(value)
+                else:
+                    out[0].append(a + w * (b - a))
+                    out[1].append(slope * phase_rate + here * shape_rate)
+                    out[2].append(curvature * p2 + slope_by_speed * pv + by_speed2 * v2 + slope * phase_accel
+                                  + here * shape_accel)
+        return out
 
     def _interval(self, speed_mps: float) -> tuple[int, float]:
         """The speed interval ``i`` holding a speed in [0, top] and the fraction ``w`` of the way through it."""
