@@ -229,6 +229,9 @@ class CompactReader:
         self._power = [np.ascontiguousarray(power[..., i].reshape(4, -1)) for i in range(nodes.size - 1)]
         self._k = np.arange(1, width + 1, dtype=float)
         self._odd = np.where(np.arange(1, width + 1) % 2 == 1, -1.0, 1.0)   # cos/sin of k (phase + 1/2)
+        # `motion`'s factors of the phase derivatives, 2 pi k, -2 pi k and -(2 pi k)^2 (formed once, the same bits)
+        self._turn = 2.0 * math.pi * self._k
+        self._turn_down, self._turn_square = -self._turn, -self._turn * self._turn
         self._stand = [STANDING_POSE_DEG.get(j.split("_")[0], 0.0) for j in JOINTS]
         stride = table.stride_frequency_hz
         self._stride_nodes = stride.tolist()
@@ -280,19 +283,19 @@ class CompactReader:
         speed_basis = np.array(((1.0, s, s * s, s * s * s), (0.0, inverse, 2.0 * s * inverse, 3.0 * s * s * inverse),
                                 (0.0, 0.0, 2.0 * inverse * inverse, 6.0 * s * inverse * inverse)))
         values = (speed_basis @ self._power[i]).reshape((3, *self._shape))     # value, d/dv, d2/dv2
-        turn = 2.0 * math.pi * self._k
+        turn, square = self._turn, self._turn_square
         angle = turn * (phase - math.floor(phase))
         cos, sin = np.cos(angle), np.sin(angle)
         basis = np.zeros((self._shape[1], 6))       # right, left; d/d phase right, left; d2/d phase2 right, left
         basis[0, :2] = 1.0
-        orders = ((cos, sin), (-turn * sin, turn * cos), (-turn * turn * cos, -turn * turn * sin))
+        orders = ((cos, sin), (self._turn_down * sin, turn * cos), (square * cos, square * sin))
         for column, (c, n) in enumerate(orders):
             basis[1::2, 2 * column], basis[2::2, 2 * column] = c, n
             basis[1::2, 2 * column + 1], basis[2::2, 2 * column + 1] = c * self._odd, n * self._odd
-        series = values @ basis                     # (3 speed orders, 3 joints, 6)
+        series = (values @ basis).tolist()          # (3 speed orders, 3 joints, 6), as floats
         order = ((0, 1), (0, 0), (1, 1), (1, 0), (2, 1), (2, 0))   # JOINTS order: (joint, right 0 / left 1)
-        pick = lambda m, d: [float(series[m, j, 2 * d + side]) for j, side in order]   # noqa: E731
-        out = [pick(0, 0), pick(0, 1), pick(0, 2), pick(1, 0), pick(1, 1), pick(2, 0)]
+        out = [[series[m][j][2 * d + side] for j, side in order] for m, d in ((0, 0), (0, 1), (0, 2), (1, 0), (1, 1),
+                                                                               (2, 0))]
         if speed_mps < self._lowest:
             x, lowest = speed_mps / self._lowest, self._lowest
             gain = x * x * x * (x * (6.0 * x - 15.0) + 10.0)

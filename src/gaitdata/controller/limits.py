@@ -60,14 +60,31 @@ def braking_speed(distance_deg: float, accel_dps2: float, dt_s: float) -> float:
 def follow(y: float, u: float, target: float, target_velocity: float, v_max: float, a_max: float, dt: float,
            lo: float, hi: float) -> tuple[float, float, bool]:
     """One tick of the follower (module docstring): the new setpoint (deg), its velocity (deg/s), whether limited."""
-    wanted = (target - y) / dt
     step = a_max * dt
+    return _follow(y, u, target, target_velocity, v_max, a_max, dt, lo, hi, step, 0.125 * step * dt, step * dt)
+
+
+def _follow(y: float, u: float, target: float, target_velocity: float, v_max: float, a_max: float, dt: float,
+            lo: float, hi: float, step: float, slack: float, area: float) -> tuple[float, float, bool]:
+    """`follow` with ``step = A dt``, ``slack = step dt / 8`` and ``area = step dt`` formed (once per ``dt``)."""
+    wanted = (target - y) / dt
     # (arriving on the target at its own velocity, within a tick's acceleration, so that the next tick
     # can follow it too; the band test has a tick's slack, ``A dt``: a gait within the limits turns
     # at its extremes with a deceleration the discrete braking rounds down by up to that)
     if -v_max <= wanted <= v_max and -step <= wanted - u <= step and -step <= wanted - target_velocity <= step:
-        if _within_braking(wanted, hi - target if wanted > 0.0 else target - lo, step, dt):
+        # whether |wanted| <= braking_speed(distance) + step, without a square root: braking_speed(d) + step
+        # = step (sqrt(1/4 + 2 usable / (step dt)) + 1/2), usable = d - step dt / 8
+        if step == _INF:
             return target, wanted, False
+        usable = (hi - target if wanted > 0.0 else target - lo) - slack
+        speed = abs(wanted)
+        if usable < 0.0:
+            if speed <= step:
+                return target, wanted, False
+        else:
+            excess = speed / step - 0.5
+            if excess <= 0.0 or excess * excess <= 0.25 + 2.0 * usable / area:
+                return target, wanted, False
     error = target - target_velocity * dt - y     # the gap the relative motion closes (the target moves too)
     chosen = target_velocity + math.copysign(braking_speed(abs(error), a_max, dt), error)
     if chosen != chosen:            # inf - inf: unlimited acceleration and an infinite target velocity
@@ -81,21 +98,6 @@ def follow(y: float, u: float, target: float, target_velocity: float, v_max: flo
     else:
         chosen = min(max(chosen, bottom, band_bottom), top, band_top)
     return y + chosen * dt, chosen, True
-
-
-def _within_braking(speed: float, distance: float, step: float, dt: float) -> bool:
-    """Whether ``|speed| <= braking_speed(distance) + step`` (``step = A dt``), without a square root.
-
-    ``braking_speed(d) + step = step (sqrt(1/4 + 2 u / (step dt)) + 1/2)``, ``u = d - step dt / 8``:
-    true when ``|speed| / step - 1/2 <= 0``, else compared squared.
-    """
-    if step == _INF:
-        return True
-    usable = distance - 0.125 * step * dt
-    if usable < 0.0:
-        return abs(speed) <= step
-    excess = abs(speed) / step - 0.5
-    return excess <= 0.0 or excess * excess <= 0.25 + 2.0 * usable / (step * dt)
 
 
 class MotorLimiter:
@@ -122,6 +124,8 @@ class MotorLimiter:
         #: Per joint, whether a limit acted at the last step.
         self.acted = [False] * len(JOINTS)
         self._unbounded_low, self._unbounded_high = [-_INF] * len(JOINTS), [_INF] * len(JOINTS)
+        #: Per joint (A dt, A dt^2 / 8, A dt^2) at the tick ``_dt`` (s), as `follow` forms them (set by `step`).
+        self._dt, self._steps = -1.0, [(a, a, a) for a in self._a]
 
     @classmethod
     def of(cls, max_velocity_dps=None, max_accel_dps2=None) -> "MotorLimiter | None":
@@ -149,15 +153,18 @@ class MotorLimiter:
             return list(self.output), False
         lows = lows or self._unbounded_low
         highs = highs or self._unbounded_high
+        if dt != self._dt:
+            self._dt = dt
+            self._steps = [(a_max * dt, 0.125 * (a_max * dt) * dt, (a_max * dt) * dt) for a_max in self._a]
         new, speeds, flags = [], [], []
-        for y, u, target, before, v_max, a_max, lo, hi in zip(self.output, self.velocity, targets,
-                                                            self.previous_targets, self._v, self._a, lows, highs):
-            y, u, acted = follow(y, u, target, (target - before) / dt, v_max, a_max, dt, lo, hi)
+        for y, u, target, before, v_max, a_max, (step, slack, area), lo, hi in zip(
+                self.output, self.velocity, targets, self.previous_targets, self._v, self._a, self._steps, lows, highs):
+            y, u, acted = _follow(y, u, target, (target - before) / dt, v_max, a_max, dt, lo, hi, step, slack, area)
             new.append(y)
             speeds.append(u)
             flags.append(acted)
         self.previous_targets, self.output, self.velocity, self.acted = targets, new, speeds, flags
-        return new, any(flags)
+        return new, True in flags
 
 
 def joint_limits(value, name: str, unit: str) -> list | None:
