@@ -14,7 +14,15 @@ Measured (wall time, best of ``--repeat`` runs; printed, never asserted):
    the same array, in the same run, alternately; the ratios (target: <= 2x) and whether the
    three files are byte-identical; the same hour as ``.npz``;
 3. peak traced memory (`tracemalloc`) of the streamed CSV write against planning the hour in
-   memory (the array alone is 259 MB).
+   memory (the array alone is 259 MB);
+4. with ``--parts``, where one tick's time goes: each part of `GaitController.update` replayed
+   alone on the (speed, phase) of a recorded run (the reader's ``motion_rates`` -- angles and
+   feed-forward -- or ``motion`` + ``target_motion`` for a reader without it, ``envelope_deg``,
+   ``stride_length_m``, the limiter's ``step``, the tracker's ``update``) and the rest of the tick
+   by difference, for the lookup table and (``--compact``) the compact table too.
+
+``--cpu`` measures CPU time (`time.process_time`) instead of wall time: on a shared machine the
+figure a loaded core gives is still inflated, but not by the other processes' turns.
 """
 
 from __future__ import annotations
@@ -35,7 +43,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
 
 from gaitdata import GaitModel, trajectory  # noqa: E402
-from gaitdata.controller import GaitController, build_table  # noqa: E402
+from gaitdata.controller import GaitController, build_compact_table, build_table  # noqa: E402
 
 TICKS = 200_000
 RATE_HZ = 1000.0
@@ -66,13 +74,18 @@ def numpy_lookup(table):
     return lookup
 
 
+#: The clock of the controller's rows (``--cpu``: `time.process_time`).
+CLOCK = {"clock": time.perf_counter}
+
+
 def best_per_call(function, calls: int, repeat: int) -> float:
     """Best over ``repeat`` runs of the mean time per call, s."""
+    clock = CLOCK["clock"]
     best = float("inf")
     for _ in range(repeat):
-        start = time.perf_counter()
+        start = clock()
         function()
-        best = min(best, (time.perf_counter() - start) / calls)
+        best = min(best, (clock() - start) / calls)
     return best
 
 
@@ -110,6 +123,72 @@ def controller_rows(model, repeat: int) -> list[str]:
         f"ratio update / numpy lookup: {cost / cost_numpy:.2f} (with limits {cost_limited / cost_numpy:.2f}); "
         f"target <= 20 us per update",
     ]
+
+
+def part_rows(table, name: str, repeat: int, ticks: int = 50_000) -> list[str]:
+    """Per-part cost of one update (us), each part replayed alone on a recorded run's inputs."""
+    from gaitdata.controller.feedforward import motion_rates_of
+
+    rng = np.random.default_rng(0)
+    measured = (1.4 + rng.normal(0.0, 0.03, ticks)).tolist()
+    limits = {"max_velocity_dps": 400.0, "max_accel_dps2": 8000.0}
+    plain, limited = GaitController(table=table), GaitController(table=table, **limits)
+    recorded = []
+    limited.reset(speed_mps=1.4)
+    for v in measured:
+        tick = limited.update(0.001, speed_mps=v)
+        recorded.append((tick.speed_mps, limited.phase_fraction))
+    reader = table.reader()
+    read = motion_rates_of(reader)
+    targets = [read(v, p, 1.0, 0.1, 0.2, 0.3)[0] for v, p in recorded]
+    bands = [reader.envelope_deg(v) for v, _ in recorded]
+    limiter = limited._limiter
+    tracker = plain._tracker
+    distances = np.cumsum(measured).tolist()
+
+    def whole(controller):
+        def run():
+            controller.reset(speed_mps=1.4)
+            update = controller.update
+            for v in measured:
+                update(0.001, speed_mps=v)
+        return run
+
+    def steps():
+        limiter.reset(targets[0])
+        for target, (lows, highs) in zip(targets, bands):
+            limiter.step(target, 0.001, lows, highs)
+
+    def track():
+        tracker.reset(0.0, 1.4)
+        for d in distances:
+            tracker.update(0.001 * d, 0.001)
+
+    def reads():
+        for v, p in recorded:
+            read(v, p, 1.0, 0.1, 0.2, 0.3)
+
+    def each(method):
+        def run():
+            for v, _ in recorded:      # (results dropped: a kept list of lists would time the garbage collector)
+                method(v)
+        return run
+
+    parts = {
+        "update, no limits": whole(plain),
+        "update, motor limits": whole(limited),
+        "  reader motion_rates (angles + feed-forward)": reads,
+        "  reader envelope_deg (limits only)": each(reader.envelope_deg),
+        "  reader stride_length_m": each(reader.stride_length_m),
+        "  limiter step (limits only)": steps,
+        "  tracker update": track,
+    }
+    cost = {label: best_per_call(function, ticks, repeat) * 1e6 for label, function in parts.items()}
+    rest = cost["update, no limits"] - sum(cost[k] for k in parts if k.startswith("  ") and "limits only" not in k)
+    rows = [f"{name}: where one tick goes (us per update, each part replayed alone)"]
+    rows += [f"{label:<52} {value:8.2f} us" for label, value in cost.items()]
+    rows.append(f"{'  the rest of update (inputs, detector, phase, setpoints)':<52} {rest:8.2f} us")
+    return rows
 
 
 def _digest(path: Path) -> str:
@@ -164,14 +243,27 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=3, help="runs per measurement (best is reported)")
     parser.add_argument("--skip-csv", action="store_true", help="only the controller")
+    parser.add_argument("--cpu", action="store_true", help="CPU time (time.process_time) instead of wall time")
+    parser.add_argument("--parts", action="store_true", help="where one update's time goes, part by part")
+    parser.add_argument("--compact", action="store_true", help="with --parts: the compact table's too")
     args = parser.parse_args(argv)
+    if args.cpu:
+        CLOCK["clock"] = time.process_time
     print("gaitdata controller benchmark")
     print(f"machine: {platform.platform()}; {platform.processor() or platform.machine()}; "
           f"{os.cpu_count()} CPUs; Python {platform.python_version()}; numpy {np.__version__}")
     print(f"load average (1 min) before: {os.getloadavg()[0]:.2f}")
     model = GaitModel.load()
+    print(f"clock: {'CPU (process_time)' if args.cpu else 'wall (perf_counter)'}")
     for line in controller_rows(model, args.repeat):
         print(line)
+    if args.parts:
+        tables = [("lookup table", build_table(model))]
+        if args.compact:
+            tables.append(("compact table", build_compact_table(model)))
+        for name, table in tables:
+            for line in part_rows(table, name, args.repeat):
+                print(line)
     if not args.skip_csv:
         with tempfile.TemporaryDirectory() as directory:
             for line in writer_rows(model, args.repeat, Path(directory)):

@@ -325,6 +325,7 @@ class TableReader:
         self._nodes = [float(v) for v in table.speeds_mps]
         self._inverse = [1.0 / (b - a) for a, b in zip(self._nodes[:-1], self._nodes[1:])]
         self._last_node = len(self._nodes) - 2
+        self._neighbours = _neighbours(self._nodes, self._inverse)
         width = 1.0 / points
         coefficients = []
         for i in range(len(self._nodes)):
@@ -451,7 +452,7 @@ class TableReader:
         points = self._points
         j, t, jl, tl = self._cells(phase)
         square = 2.0 * points * points    # d^2/dt^2 of the cubic is 2 (c2 + 3 c3 t)
-        extra, sign, curvature_scale, other_inverse = self._neighbour(i, w)
+        extra, sign, curvature_scale, other_inverse = self._neighbours[w >= 0.5][i]
         cubics, up = self._cubics, self._node_stride // 4
         cells = ((jl, tl, tl * tl), (j, t, t * t))     # JOINTS order: the left side first
         base, shift = i * up, (extra - i) * up
@@ -517,24 +518,27 @@ class TableReader:
         tl = left - jl
         return j, t, jl, tl
 
-    def _neighbour(self, i: int, w: float) -> tuple[int, float, float, float]:
-        """For `motion`'s d^2/d speed^2: the nearer neighbouring interval of interval i at fraction w.
 
-        Linear in speed, the table's curvature in speed sits in the slopes' steps at the nodes
-        (dense where it is large): the step to the neighbour over the distance between the two
-        intervals' middles. The neighbour shares a node with interval i; returns its other node
-        ``extra``, the side (+1 above, -1 below, 0 none), 1 / that distance (signed) and the
-        neighbour's 1 / width.
-        """
-        nodes = self._nodes
-        if w >= 0.5 and i < self._last_node:
-            extra, sign, other = i + 2, 1.0, i + 1
-        elif w < 0.5 and i > 0:
-            extra, sign, other = i - 1, -1.0, i - 1
-        else:
-            return i, 0.0, 0.0, 0.0
-        scale = sign / (0.5 * (nodes[max(i, other) + 1] - nodes[min(i, other)]))
-        return extra, sign, scale, self._inverse[other]
+def _neighbours(nodes: list, inverse: list) -> tuple[list, list]:
+    """For `TableReader.motion`'s d^2/d speed^2: per speed interval, its neighbour below and above.
+
+    Linear in speed, the table's curvature in speed sits in the slopes' steps at the nodes (dense
+    where it is large): the step to the nearer neighbour (below in the interval's lower half,
+    above in its upper half) over the distance between the two intervals' middles. The neighbour
+    shares a node with interval i; each entry is its other node ``extra``, the side (+1 above, -1
+    below, 0 none: the first interval has none below, the last none above), 1 / that distance
+    (signed) and the neighbour's 1 / width. Indexed ``[w >= 0.5][i]``.
+    """
+    last = len(nodes) - 2
+    below, above = [], []
+    for i in range(last + 1):
+        for side, other, extra, out in ((-1.0, i - 1, i - 1, below), (1.0, i + 1, i + 2, above)):
+            if 0 <= other <= last:
+                scale = side / (0.5 * (nodes[max(i, other) + 1] - nodes[min(i, other)]))
+                out.append((extra, side, scale, inverse[other]))
+            else:
+                out.append((i, 0.0, 0.0, 0.0))
+    return below, above
 
 
 def _node_extrema(cubics: np.ndarray) -> tuple[list, list]:

@@ -1,4 +1,4 @@
-"""The tick's fused reads: `TableReader.motion_rates` and the limiter's `MotorLimiter.step` give the bits of the plain ones.
+"""The tick's fused reads (`TableReader.motion_rates`, `MotorLimiter.step`) give the bits of the plain ones.
 
 `GaitController.update` reads the angles and the feed-forward in one pass (`motion_rates`) and
 steps the motor limits with the follower's tests formed once per tick; these are speed-ups only, so
