@@ -473,10 +473,11 @@ class TableReader:
                 b = c0 + x * (c1 + x * (c2 + x * c3))
                 db = c1 + d2 * x + d3 * xx
                 ddb = c2 + d3 * x
-                slope = (da + w * (db - da)) * points
+                step, slope_step = b - a, db - da
+                slope = (da + w * slope_step) * points
                 curvature = (dda + w * (ddb - dda)) * square
-                here = (b - a) * inverse
-                slope_by_speed = (db - da) * points * inverse
+                here = step * inverse
+                slope_by_speed = slope_step * points * inverse
                 if sign:
                     c0, c1, c2, c3, _, _ = cubics[o + shift]
                     e = c0 + x * (c1 + x * (c2 + x * c3))
@@ -485,11 +486,10 @@ class TableReader:
                 else:
                     by_speed2 = 0.0
                 if rates is None:
-                    for column, value in zip(out, (a + w * (b - a), slope, curvature, here, slope_by_speed,
-                                                   by_speed2)):
+                    for column, value in zip(out, (a + w * step, slope, curvature, here, slope_by_speed, by_speed2)):
                         column.append(value)
                 else:
-                    out[0].append(a + w * (b - a))
+                    out[0].append(a + w * step)
                     out[1].append(slope * phase_rate + here * shape_rate)
                     out[2].append(curvature * p2 + slope_by_speed * pv + by_speed2 * v2 + slope * phase_accel
                                   + here * shape_accel)
