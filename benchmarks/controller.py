@@ -89,6 +89,16 @@ def best_per_call(function, calls: int, repeat: int) -> float:
     return best
 
 
+def ticks_of(controller, measured: list):
+    """A run of ``controller`` at 1 kHz over the measured speeds (m/s), from a reset at 1.4 m/s."""
+    def ticks():
+        controller.reset(speed_mps=1.4)
+        update = controller.update
+        for v in measured:
+            update(0.001, speed_mps=v)
+    return ticks
+
+
 def controller_rows(model, repeat: int) -> list[str]:
     start = time.perf_counter()
     table = build_table(model)
@@ -100,20 +110,12 @@ def controller_rows(model, repeat: int) -> list[str]:
     lookup = numpy_lookup(table)
     phases = rng.uniform(0.0, 1.0, TICKS).tolist()
 
-    def run(controller):
-        def ticks():
-            controller.reset(speed_mps=1.4)
-            update = controller.update
-            for v in measured:
-                update(0.001, speed_mps=v)
-        return ticks
-
     def bare():
         for v, p in zip(measured[: TICKS // 10], phases):
             lookup(v, p)
 
-    cost = best_per_call(run(plain), TICKS, repeat)
-    cost_limited = best_per_call(run(limited), TICKS, repeat)
+    cost = best_per_call(ticks_of(plain, measured), TICKS, repeat)
+    cost_limited = best_per_call(ticks_of(limited, measured), TICKS, repeat)
     cost_numpy = best_per_call(bare, TICKS // 10, repeat)
     return [
         f"table: {table.speeds_mps.size} speeds x {table.phase_points} phases, built in {built:.2f} s",
@@ -146,14 +148,6 @@ def part_rows(table, name: str, repeat: int, ticks: int = 50_000) -> list[str]:
     tracker = plain._tracker
     distances = np.cumsum(measured).tolist()
 
-    def whole(controller):
-        def run():
-            controller.reset(speed_mps=1.4)
-            update = controller.update
-            for v in measured:
-                update(0.001, speed_mps=v)
-        return run
-
     def steps():
         limiter.reset(targets[0])
         for target, (lows, highs) in zip(targets, bands):
@@ -175,8 +169,8 @@ def part_rows(table, name: str, repeat: int, ticks: int = 50_000) -> list[str]:
         return run
 
     parts = {
-        "update, no limits": whole(plain),
-        "update, motor limits": whole(limited),
+        "update, no limits": ticks_of(plain, measured),
+        "update, motor limits": ticks_of(limited, measured),
         "  reader motion_rates (angles + feed-forward)": reads,
         "  reader envelope_deg (limits only)": each(reader.envelope_deg),
         "  reader stride_length_m": each(reader.stride_length_m),
