@@ -24,6 +24,7 @@ import argparse
 import contextlib
 import hashlib
 import io
+import os
 import platform
 import sys
 import tempfile
@@ -94,9 +95,9 @@ def run_case(name: str, options: list, directory: Path) -> tuple[dict, list[str]
             out, err = io.StringIO(), io.StringIO()
             begin = time.process_time()
             with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-                status = cli_main(["table", "--out", str(directory / name / output), *extra, *options])
+                status = cli_main(["table", "--out", f"{name}/{output}", *extra, *options])
             spent[f"write {output}"] = time.process_time() - begin - spent.get("build", 0.0) * (output == "table.c")
-            for label, text in (("stdout", out.getvalue().replace(str(directory), "DIR")), ("stderr", err.getvalue())):
+            for label, text in (("stdout", out.getvalue()), ("stderr", err.getvalue())):
                 lines.append(f"{hashlib.sha256(text.encode()).hexdigest()}  {name}/{output}.{label}")
             if status:
                 print(f"{name} {output}: exit {status}: {err.getvalue().strip()}")
@@ -120,13 +121,16 @@ def main(argv: list[str] | None = None) -> int:
     columns = ("build", *STEPS, *(f"write {o}" for o in OUTPUTS))
     print(f"{'case':16s}" + "".join(f"{c.lstrip('_')[:20]:>21s}" for c in columns))
     lines, totals = [], dict.fromkeys(columns, 0.0)
+    here = Path.cwd()
     with tempfile.TemporaryDirectory(prefix="gaitdata-compact-bench-") as scratch:
+        os.chdir(scratch)   # relative --out paths: the recorded options are the same in every run
         for name in args.only or CASES:
             spent, digests = run_case(name, CASES[name], Path(scratch))
             lines += digests
             print(f"{name:16s}" + "".join(f"{spent.get(c, 0.0):21.2f}" for c in columns), flush=True)
             for c in columns:
                 totals[c] += spent.get(c, 0.0)
+        os.chdir(here)
     print(f"{'total':16s}" + "".join(f"{totals[c]:21.2f}" for c in columns))
     if args.digests:
         args.digests.write_text("\n".join(lines) + "\n", encoding="utf-8")

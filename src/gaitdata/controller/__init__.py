@@ -23,7 +23,8 @@ drives `GaitController(table=...)` as well.
 
 from __future__ import annotations
 
-from .compact import COMPACT_TOLERANCE_DEG, HARMONICS, CompactReader, CompactTable, build_compact_table
+from .compact import COMPACT_TOLERANCE_DEG, HARMONICS, CompactReader, CompactTable
+from .compact_build import build_compact_table
 from .drive import MotorSetpoints, motor_setpoints
 from .limits import MotorLimiter, braking_speed
 from .loop import (

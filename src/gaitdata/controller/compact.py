@@ -31,67 +31,42 @@ The walk -> run band is sampled as it is (the planner blends control points and 
 angles: blending the walking and running angles with the planner's weight is up to 3.6 deg off
 for the adult, so the band gets its own speed nodes).
 
-`compact_error_deg` measures the table against the planner densely (every phase of a 1024-point
+`build_compact_table` (`gaitdata.controller.compact_build`, importable from here as before) builds
+the table; `compact_error_deg` measures it against the planner densely (every phase of a 1024-point
 cycle, both sides, at every node, 7 points inside every speed interval and 2000 evenly spaced
-speeds); `build_compact_table` records it and the data size (``info["max_error_deg"]``,
-``info["data_bytes"]``).
+speeds), and the build records it and the data size (``info["max_error_deg"]``, ``info["data_bytes"]``).
 """
 
 from __future__ import annotations
 
 import math
-import warnings
 from bisect import bisect_right
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from .._checks import check_positive
-from ..errors import GaitDataWarning, InputValueError
-from ..scaling import G_MPS2
-from ..trajectory import PlanEvaluator, check_shoulder_factor, plan_angles, plan_speed_grid
-from ..trajectory.arm import SHOULDER_RULE_TEXT, fallback_note
 from ..trajectory.control_points import STANDING_POSE_DEG
 from ..trajectory.hermite import centred_slopes, cubic_coefficients
 from ..trajectory.output import JOINTS
-from ..trajectory.request import PlanRequest
 from ..trajectory.shapes import blend_weight
-from ..trajectory.writer import coefficients_record
-from .table import TABLE_FIELDS, TABLE_JOINTS, gait_top_speed_mps, table_request
+from .table import TABLE_JOINTS
 
-__all__ = ["CompactTable", "CompactReader", "build_compact_table", "compact_error_deg", "stride_slopes", "HARMONICS",
+__all__ = ["CompactTable", "CompactReader", "stride_slopes", "HARMONICS",
            "COMPACT_TOLERANCE_DEG", "CODE_MAX", "ENVELOPE_STEP_DEG"]
 
 #: Harmonics per joint (the Fourier series' highest k).
 HARMONICS = {"hip": 12, "knee": 16, "shoulder": 12}
 #: Speed nodes are added until the table is within this of the planner at the check points (deg).
 COMPACT_TOLERANCE_DEG = 0.06
+#: Most multiply-adds in one matrix product of `_fourier_sums` (OpenBLAS runs a product of up to 2^18 on one
+#: thread, and splits a larger one among threads, whose start and wait cost more than the arithmetic here).
+_ONE_THREAD_PRODUCT = 1 << 18
 #: Largest code magnitude (16-bit signed).
 CODE_MAX = 32767
 #: The envelope's step, deg: a power of two, so code x step is exact in float32 (C == Python); it widens
 #: each bound by less than one step (outward), and 16 bits hold +-256 deg (every joint range is inside).
 #: As float32 the envelope took 24 B per speed interval; as int16 12 B (the adult 1.80 m table: 756 B).
 ENVELOPE_STEP_DEG = 1.0 / 128.0
-#: Samples per cycle of the Fourier analysis (far above twice the highest harmonic: no aliasing).
-_ANALYSIS_POINTS = 256
-#: Phases per cycle of the refinement check and of the final measurement.
-_REFINE_POINTS = 256
-_CHECK_POINTS = 1024
-#: Start spacing of the speed nodes between two kinks, m/s; most halvings of one interval.
-_START_STEP_MPS = 0.25
-_MAX_REFINEMENTS = 12
-#: Refinement stops when its worst check error has not fallen by this share over two rounds: the
-#: harmonics in phase, not the speed nodes, then hold the table back (more nodes only grow it).
-_STALL_SHARE = 0.1
-#: Refinement checks evaluated at once (speeds), so that memory stays bounded however many nodes.
-_CHECK_BLOCK = 768
-#: Speed (fraction of v_lo) at which the angles divided by the amplitude are taken for speed 0.
-_REST_FRACTION = 1e-6
-
-
-def _f32(values) -> np.ndarray:
-    """Values rounded to float32 and held as float64 (what the C tables store)."""
-    return np.asarray(values, dtype=np.float32).astype(np.float64)
 
 
 def amplitude(speed_mps, lowest_mps: float):
@@ -126,8 +101,8 @@ class CompactTable:
         ``v_lo`` (float32 value): the amplitude and stride-frequency formulas below it.
     envelope_low_deg, envelope_high_deg : ndarray
         (S - 1, 3) per speed interval and joint, the lowest and highest angle over the cycle and the
-        interval (never narrower than the table's curves there; see `_envelope`), whole multiples of
-        `ENVELOPE_STEP_DEG` (`envelope_codes`).
+        interval (never narrower than the table's curves there; see `gaitdata.controller.compact_build`),
+        whole multiples of `ENVELOPE_STEP_DEG` (`envelope_codes`).
     shoulder_factor, shoulder : float, str
         The shoulder rule and factor the shoulder column was sampled with.
     info : dict
@@ -192,8 +167,7 @@ class CompactTable:
         for joint in TABLE_JOINTS:
             values = _interpolate(self.speeds_mps, self.coefficients(joint), self.break_nodes, index, s)
             stand = STANDING_POSE_DEG.get(joint, 0.0)
-            for side, shift in (("right", 0.0), ("left", 0.5)):
-                series = values @ _basis(phases + shift, self.harmonics[joint])
+            for side, series in zip(("right", "left"), _fourier_sums(values, phases, self.harmonics[joint])):
                 out[f"{joint}_{side}_deg"] = stand + gain * (series - stand)
         return out
 
@@ -329,228 +303,6 @@ class CompactReader:
                 [high[0], high[0], high[1], high[1], high[2], high[2]])
 
 
-def build_compact_table(model, *, request: PlanRequest | None = None, max_speed_mps=None,
-                        harmonics: dict | None = None, tolerance_deg: float = COMPACT_TOLERANCE_DEG,
-                        **options) -> CompactTable:
-    """Fit the planner with harmonics in phase and cubics in speed for one population and body size.
-
-    Parameters
-    ----------
-    model : GaitModel
-    request : PlanRequest, optional
-        The plan's options, as `build_table` (its `TABLE_FIELDS`).
-    **options
-        `PlanRequest`'s fields as keywords, replacing the request's (the keywords of before work
-        unchanged).
-    max_speed_mps : float, optional
-        Top of the table, m/s (default as `build_table`).
-    harmonics : dict, optional
-        Joint -> highest harmonic (1-64); default `HARMONICS`.
-    tolerance_deg : float
-        Speed nodes are added until the table is within this of the planner at the refinement
-        checks (a quarter, half and three quarters into every interval, 256 phases), deg (> 0).
-
-    Returns
-    -------
-    CompactTable
-        With ``info["max_error_deg"]`` measured by `compact_error_deg` and ``info["data_bytes"]``.
-
-    Raises
-    ------
-    InputValueError, SpeedDomainError
-        Bad options; a top speed the planner refuses.
-    """
-    request = table_request(request, options, what="a compact table")
-    options = {name: getattr(request, name) for name in TABLE_FIELDS[:7]}
-    height_cm, leg_length_m, extrapolate = request.height_cm, request.leg_length_m, request.extrapolate
-    shoulder = request.shoulder
-    factor = check_shoulder_factor(request.shoulder_factor)
-    tolerance = check_positive(tolerance_deg, "tolerance", "deg")
-    orders = _harmonics(harmonics)
-    top = (gait_top_speed_mps(model, options) if max_speed_mps is None
-           else check_positive(max_speed_mps, "top speed", "m/s"))
-    plan = plan_speed_grid(model, [0.0, top], intervals=[(0.0, top)], **options)
-    rule = PlanEvaluator(plan, factor, shoulder).shoulder_rule   # checks the rule; "paper" without arm data
-    sampling = {"shoulder_factor": factor, "shoulder": shoulder}
-    top32 = float(np.float32(top))
-    if top32 > top:
-        top32 = float(np.nextafter(np.float32(top), np.float32(0.0)))
-    lowest = float(_f32(plan.lowest_speed_mps))
-    if lowest > plan.lowest_speed_mps:
-        lowest = float(np.nextafter(np.float32(plan.lowest_speed_mps), np.float32(0.0)))
-    kinks = _kinks(plan, top32, lowest)
-    nodes = _start_nodes(kinks)
-    worst: list[float] = []
-    for _ in range(_MAX_REFINEMENTS):
-        table = _fit(plan, nodes, kinks, orders, lowest, sampling)
-        split, error = _intervals_to_split(table, plan, sampling, tolerance)
-        worst.append(error)
-        if not split.any() or _stalled(worst):
-            break
-        nodes = _f32(np.unique(np.concatenate([nodes, 0.5 * (nodes[:-1] + nodes[1:])[split]])))
-    info = dict(plan.info, coefficients=coefficients_record(model), shoulder_factor=factor, shoulder=shoulder,
-                shoulder_rule=SHOULDER_RULE_TEXT[rule], harmonics=dict(orders), tolerance_deg=tolerance,
-                top_speed_mps=top32, height_cm=height_cm, leg_length_option_m=leg_length_m,
-                extrapolate=bool(extrapolate))
-    notes = [fallback_note(info)] if rule != shoulder else []
-    if split.any():
-        notes.append(_tolerance_note(orders, tolerance, worst, table.speeds_mps.size))
-        warnings.warn(GaitDataWarning(notes[-1]), stacklevel=2)
-    if notes:
-        info["notes"] = notes
-    low, high = _envelope(table)
-    table = CompactTable(table.speeds_mps, table.harmonics, table.codes, table.scales, table.stride_frequency_hz,
-                         table.break_nodes, table.lowest_speed_mps, low, high, factor, shoulder, info, plan)
-    info["max_error_deg"] = compact_error_deg(table)
-    info["data_bytes"] = table.data_bytes
-    return table
-
-
-def _harmonics(value) -> dict:
-    orders = dict(HARMONICS if value is None else value)
-    if set(orders) != set(TABLE_JOINTS):
-        raise InputValueError(f"harmonics must give each of {', '.join(TABLE_JOINTS)}; got {sorted(orders)}")
-    for joint, k in orders.items():
-        if isinstance(k, bool) or not isinstance(k, (int, np.integer)) or not 1 <= k <= 64:
-            raise InputValueError(f"harmonics of {joint} {k!r} must be a whole number from 1 to 64")
-    return {j: int(orders[j]) for j in TABLE_JOINTS}
-
-
-def _kinks(plan, top: float, lowest: float) -> np.ndarray:
-    """Speeds (float32 values) where the planner's values may bend sharply, from 0 to ``top``.
-
-    Standing, ``v_lo``, the walk -> run band, each gait's floor and domain, and the templates'
-    speeds (where the template blend's curvature steps).
-    """
-    marks = [0.0, top] + list(plan.transition_mps or ())
-    for tables in plan.gaits.values():
-        marks += [tables.floor_mps, *tables.domain]
-        if tables.chain is not None:
-            marks += list(tables.chain.speed_hat * math.sqrt(G_MPS2 * tables.leg_length_m))
-    marks = _f32([m for m in marks if 0.0 < m < top])
-    return np.unique(np.concatenate([[0.0, lowest, top], marks[np.abs(marks - lowest) > 1e-6]]))
-
-
-def _start_nodes(kinks: np.ndarray) -> np.ndarray:
-    nodes = [kinks]
-    for lo, hi in zip(kinks[:-1], kinks[1:]):
-        count = max(1, math.ceil((hi - lo) / _START_STEP_MPS))
-        nodes.append(np.linspace(lo, hi, count + 1))
-    return _f32(np.unique(np.concatenate(nodes)))
-
-
-def _fit(plan, nodes: np.ndarray, kinks: np.ndarray, orders: dict, lowest: float, sampling: dict) -> CompactTable:
-    """The table on these nodes: Fourier analysis of the planner divided by the amplitude, coded."""
-    nodes = _f32(nodes)
-    at = nodes.copy()
-    at[0] = _REST_FRACTION * lowest           # the angles / amplitude at 0 are their limit
-    phases = np.arange(_ANALYSIS_POINTS) / _ANALYSIS_POINTS
-    grid_phase = np.broadcast_to(phases, (at.size, phases.size))
-    exact = plan_angles(plan, grid_phase, np.broadcast_to(at[:, None], grid_phase.shape), **sampling)
-    gain = amplitude(at, lowest)[:, None]
-    codes, scales = {}, {}
-    for joint in TABLE_JOINTS:
-        stand = STANDING_POSE_DEG.get(joint, 0.0)
-        raw = stand + (exact[f"{joint}_right_deg"] - stand) / gain
-        spectrum = np.fft.rfft(raw, axis=1) / _ANALYSIS_POINTS
-        columns = [spectrum[:, 0].real]
-        for k in range(1, orders[joint] + 1):
-            columns += [2.0 * spectrum[:, k].real, -2.0 * spectrum[:, k].imag]
-        values = np.stack(columns, axis=1)
-        scale = _f32(np.abs(values).max(axis=0) / CODE_MAX)
-        scale[scale == 0.0] = 1.0
-        codes[joint] = np.clip(np.round(values / scale), -CODE_MAX, CODE_MAX).astype(np.int16)
-        scales[joint] = scale
-    breaks = tuple(int(np.argmin(np.abs(nodes - k))) for k in kinks[1:-1])
-    stride = _f32(np.interp(nodes, plan.grid_mps, plan.stride_frequency_hz))
-    empty = np.zeros((nodes.size - 1, len(TABLE_JOINTS)))
-    return CompactTable(nodes, dict(orders), codes, scales, stride, breaks, lowest, empty, empty, 1.0)
-
-
-def _intervals_to_split(table: CompactTable, plan, sampling: dict, tolerance: float) -> tuple[np.ndarray, float]:
-    """Intervals further than ``tolerance`` from the planner a quarter, half or 3/4 in; the worst check (deg)."""
-    nodes = table.speeds_mps
-    inside = np.stack([nodes[:-1] + f * np.diff(nodes) for f in (0.25, 0.5, 0.75)], axis=1).ravel()
-    phases = (np.arange(_REFINE_POINTS) + 0.5) / _REFINE_POINTS
-    error = np.concatenate([_error(table, plan, sampling, inside[begin:begin + _CHECK_BLOCK], phases)
-                            for begin in range(0, inside.size, _CHECK_BLOCK)])
-    return error.reshape(-1, 3).max(axis=1) > tolerance, float(error.max())
-
-
-def _stalled(worst: list) -> bool:
-    """Whether the refinement's worst check (deg, one per round) has not fallen by `_STALL_SHARE` over two rounds."""
-    return len(worst) >= 3 and worst[-1] > (1.0 - _STALL_SHARE) * worst[-3]
-
-
-def _tolerance_note(orders: dict, tolerance: float, worst: list, nodes: int) -> str:
-    """Why a compact table stays further than its tolerance from the planner, and what would bring it closer."""
-    given = ", ".join(f"{joint} {k}" for joint, k in orders.items())
-    how = (f"more speed nodes no longer bring it closer (the worst check {worst[-3]:.3g} -> {worst[-1]:.3g} deg "
-           "over the last two refinements): the harmonics in phase limit it" if _stalled(worst)
-           else f"after {len(worst)} refinements")
-    return (f"the compact table is {worst[-1]:.3g} deg from the planner at its refinement checks, more than the "
-            f"tolerance {tolerance:g} deg, with {nodes} speed nodes: {how}; give more harmonics (now {given}) "
-            f"or a tolerance of at least {worst[-1]:.2g} deg")
-
-
-def _error(table: CompactTable, plan, sampling: dict, speeds: np.ndarray, phases: np.ndarray) -> np.ndarray:
-    """Largest deviation (deg) from the planner over the phases and the six joints, per speed."""
-    grid_phase = np.broadcast_to(phases, (speeds.size, phases.size))
-    grid_speed = np.broadcast_to(speeds[:, None], grid_phase.shape)
-    exact = plan_angles(plan, grid_phase, grid_speed, **sampling)
-    mine = table.evaluate(speeds, phases)
-    return np.max([np.abs(mine[f"{j}_deg"] - exact[f"{j}_deg"]).max(axis=1) for j in JOINTS], axis=0)
-
-
-def compact_error_deg(table: CompactTable, *, phase_points: int = _CHECK_POINTS, inside: int = 7,
-                      even_speeds: int = 2000) -> float:
-    """Largest deviation (deg) of the table from the planner it samples, both sides, every joint.
-
-    Checked at ``phase_points`` phases ``k / P`` at every speed node, at ``inside`` evenly spaced
-    points inside every speed interval and at ``even_speeds`` evenly spaced speeds from 0 to the top.
-    """
-    if table.plan is None:
-        raise InputValueError("this compact table carries no plan to check it against; build it with "
-                              "build_compact_table")
-    nodes = table.speeds_mps
-    fractions = np.arange(1, inside + 1) / (inside + 1)
-    speeds = np.unique(np.concatenate([nodes, (nodes[:-1, None] + fractions * np.diff(nodes)[:, None]).ravel(),
-                                       np.linspace(0.0, table.top_speed_mps, even_speeds)]))
-    phases = np.arange(phase_points) / phase_points
-    sampling = {"shoulder_factor": table.shoulder_factor, "shoulder": table.shoulder}
-    worst = 0.0
-    for begin in range(0, speeds.size, 256):
-        part = speeds[begin:begin + 256]
-        worst = max(worst, float(_error(table, table.plan, sampling, part, phases).max()))
-    return worst
-
-
-def _envelope(table: CompactTable) -> tuple[np.ndarray, np.ndarray]:
-    """Per speed interval and joint, the lowest and highest angle, widened by the sampling step's change.
-
-    Sampled at 17 speeds (ends included) x 512 phases per interval; the bounds are widened by the
-    largest change between two neighbouring samples (in phase or speed), which bounds what a
-    smooth curve can reach between them. Rounded outward to whole `ENVELOPE_STEP_DEG` (stored as int16).
-    """
-    nodes = table.speeds_mps
-    fractions = np.linspace(0.0, 1.0, 17)
-    speeds = (nodes[:-1, None] + fractions * np.diff(nodes)[:, None]).ravel()
-    phases = np.arange(512) / 512
-    values = table.evaluate(speeds, phases)
-    low, high = [], []
-    for joint in TABLE_JOINTS:
-        grid = values[f"{joint}_right_deg"].reshape(nodes.size - 1, fractions.size, phases.size)
-        step = np.maximum(np.abs(np.diff(grid, axis=2, append=grid[..., :1])).max(axis=(1, 2)),
-                          np.abs(np.diff(grid, axis=1)).max(axis=(1, 2)))
-        low.append(grid.min(axis=(1, 2)) - step)
-        high.append(grid.max(axis=(1, 2)) + step)
-    low_codes = np.floor(np.stack(low, 1) / ENVELOPE_STEP_DEG)
-    high_codes = np.ceil(np.stack(high, 1) / ENVELOPE_STEP_DEG)
-    if max(np.abs(low_codes).max(), np.abs(high_codes).max()) > CODE_MAX:
-        raise InputValueError("the table's envelope reaches beyond +-256 deg; no joint of the gait can")
-    return low_codes * ENVELOPE_STEP_DEG, high_codes * ENVELOPE_STEP_DEG
-
-
 def stride_slopes(nodes: np.ndarray, stride: np.ndarray, breaks: tuple, lowest_index: int) -> np.ndarray:
     """Node slopes of the stride frequency: the planner's rule, one-sided from above at ``v_lo``.
 
@@ -575,6 +327,49 @@ def _basis(phases: np.ndarray, order: int) -> np.ndarray:
     return rows
 
 
+def _fourier_sums(values: np.ndarray, phases: np.ndarray, order: int) -> tuple[np.ndarray, np.ndarray]:
+    """(n, p) right and left sides' series: ``values @ _basis(phases + shift, order)``, shift 0 and 1/2.
+
+    The products are taken a few phases (columns) at a time (`_column_width`): each column of a
+    product is its own dot products, the same sums as in one product of every phase, but a
+    product this small runs on one thread, where a large one's threads cost more than its
+    arithmetic on a loaded machine (9x the CPU of one thread, measured). When the phases are
+    a grid that half a cycle maps onto itself (``k / P``, P a multiple of twice the width), the
+    left side's basis is the right side's, columns rolled by P / 2 (checked bit for bit), so the
+    left side's products are the right side's, rolled: the same columns in the same products.
+    """
+    right_basis = _basis(phases, order)
+    left_basis = _basis(phases + 0.5, order)
+    width = _column_width(values.shape[0], values.shape[1], phases.size)
+    right = _products(values, right_basis, width)
+    half = phases.size // 2
+    if width and half % width == 0 and np.array_equal(left_basis, np.roll(right_basis, -half, axis=1)):
+        return right, np.roll(right, -half, axis=1)
+    return right, _products(values, left_basis, width)
+
+
+def _column_width(rows: int, inner: int, columns: int) -> int:
+    """Columns per product: the most of 32, 16, 8 that divides ``columns`` within `_ONE_THREAD_PRODUCT`; 0: one product.
+
+    At least 8 (a multiple of the products' column blocks, so that every column lies in a whole
+    block); with more rows than that allows, one product (whose threads then have work enough).
+    """
+    for width in (32, 16, 8):
+        if columns % width == 0 and rows * inner * width <= _ONE_THREAD_PRODUCT:
+            return width
+    return 0
+
+
+def _products(values: np.ndarray, basis: np.ndarray, width: int) -> np.ndarray:
+    """``values @ basis``, ``width`` columns of ``basis`` at a time (0: in one product)."""
+    if not width:
+        return values @ basis
+    out = np.empty((values.shape[0], basis.shape[1]))
+    for begin in range(0, basis.shape[1], width):
+        out[:, begin:begin + width] = values @ basis[:, begin:begin + width]
+    return out
+
+
 def _locate(nodes: np.ndarray, speeds: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     index = np.clip(np.searchsorted(nodes, speeds, side="right") - 1, 0, nodes.size - 2)
     return index, (speeds - nodes[index]) / (nodes[index + 1] - nodes[index])
@@ -587,3 +382,17 @@ def _interpolate(nodes: np.ndarray, values: np.ndarray, breaks: tuple, index: np
     y0 = values[index]
     s = s[:, None]
     return y0 + s * (c1.T[index] + s * (c2.T[index] + s * c3.T[index]))
+
+
+#: The builder's names, kept importable from here (they live in `gaitdata.controller.compact_build`,
+#: which imports this module: a name read when first asked for, so neither module imports the other first).
+_BUILDER_NAMES = ("build_compact_table", "compact_error_deg")
+
+
+def __getattr__(name: str):
+    """`build_compact_table` and `compact_error_deg` from `gaitdata.controller.compact_build`, where they live."""
+    if name in _BUILDER_NAMES:
+        from . import compact_build
+
+        return getattr(compact_build, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

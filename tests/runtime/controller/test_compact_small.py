@@ -19,7 +19,7 @@ import numpy as np
 import pytest
 
 from gaitdata.cli import main
-from gaitdata.controller import GaitController, build_compact_table, compact
+from gaitdata.controller import GaitController, build_compact_table, compact_build
 from gaitdata.controller.compact import ENVELOPE_STEP_DEG
 from gaitdata.exports import write_table
 from gaitdata.trajectory.output import JOINTS
@@ -31,9 +31,9 @@ TOP_MPS, TOLERANCE_DEG = 1.6, 1.0
 @contextlib.contextmanager
 def _coarse_error_check():
     """`build_compact_table`'s error figure taken at 64 phases, the mid-points and 50 even speeds (see the module)."""
-    coarse = functools.partial(compact.compact_error_deg, phase_points=64, inside=1, even_speeds=50)
+    coarse = functools.partial(compact_build.compact_error_deg, phase_points=64, inside=1, even_speeds=50)
     with pytest.MonkeyPatch.context() as patch:
-        patch.setattr(compact, "compact_error_deg", coarse)
+        patch.setattr(compact_build, "compact_error_deg", coarse)
         yield
 
 
