@@ -10,7 +10,7 @@ node, 7 points inside every speed interval and 2000 evenly spaced speeds.
 Every evaluation of the planner in one build goes through one `PlanEvaluator` (`_PlanSampler`),
 chunk for chunk as `plan_angles` evaluates the same grid (its `CHUNK_SAMPLES`), so the angles are
 `plan_angles`'s to the bit; a fresh evaluator per call made its look-ups and work arrays again
-(about 0.04 CPU-s each, dozens of calls per build).
+(about 0.04 CPU-s each, some twenty calls per default build).
 """
 
 from __future__ import annotations
