@@ -6,11 +6,17 @@ check what does not depend on the table's size -- the reader's reads and derivat
 run on the oldest numpy executes those lines cheaply (tests/runtime/oldest_numpy.json). Its build's own error
 figure (`compact_error_deg`, 2000 speeds x 1024 phases: ~2.5 CPU-s whatever the table's size) is taken
 coarsely here (64 phases, the mid-points, 50 even speeds): no check below reads that figure's value.
+
+The build's own evaluations (controller/compact_build.py) are checked against what they replaced, bit
+for bit: the planner through one `PlanEvaluator` (`_PlanSampler`) against `plan_angles`, the table's
+Fourier sums a few phases per product, the left side rolled from the right (`compact._fourier_sums`),
+against one product per side; the error figure against the one taken that way.
 """
 
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import functools
 import json
 import math
@@ -19,9 +25,12 @@ import numpy as np
 import pytest
 
 from gaitdata.cli import main
-from gaitdata.controller import GaitController, build_compact_table, compact_build
+from gaitdata.controller import GaitController, build_compact_table, compact, compact_build
 from gaitdata.controller.compact import ENVELOPE_STEP_DEG
+from gaitdata.errors import InputValueError
 from gaitdata.exports import write_table
+from gaitdata.trajectory import plan_angles, plan_speed_grid
+from gaitdata.trajectory.control_points import STANDING_POSE_DEG
 from gaitdata.trajectory.output import JOINTS
 
 #: The small table: the walk up to this speed (m/s), within this of the planner at the refinement checks (deg).
@@ -191,3 +200,93 @@ def test_the_table_command_writes_the_compact_c_pair_for_a_c_name(tmp_path, caps
     err = capsys.readouterr().err
     assert status == 2 and err.startswith("gaitdata: error: --phase-points shapes the accurate table"), err
     assert not (tmp_path / "x.c").exists()
+
+
+def test_the_builds_sampler_gives_plan_angles_to_the_bit(model):
+    """`_PlanSampler.angles` is `plan_angles` bit for bit over three chunks: standing to running, a lone last speed.
+
+    The default adult's plan to 4.9 m/s: 129 speeds x 1024 phases are two chunks of 64 speeds and one of a
+    single speed (`plan_angles`'s constant-speed path), evaluated by one evaluator after another grid (its
+    work arrays reused).
+    """
+    plan = plan_speed_grid(model, [0.0, 4.9], intervals=[(0.0, 4.9)])
+    sampling = {"shoulder_factor": 1.0, "shoulder": "data"}
+    sampler = compact_build._PlanSampler(plan, sampling)
+    sampler.angles(np.array([0.0, 1.0, 3.0]), np.arange(256) / 256)
+    speeds, phases = np.linspace(0.0, 4.9, 129), np.arange(1024) / 1024
+    assert speeds[1] < plan.lowest_speed_mps and plan.transition_mps[0] < speeds[55] < plan.transition_mps[1] < 4.9
+    mine = sampler.angles(speeds, phases)
+    grid = np.broadcast_to(phases, (speeds.size, phases.size))
+    exact = plan_angles(plan, grid, np.broadcast_to(speeds[:, None], grid.shape), **sampling)
+    for joint in JOINTS:
+        assert np.array_equal(mine[f"{joint}_deg"], exact[f"{joint}_deg"]), joint
+
+
+@pytest.mark.parametrize("rows, phases", [(256, np.arange(1024) / 1024), (256, np.arange(96) / 96 + 0.01),
+                                          (256, np.arange(100) / 100), (1000, np.arange(512) / 512)],
+                         ids=["256x1024", "256x96-shifted", "256x100", "1000x512"])
+def test_the_fourier_sums_are_one_products_to_the_bit(small, rows, phases):
+    """`_fourier_sums` equals ``values @ _basis(phases + shift)`` in one product, for each joint and side.
+
+    The grids: half a cycle onto itself (the left side rolled, 16 or 32 phases a product), one that is not (two
+    products of pieces), one that no width divides and, at 1000 speeds, the hip's 8 phases a product and the
+    knee's products too large for one thread (one product each).
+    """
+    speeds = np.linspace(0.0, small.top_speed_mps, rows)
+    index, s = compact._locate(small.speeds_mps, speeds)
+    for joint in ("hip", "knee", "shoulder"):
+        values = compact._interpolate(small.speeds_mps, small.coefficients(joint), small.break_nodes, index, s)
+        order = small.harmonics[joint]
+        right, left = compact._fourier_sums(values, phases, order)
+        assert np.array_equal(right, values @ compact._basis(phases, order)), joint
+        assert np.array_equal(left, values @ compact._basis(phases + 0.5, order)), joint
+
+
+def test_the_error_figure_is_the_one_of_plan_angles_and_one_products(small):
+    """`compact_error_deg` (coarse: 64 phases, the mid-points, 50 even speeds) equals that figure taken as before.
+
+    Before: `plan_angles` and each side's series in one product, on blocks of 256 speeds.
+    """
+    nodes = small.speeds_mps
+    speeds = np.unique(np.concatenate([nodes, 0.5 * (nodes[:-1] + nodes[1:]), np.linspace(0.0, small.top_speed_mps,
+                                                                                            50)]))
+    phases = np.arange(64) / 64
+    grid = np.broadcast_to(phases, (speeds.size, phases.size))
+    exact = plan_angles(small.plan, grid, np.broadcast_to(speeds[:, None], grid.shape),
+                        shoulder_factor=small.shoulder_factor, shoulder=small.shoulder)
+    index, s = compact._locate(nodes, speeds)
+    gain = compact.amplitude(speeds, small.lowest_speed_mps)[:, None]
+    worst = 0.0
+    for joint in ("hip", "knee", "shoulder"):
+        values = compact._interpolate(nodes, small.coefficients(joint), small.break_nodes, index, s)
+        stand = STANDING_POSE_DEG.get(joint, 0.0)
+        for side, shift in (("right", 0.0), ("left", 0.5)):
+            mine = stand + gain * (values @ compact._basis(phases + shift, small.harmonics[joint]) - stand)
+            worst = max(worst, float(np.abs(mine - exact[f"{joint}_{side}_deg"]).max()))
+    assert speeds.size < 256 and worst > 0.0
+    assert compact_build.compact_error_deg(small, phase_points=64, inside=1, even_speeds=50) == worst
+
+
+def test_the_error_figure_needs_the_tables_plan(small):
+    """A compact table without its plan (as read back from a file) has no error figure: one error saying so."""
+    with pytest.raises(InputValueError, match="carries no plan to check it against"):
+        compact_build.compact_error_deg(dataclasses.replace(small, plan=None))
+
+
+def test_an_envelope_beyond_256_deg_is_refused(small):
+    """Coefficients 10,000 times too large would reach beyond what 16 bits of 1/128 deg hold: an error, not a wrap."""
+    huge = dataclasses.replace(small, scales={joint: scale * 1e4 for joint, scale in small.scales.items()})
+    with pytest.raises(InputValueError, match="beyond \\+-256 deg"):
+        compact_build._envelope(huge)
+    low, high = compact_build._envelope(small)
+    assert np.array_equal(low, small.envelope_low_deg) and np.array_equal(high, small.envelope_high_deg)
+
+
+def test_the_builders_names_are_still_importable_from_compact():
+    """``from gaitdata.controller.compact import build_compact_table, compact_error_deg`` works as before the move."""
+    from gaitdata.controller.compact import build_compact_table, compact_error_deg
+
+    assert build_compact_table is compact_build.build_compact_table
+    assert compact_error_deg is compact_build.compact_error_deg
+    with pytest.raises(AttributeError, match="no attribute 'no_such_name'"):
+        compact.no_such_name  # noqa: B018
