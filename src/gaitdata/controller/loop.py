@@ -39,7 +39,12 @@ line by line; every constant is named once below, with its unit):
    first tick's ``v_hat``; the slope at the resume fading into the start's over `SLOPE_FADE_S`), the
    legs' distance then gaining at most the shape speed's; standing, from
    its value at the stop to 0 over `SETTLE_S` (``1 - smoothstep``), then 0: every joint is at the
-   standing pose, and stays there exactly while the carrier stands.
+   standing pose, and stays there exactly while the carrier stands. Last, moving, the **read speed**
+   (what the table is read at from here on, `Setpoints.speed_mps`) slews through the walk -> run band
+   (`BandSlew`, `gaitdata.controller.band`: at most the band's width over a stride, or a share of the
+   time to standing while the carrier slows; braking into the band and easing out of it at
+   `BAND_RATE_CHANGE_MPS3`; a lag as a ratio to the shape speed that decays at `BAND_CATCH_UP_PER_S`);
+   elsewhere it is the shape speed itself (``band_slew=False``: everywhere).
 7. **Targets and limits.** ``angles(v_shape, fraction)`` from the table's reader; with motor limits
    the braking follower (`MotorLimiter`) keeps each setpoint inside the gait's envelope at
    ``v_shape`` (`TableReader.envelope_deg`). In an emergency stop the targets are not read:
@@ -89,6 +94,7 @@ from .emergency import (
     EmergencyStop,
     keep_in_range,
 )
+from .band import BandSlew
 from .feedforward import target_motion
 from .inputs import (
     DISTANCE_JUMP_M,
@@ -105,6 +111,7 @@ from .queries import TableQueries
 from .resume import RESUME_ACCEL_MPS2, SLOPE_FADE_S, ResumeEasing, smoothstep
 from .setpoints import Setpoints
 from .standstill import StandstillDetector, StandstillThresholds
+from .status import ControllerStatus
 from .table import PHASE_POINTS, TOLERANCE_DEG, LookupTable, build_table
 from .tracker import CarrierTracker
 
@@ -125,7 +132,7 @@ _INF = math.inf
 _new_setpoints = tuple.__new__
 
 
-class GaitController(CarrierInput, EmergencyStop, TableQueries):
+class GaitController(ControllerStatus, CarrierInput, EmergencyStop, TableQueries):
     """Leg, knee and shoulder setpoints that follow a carrier's measured speed or distance in real time.
 
     Parameters
@@ -160,6 +167,10 @@ class GaitController(CarrierInput, EmergencyStop, TableQueries):
     joint_map : JointMap, str or Path, optional
         The drives' map (sign, offset, gear ratio, encoder counts; a `JointMap` or the path of a
         ``--joint-map`` CSV): `motor` gives each tick's setpoints on the drives' side with it.
+    band_slew : bool
+        True (default): the speed the table is read at slews through the walk -> run band over about
+        a stride (`gaitdata.controller.band`); False: the table is read at the tracked speed throughout
+        (the controller before the slew: braking through the band swings the joints much faster).
 
     Notes
     -----
@@ -171,7 +182,7 @@ class GaitController(CarrierInput, EmergencyStop, TableQueries):
                  speed_filter_hz=SPEED_FILTER_HZ, max_velocity_dps=None, max_accel_dps2=None,
                  phase_points: int = PHASE_POINTS, tolerance_deg: float = TOLERANCE_DEG,
                  table: LookupTable | None = None, emergency_velocity_dps=None, emergency_accel_dps2=None,
-                 standstill=None, joint_map=None, **options):
+                 standstill=None, joint_map=None, band_slew: bool = True, **options):
         request = _controller_request(request, options)
         #: The drives' `JointMap` (`motor`); the identity without ``joint_map``.
         self.joint_map = joint_map_of(joint_map)
@@ -198,6 +209,7 @@ class GaitController(CarrierInput, EmergencyStop, TableQueries):
         self._emergency_velocity = velocity or [_INF] * len(JOINTS)
         self._emergency_accel = accel or [_INF] * len(JOINTS)
         self._reader = table.reader()
+        self._band = _band_slew(table, self._reader, band_slew)
         self._top = self._reader.top_speed_mps
         self._standing_pose = self._reader.angles(0.0, 0.0)
         self._tracker = CarrierTracker(omega) if omega is not None else None
@@ -205,72 +217,6 @@ class GaitController(CarrierInput, EmergencyStop, TableQueries):
         self._whole, self._fraction = start
         self._resume = ResumeEasing()
         self.reset()
-
-    # -- properties ------------------------------------------------------------------------
-    @property
-    def delay_s(self) -> float:
-        """Time constant of the tracker's speed error after a change of jerk, s (0 unfiltered; ramps have no lag)."""
-        return 0.0 if self._omega is None else 1.0 / self._omega
-
-    @property
-    def top_speed_mps(self) -> float:
-        """Highest speed followed, m/s."""
-        return self._top
-
-    @property
-    def stopping(self) -> bool:
-        """Whether `stop` is in force."""
-        return self._stopping
-
-    @property
-    def standing(self) -> bool:
-        """Whether the legs stand: the carrier taken as stationary and every setpoint exactly at the standing pose."""
-        return self._standing
-
-    @property
-    def fault(self) -> bool:
-        """Whether a fault input was seen since the last `reset` (the legs then hold; `reset` clears it)."""
-        return self._fault
-
-    @property
-    def emergency(self) -> str | None:
-        """The emergency stop in force, ``"hold"`` or ``"stand"``, or None."""
-        return self._emergency
-
-    @property
-    def emergency_time_s(self) -> float:
-        """How long the emergency stop in force takes (predicted at its command), s; 0 without one."""
-        return self._emergency_time
-
-    @property
-    def phase_cycles(self) -> int:
-        """Whole gait cycles of the phase (an integer)."""
-        return self._whole
-
-    @property
-    def phase_fraction(self) -> float:
-        """The phase's fraction of a cycle, in [0, 1)."""
-        return self._fraction
-
-    @property
-    def carrier_distance_m(self) -> float:
-        """The carrier's distance since the reset (the integral of the measured speed, or the distance), m."""
-        return self._carrier
-
-    @property
-    def legs_distance_m(self) -> float:
-        """The legs' distance since the reset: the integral of stride length over phase, m."""
-        return self._legs_walked
-
-    @property
-    def limits_delay_s(self) -> float:
-        """By how much the motor limits delayed standing at the last stop, s (0 without limits)."""
-        return self._limit_delay
-
-    @property
-    def plan(self) -> dict:
-        """How the table was planned (`LookupTable.info`)."""
-        return getattr(self.table, "info", {})
 
     def motor(self, setpoints: Setpoints | None = None) -> MotorSetpoints:
         """The drives' position, velocity and acceleration (counts or motor deg) of the last tick (or ``setpoints``).
@@ -298,6 +244,8 @@ class GaitController(CarrierInput, EmergencyStop, TableQueries):
         self._previous_increment = speed * 0.0
         self._mode = None
         self._shape = speed
+        if self._band is not None:
+            self._band.reset(speed)
         self._inverse_length = 1.0 / self._reader.stride_length_m(speed)
         self._since_start = START_BLEND_S
         self._waiting = False
@@ -468,12 +416,10 @@ class GaitController(CarrierInput, EmergencyStop, TableQueries):
         if self._waiting and tracked >= self._legs:
             self._waiting, self._since_start = False, 0.0
         if not self._detector.moving or self._waiting:      # standing, or behind the furthest distance reached
-            if self._since_stop >= SETTLE_S:
-                return 0.0, 0.0
-            self._since_stop += dt
-            if self._since_stop >= SETTLE_S:
-                return 0.0, 0.0
-            return self._settle_from * (1.0 - smoothstep(self._since_stop / SETTLE_S)), 0.0
+            settled = self._settle(dt)
+            if self._band is not None:
+                self._band.reset(settled)
+            return settled, 0.0
         shape = 0.0 if estimate < 0.0 else (self._top if estimate > self._top else estimate)
         if self._since_start < START_BLEND_S:
             self._since_start += dt
@@ -497,7 +443,18 @@ class GaitController(CarrierInput, EmergencyStop, TableQueries):
             after = self._stop_speed()
             shape = min(shape, after)
             gained = min(gained, 0.5 * (before + after) * dt)
+        if self._band is not None:      # the walk -> run band: what the table is read at slews through it
+            shape = self._band.read_speed(shape, self._shape, self._shape_rate, dt)
         return shape, gained
+
+    def _settle(self, dt: float) -> float:
+        """Step 6 standing: the shape speed (m/s) from its value at the stop to 0 over `SETTLE_S`, then 0."""
+        if self._since_stop >= SETTLE_S:
+            return 0.0
+        self._since_stop += dt
+        if self._since_stop >= SETTLE_S:
+            return 0.0
+        return self._settle_from * (1.0 - smoothstep(self._since_stop / SETTLE_S))
 
     def _walk(self, shape: float, gained: float) -> float:
         """Step 5's phase: advance it by the legs' distance gained (m) over the stride length; the advance, cycles."""
@@ -569,6 +526,16 @@ class GaitController(CarrierInput, EmergencyStop, TableQueries):
                                           out[2], out[3], out[4], out[5], measured, limited, clipped, self._stopping,
                                           self._standing, self._emergency is not None, self._fault, u[0], u[1], u[2],
                                           u[3], u[4], u[5], a[0], a[1], a[2], a[3], a[4], a[5]))
+
+
+def _band_slew(table, reader, band_slew) -> BandSlew | None:
+    """The read speed's rule through the table's walk -> run band (None: ``band_slew`` False, or no band)."""
+    if band_slew is not True and band_slew is not False:
+        raise InputValueError(f"band_slew must be True or False, not {band_slew!r}")
+    band = getattr(table, "info", {}).get("transition_band_mps") if band_slew else None
+    if not band:
+        return None
+    return BandSlew(band, 1.0 / reader.stride_frequency_hz(float(band[1])))
 
 
 def _controller_request(request, options: dict) -> PlanRequest:

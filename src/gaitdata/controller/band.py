@@ -1,0 +1,124 @@
+"""The walk -> run band online: the speed the table is read at slews through the band over about a stride.
+
+The table holds the gait at a constant speed, whose weight of running ``w(v)`` (the planner's
+quintic, `gaitdata.trajectory.transition`) rises from 0 to 1 across a band only 0.12-0.15 m/s
+wide. Read at the tracked speed, braking at 4 m/s^2 from 8 km/h crosses it in 30-37 ms: the style
+changes within that, and the shoulder swings at 1,500-2,100 deg/s (steady gait 165-306). The
+offline planner spreads the change over a stride with a window centred on the crossing; a
+controller cannot look ahead, and its table has no run weight of its own (that would need a table
+in speed *and* weight across the band and below it, where a lagging weight still holds running). So `BandSlew` keeps what the table is read at, the **read speed** ``u`` (the shape speed
+of `Setpoints.speed_mps`), as a state that follows the tracked shape speed ``v`` causally:
+
+1. **Inside the band** ``u`` moves at most at ``W / T_c`` (m/s^2), ``W`` the band's width and
+   ``T_c = min(T, BAND_STOP_SHARE v / -v')``: ``T`` one stride at the band's top (as the planner's
+   window), shortened while the carrier slows to a share of the time its deceleration ``-v'`` leaves
+   until it stands, so that the change of style is over well before the legs must stand.
+2. **Approaching it** (within `BAND_APPROACH_MPS`, moving toward it) ``u``'s rate is at most
+   ``sqrt((W / T_c)^2 + 2 BAND_RATE_CHANGE_MPS3 d)``, ``d`` its distance to the band: it brakes
+   into the band at `BAND_RATE_CHANGE_MPS3` instead of stepping down its rate at the edge.
+3. **Behind** ``v`` (out of the band or in it), the lag is a ratio ``rho = u / v`` that decays to 1 at
+   `BAND_CATCH_UP_PER_S` (``rho <- 1 + (rho - 1) exp(-k dt)``, then ``u = rho v``): as ``v`` goes to 0,
+   so does ``u``, so the legs stand with the carrier as before. While ``u`` lags or is in the band,
+   its rate grows by at most `BAND_RATE_CHANGE_MPS3` a second beyond its last (it may fall freely):
+   the catch-up after the band eases in, and the feed-forward velocity (``A_v u'``) stays continuous.
+4. ``u`` equals ``v`` again (exactly) once both are outside the band within `SNAP_MPS`; ``v == 0``
+   reads 0.
+
+Everything else is the controller's as before: the phase advances by the legs' distance over the
+stride length at ``u`` (the legs stay locked to the carrier's distance), a stop plans from ``u``, the
+settle after a stop of the carrier starts from ``u``. Where ``u`` does not lag ``v`` and no step acts,
+``u`` is ``v`` bit for bit: a history whose shape speed stays `BAND_APPROACH_MPS` or more from the band
+(or approaches it slower than the rule 2 rate) gives the setpoints of the controller without it,
+byte for byte. ``GaitController(band_slew=False)`` (C: ``config.band_slew = 0``) reads the table at
+``v`` throughout, as before.
+"""
+
+from __future__ import annotations
+
+import math
+
+__all__ = ["BandSlew", "BAND_STOP_SHARE", "BAND_APPROACH_MPS", "BAND_RATE_CHANGE_MPS3", "BAND_CATCH_UP_PER_S",
+           "SNAP_MPS"]
+
+#: The band's crossing takes at most this share of the time to standing at the carrier's deceleration.
+BAND_STOP_SHARE = 0.5
+#: How fast the read speed's rate may change where it brakes into the band or its catch-up eases in, m/s^3.
+BAND_RATE_CHANGE_MPS3 = 100.0
+#: Within this distance of the band the read speed brakes into it (10 m/s^2, the largest rate the
+#: controller takes for physical, `MAX_ACCEL_MPS2`, brakes to 0 within it at `BAND_RATE_CHANGE_MPS3`), m/s.
+BAND_APPROACH_MPS = 10.0 ** 2 / (2.0 * BAND_RATE_CHANGE_MPS3)
+#: A lagging read speed's ratio to the shape speed decays to 1 at this rate, 1/s.
+BAND_CATCH_UP_PER_S = 20.0
+#: Outside the band, a read speed this close to the shape speed becomes it, m/s.
+SNAP_MPS = 1e-9
+
+
+class BandSlew:
+    """The read speed's rule through the walk -> run band (the module docstring's steps 1-4).
+
+    Parameters
+    ----------
+    band_mps : (float, float)
+        The walk -> run band, m/s (the table's ``info["transition_band_mps"]``).
+    stride_s : float
+        One stride at the band's top, s (``1 / stride_frequency_hz(band[1])``).
+    """
+
+    __slots__ = ("low_mps", "high_mps", "stride_s", "_previous")
+
+    def __init__(self, band_mps, stride_s: float) -> None:
+        self.low_mps, self.high_mps = float(band_mps[0]), float(band_mps[1])
+        self.stride_s = float(stride_s)
+        self._previous = 0.0
+
+    def reset(self, speed_mps: float) -> None:
+        """Start again at a shape speed (m/s) with no lag."""
+        self._previous = speed_mps
+
+    def read_speed(self, shape_mps: float, read_mps: float, read_rate_mps2: float, dt: float) -> float:
+        """The read speed this tick (m/s) from the shape speed ``v`` (m/s), the last read speed and its rate (m/s^2)."""
+        previous, self._previous = self._previous, shape_mps
+        low, high = self.low_mps, self.high_mps
+        if read_mps == previous and (shape_mps < low - BAND_APPROACH_MPS or shape_mps > high + BAND_APPROACH_MPS):
+            return shape_mps          # no lag, far from the band: the shape speed itself (steps 1-3 cannot act)
+        if shape_mps == 0.0:
+            return 0.0
+        rate = (shape_mps - previous) / dt
+        ratio = read_mps / previous if previous > 0.0 else 1.0
+        target = (1.0 + (ratio - 1.0) * math.exp(-BAND_CATCH_UP_PER_S * dt)) * shape_mps
+        cap = self._cap(read_mps, target > read_mps, shape_mps, rate)
+        lagging = read_mps != previous or low <= read_mps <= high
+        if target - read_mps > cap * dt:
+            target, lagging = read_mps + cap * dt, True
+        elif read_mps - target > cap * dt:
+            target, lagging = read_mps - cap * dt, True
+        if lagging:
+            target = _eased(target, read_mps, read_rate_mps2, dt)
+        if not low < target < high and not low < shape_mps < high and abs(target - shape_mps) <= SNAP_MPS:
+            return shape_mps
+        return target
+
+    def _cap(self, read_mps: float, rising: bool, shape_mps: float, rate: float) -> float:
+        """The read speed's largest rate (m/s^2) at ``read_mps`` moving up (``rising``) or down: steps 1 and 2."""
+        low, high = self.low_mps, self.high_mps
+        crossing = self.stride_s
+        if rate < 0.0 and BAND_STOP_SHARE * shape_mps < crossing * -rate:
+            crossing = BAND_STOP_SHARE * shape_mps / -rate
+        inside = (high - low) / crossing
+        if low <= read_mps <= high:
+            return inside
+        distance = low - read_mps if rising else read_mps - high
+        if distance <= 0.0 or distance >= BAND_APPROACH_MPS:
+            return math.inf
+        return math.sqrt(inside * inside + 2.0 * BAND_RATE_CHANGE_MPS3 * distance)
+
+
+def _eased(target: float, read_mps: float, read_rate_mps2: float, dt: float) -> float:
+    """Step 3's easing: the read speed's rate grows by at most `BAND_RATE_CHANGE_MPS3` dt beyond its last."""
+    step = BAND_RATE_CHANGE_MPS3 * dt
+    rate = (target - read_mps) / dt
+    if rate < 0.0 and rate < min(read_rate_mps2, 0.0) - step:
+        return read_mps + dt * (min(read_rate_mps2, 0.0) - step)
+    if rate > 0.0 and rate > max(read_rate_mps2, 0.0) + step:
+        return read_mps + dt * (max(read_rate_mps2, 0.0) + step)
+    return target
