@@ -62,41 +62,58 @@ class BandSlew:
         The walk -> run band, m/s (the table's ``info["transition_band_mps"]``).
     stride_s : float
         One stride at the band's top, s (``1 / stride_frequency_hz(band[1])``).
+
+    Notes
+    -----
+    The state is the last shape speed, the lag ``u - v`` and the read speed's last rate, each carried
+    exactly from tick to tick (never recovered from the rounded read speed: a float32 build would
+    otherwise drift by an ulp a tick inside the band, or keep a lag whose decay is below an ulp).
     """
 
-    __slots__ = ("low_mps", "high_mps", "stride_s", "_previous")
+    __slots__ = ("low_mps", "high_mps", "stride_s", "_previous", "_lag", "_rate")
 
     def __init__(self, band_mps, stride_s: float) -> None:
         self.low_mps, self.high_mps = float(band_mps[0]), float(band_mps[1])
         self.stride_s = float(stride_s)
-        self._previous = 0.0
+        self.reset(0.0)
 
     def reset(self, speed_mps: float) -> None:
         """Start again at a shape speed (m/s) with no lag."""
-        self._previous = speed_mps
+        self._previous, self._lag, self._rate = speed_mps, 0.0, 0.0
+
+    @property
+    def lag_mps(self) -> float:
+        """The read speed less the shape speed after the last tick, m/s (0: no lag)."""
+        return self._lag
 
     def read_speed(self, shape_mps: float, read_mps: float, read_rate_mps2: float, dt: float) -> float:
         """The read speed this tick (m/s) from the shape speed ``v`` (m/s), the last read speed and its rate (m/s^2)."""
-        previous, self._previous = self._previous, shape_mps
+        previous, lag = self._previous, self._lag
+        self._previous = shape_mps
         low, high = self.low_mps, self.high_mps
-        if read_mps == previous and (shape_mps < low - BAND_APPROACH_MPS or shape_mps > high + BAND_APPROACH_MPS):
+        if lag == 0.0 and (shape_mps < low - BAND_APPROACH_MPS or shape_mps > high + BAND_APPROACH_MPS):
             return shape_mps          # no lag, far from the band: the shape speed itself (steps 1-3 cannot act)
         if shape_mps == 0.0:
+            self._lag = self._rate = 0.0
             return 0.0
-        rate = (shape_mps - previous) / dt
-        ratio = read_mps / previous if previous > 0.0 else 1.0
-        target = (1.0 + (ratio - 1.0) * math.exp(-BAND_CATCH_UP_PER_S * dt)) * shape_mps
-        cap = self._cap(read_mps, target > read_mps, shape_mps, rate)
-        lagging = read_mps != previous or low <= read_mps <= high
-        if target - read_mps > cap * dt:
-            target, lagging = read_mps + cap * dt, True
-        elif read_mps - target > cap * dt:
-            target, lagging = read_mps - cap * dt, True
-        if lagging:
-            target = _eased(target, read_mps, read_rate_mps2, dt)
-        if not low < target < high and not low < shape_mps < high and abs(target - shape_mps) <= SNAP_MPS:
-            return shape_mps
-        return target
+        last_rate = self._rate if lag != 0.0 else read_rate_mps2
+        change = shape_mps - previous
+        # step 3: the lag's ratio to the shape speed decays (u = v rho, rho - 1 = lag / v_previous)
+        free = lag * (shape_mps / previous) * math.exp(-BAND_CATCH_UP_PER_S * dt) if previous > 0.0 else 0.0
+        move = change + (free - lag)          # the read speed's step if nothing limits it
+        cap = self._cap(read_mps, move > 0.0, shape_mps, change / dt) * dt
+        limited = move > cap or -move > cap
+        if limited:
+            move = cap if move > 0.0 else -cap
+        if limited or lag != 0.0 or low <= read_mps <= high:
+            eased = _eased(move, last_rate, dt)
+            limited = limited or eased != move
+            move = eased
+        lag = (lag - change) + move if limited else free
+        if abs(lag) <= SNAP_MPS and not low < shape_mps + lag < high and not low < shape_mps < high:
+            lag = 0.0
+        self._lag, self._rate = lag, move / dt
+        return shape_mps + lag
 
     def _cap(self, read_mps: float, rising: bool, shape_mps: float, rate: float) -> float:
         """The read speed's largest rate (m/s^2) at ``read_mps`` moving up (``rising``) or down: steps 1 and 2."""
@@ -113,12 +130,12 @@ class BandSlew:
         return math.sqrt(inside * inside + 2.0 * BAND_RATE_CHANGE_MPS3 * distance)
 
 
-def _eased(target: float, read_mps: float, read_rate_mps2: float, dt: float) -> float:
-    """Step 3's easing: the read speed's rate grows by at most `BAND_RATE_CHANGE_MPS3` dt beyond its last."""
+def _eased(move: float, last_rate: float, dt: float) -> float:
+    """Step 3's easing of a step (m/s): its rate grows by at most `BAND_RATE_CHANGE_MPS3` dt beyond the last (m/s^2)."""
     step = BAND_RATE_CHANGE_MPS3 * dt
-    rate = (target - read_mps) / dt
-    if rate < 0.0 and rate < min(read_rate_mps2, 0.0) - step:
-        return read_mps + dt * (min(read_rate_mps2, 0.0) - step)
-    if rate > 0.0 and rate > max(read_rate_mps2, 0.0) + step:
-        return read_mps + dt * (max(read_rate_mps2, 0.0) + step)
-    return target
+    rate = move / dt
+    if rate < 0.0 and rate < min(last_rate, 0.0) - step:
+        return dt * (min(last_rate, 0.0) - step)
+    if rate > 0.0 and rate > max(last_rate, 0.0) + step:
+        return dt * (max(last_rate, 0.0) + step)
+    return move

@@ -12,7 +12,7 @@ The ``@NAME@`` marks are the constants `c_controller` fills in (each named once,
 
 from __future__ import annotations
 
-__all__ = ["HEADER_CONTROLLER", "C_BLOCKS", "C_EMERGENCY"]
+__all__ = ["HEADER_CONTROLLER", "C_BLOCKS", "C_EMERGENCY", "C_READINGS", "C_BAND"]
 
 HEADER_CONTROLLER = r"""
 /* ---- the controller (gaitdata.controller.GaitController, step by step) ------------------- */
@@ -36,6 +36,7 @@ typedef struct {
     gd_real stop_drift_mps;
     gd_real stop_distance_m;
     gd_real zero_dwell_s;
+    int band_slew;                                 /* 1 (default): the read speed slews through the walk -> run band */
 } gd_config;
 
 typedef struct {
@@ -52,7 +53,7 @@ typedef struct {
 
 typedef struct {                    /* the whole state; the caller owns it (no heap) */
     gd_config config;
-    gd_real top, omega, time, carrier, legs_walked, tracked_offset, legs_offset;
+    gd_real time, carrier, legs_walked, tracked_offset, legs_offset, band_previous, band_lag, band_rate;
     gd_real trk_v, trk_a, trk_j, trk_dt, trk_rho, trk_g[4];
     gd_real rise, fall, covered, quiet, zero, previous_dt;
     gd_real previous_speed, previous_distance, previous_increment;
@@ -63,8 +64,9 @@ typedef struct {                    /* the whole state; the caller owns it (no h
     gd_real output[GD_JOINTS], velocity[GD_JOINTS], limiter_velocity[GD_JOINTS], previous_target[GD_JOINTS];
     gd_real stand_accel[GD_JOINTS], accel[GD_JOINTS];   /* velocity, accel: the feed-forward (and an emergency's) */
     long long whole;
-    int moving, clean, has_distance, mode, stop_nodes, stopping, emergency, fault, standing, limiter;
-    int has_stood_at, last_limited, last_clipped, waiting;
+    signed char mode, stop_nodes, emergency;      /* input kind 0-2, stop profile nodes 0-4, emergency mode 0-2 */
+    _Bool moving, clean, has_distance, stopping, fault, standing, limiter, has_stood_at, last_limited, last_clipped;
+    _Bool waiting;
 } gd_controller;
 
 void gd_default_config(gd_config *config);          /* the Python controller's defaults */
@@ -84,7 +86,7 @@ C_BLOCKS = r"""/* ---- the carrier tracker (gaitdata.controller.tracker.CarrierT
 static void gd_tracker_update(gd_controller *c, gd_real dt) {
     gd_real v = c->trk_v, a = c->trk_a, j = c->trk_j, d, r;
     if (dt != c->trk_dt) {
-        gd_real rho = GD_EXP(-c->omega * dt), q = GD_R(1.0) - rho, rho2 = rho * rho;
+        gd_real rho = GD_EXP(-GD_TWO_PI * c->config.speed_filter_hz * dt), q = GD_R(1.0) - rho, rho2 = rho * rho;
         c->trk_rho = rho;                    /* also the legs' decay toward the tracked distance (step 5) */
         c->trk_g[0] = GD_R(1.0) - rho2 * rho2;
         c->trk_g[1] = q * q * (GD_R(11.0) * rho2 + GD_R(14.0) * rho + GD_R(11.0)) / GD_R(6.0);
@@ -325,7 +327,7 @@ gd_real gd_emergency_stop(gd_controller *c, int mode, gd_real stand_time_s) {
         }
         c->emergency_time = longest <= target ? longest / GD_STAND_MARGIN : longest;
     }
-    c->emergency = mode;
+    c->emergency = (signed char)mode;
     return c->emergency_time;
 }
 
@@ -357,6 +359,122 @@ static void gd_raise_fault(gd_controller *c, gd_real dt, gd_setpoints *out) {
     gd_emergency_stop(c, GD_HOLD, GD_STAND_TIME_S);
     if (dt > GD_R(0.0)) gd_emergency_tick(c, dt, out);
     else gd_remember(c, GD_R(0.0), 0, 0, out);
+}
+
+"""
+
+
+#: One tick's reading of the input (a speed, a distance, or the stop profile without one): ``gd_from_speed``,
+#: ``gd_from_distance``, ``gd_from_stop`` (`gaitdata.controller.inputs`).
+C_READINGS = r"""/* One tick's reading: increment (m), exact zero, measured speed (clipped), clipped; 0 for a fault. */
+typedef struct { gd_real increment, measured; int exact_zero, clipped; } gd_reading;
+
+static int gd_from_speed(gd_controller *c, gd_real dt, gd_real value, gd_reading *r) {
+    gd_real previous = c->previous_speed;
+    if (!isfinite(value) || GD_FABS(value - previous) > GD_SPEED_JUMP_MPS + GD_MAX_ACCEL_MPS2 * dt) return 0;
+    c->previous_speed = value;
+    r->clipped = value < GD_R(0.0) || value > gd_table_top_speed_mps();
+    r->measured = value < GD_R(0.0) ? GD_R(0.0) : gd_min(value, gd_table_top_speed_mps());
+    r->increment = GD_R(0.5) * (value + previous) * dt;
+    r->exact_zero = value == GD_R(0.0);
+    return 1;
+}
+
+static int gd_from_distance(gd_controller *c, gd_real dt, gd_real distance, gd_reading *r) {
+    gd_real increment, speed;
+    if (!isfinite(distance)) return 0;
+    if (!c->has_distance) {
+        c->has_distance = 1;
+        c->previous_distance = distance;
+        r->increment = r->measured = GD_R(0.0);
+        r->exact_zero = 1;
+        r->clipped = 0;
+        return 1;
+    }
+    increment = distance - c->previous_distance;
+    if (GD_FABS(increment - c->previous_increment) > GD_DISTANCE_JUMP_M + GD_MAX_ACCEL_MPS2 * dt * dt) return 0;
+    c->previous_distance = distance;
+    c->previous_increment = increment;
+    speed = increment / dt;
+    r->increment = increment;
+    r->exact_zero = increment == GD_R(0.0);
+    r->measured = speed < GD_R(0.0) ? GD_R(0.0) : gd_min(speed, gd_table_top_speed_mps());
+    r->clipped = increment < c->legs_offset - GD_R(1e-12) || speed > gd_table_top_speed_mps();   /* behind the legs */
+    return 1;
+}
+
+static void gd_from_stop(gd_controller *c, gd_real dt, gd_reading *r) {
+    gd_real before = gd_stop_speed(c), t = c->stop_elapsed, after;
+    c->stop_elapsed = t + dt;
+    after = gd_stop_speed(c);
+    c->stop_elapsed = t;
+    r->increment = GD_R(0.5) * (before + after) * dt;
+    r->exact_zero = after == GD_R(0.0);
+    r->measured = after;
+    r->clipped = 0;
+}
+
+"""
+
+#: The read speed through the walk -> run band (``gd_band_read``, `gaitdata.controller.band.BandSlew`), after the
+#: blocks above (the state's functions use it).
+C_BAND = r"""/* ---- the walk -> run band (gaitdata.controller.band.BandSlew): what the table is read at ---- */
+/* The read speed's largest rate (m/s^2) at read, moving up (rising) or down: inside the band its width over a stride
+   (or a share of the time to standing while the carrier slows); approaching it, braking into it. */
+static gd_real gd_band_cap(gd_real read, int rising, gd_real shape, gd_real rate) {
+    gd_real crossing = GD_BAND_STRIDE_S, inside, distance;
+    if (rate < GD_R(0.0) && GD_BAND_STOP_SHARE * shape < crossing * -rate) crossing = GD_BAND_STOP_SHARE * shape / -rate;
+    inside = (GD_BAND_HIGH_MPS - GD_BAND_LOW_MPS) / crossing;
+    if (GD_BAND_LOW_MPS <= read && read <= GD_BAND_HIGH_MPS) return inside;
+    distance = rising ? GD_BAND_LOW_MPS - read : read - GD_BAND_HIGH_MPS;
+    if (distance <= GD_R(0.0) || distance >= GD_BAND_APPROACH_MPS) return GD_INF;
+    return GD_SQRT(inside * inside + GD_R(2.0) * GD_BAND_RATE_CHANGE_MPS3 * distance);
+}
+
+/* Start again at a shape speed with no lag. */
+static void gd_band_reset(gd_controller *c, gd_real speed) {
+    c->band_previous = speed;
+    c->band_lag = c->band_rate = GD_R(0.0);
+}
+
+/* A step of the read speed (m/s) whose rate grows by at most GD_BAND_RATE_CHANGE_MPS3 dt beyond the last (m/s^2). */
+static gd_real gd_band_eased(gd_real move, gd_real last_rate, gd_real dt) {
+    gd_real step = GD_BAND_RATE_CHANGE_MPS3 * dt, rate = move / dt;
+    if (rate < GD_R(0.0) && rate < gd_min(last_rate, GD_R(0.0)) - step) return dt * (gd_min(last_rate, GD_R(0.0)) - step);
+    if (rate > GD_R(0.0) && rate > gd_max(last_rate, GD_R(0.0)) + step) return dt * (gd_max(last_rate, GD_R(0.0)) + step);
+    return move;
+}
+
+/* This tick's read speed from the shape speed (m/s): the shape speed itself unless it lags or is near the band. The
+   last shape speed, the lag and the read speed's rate are carried exactly (never recovered from the rounded read speed). */
+static gd_real gd_band_read(gd_controller *c, gd_real shape, gd_real dt) {
+    gd_real previous = c->band_previous, lag = c->band_lag, read = c->shape, last_rate, change, free, move, cap;
+    int limited;
+    c->band_previous = shape;
+    if (lag == GD_R(0.0) && (shape < GD_BAND_LOW_MPS - GD_BAND_APPROACH_MPS
+                             || shape > GD_BAND_HIGH_MPS + GD_BAND_APPROACH_MPS)) return shape;
+    if (shape == GD_R(0.0)) {
+        c->band_lag = c->band_rate = GD_R(0.0);
+        return GD_R(0.0);
+    }
+    last_rate = lag != GD_R(0.0) ? c->band_rate : c->shape_rate;
+    change = shape - previous;
+    free = previous > GD_R(0.0) ? lag * (shape / previous) * GD_EXP(-GD_BAND_CATCH_UP_PER_S * dt) : GD_R(0.0);
+    move = change + (free - lag);             /* the read speed's step if nothing limits it */
+    cap = gd_band_cap(read, move > GD_R(0.0), shape, change / dt) * dt;
+    limited = move > cap || -move > cap;
+    if (limited) move = move > GD_R(0.0) ? cap : -cap;
+    if (limited || lag != GD_R(0.0) || (GD_BAND_LOW_MPS <= read && read <= GD_BAND_HIGH_MPS)) {
+        gd_real eased = gd_band_eased(move, last_rate, dt);
+        limited = limited || eased != move;
+        move = eased;
+    }
+    lag = limited ? (lag - change) + move : free;
+    if (GD_FABS(lag) <= GD_BAND_SNAP_MPS && !(GD_BAND_LOW_MPS < shape + lag && shape + lag < GD_BAND_HIGH_MPS)
+        && !(GD_BAND_LOW_MPS < shape && shape < GD_BAND_HIGH_MPS)) lag = GD_R(0.0);
+    c->band_lag = lag;
+    c->band_rate = move / dt;
+    return shape + lag;
 }
 
 """

@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import math
 
+from ..controller import band as band_module
 from ..controller import emergency as emergency_module
 from ..controller import limits as limits_module
 from ..controller import loop
@@ -37,7 +38,7 @@ from ..trajectory import stop as stop_module
 from ..trajectory.control_points import JOINT_RANGE_DEG
 from ..trajectory.output import JOINTS
 from ..trajectory.profiles import MAX_ACCEL_MPS2
-from .c_blocks import C_BLOCKS, C_EMERGENCY, HEADER_CONTROLLER
+from .c_blocks import C_BAND, C_BLOCKS, C_EMERGENCY, C_READINGS, HEADER_CONTROLLER
 from .c_joint_map import joint_map_header, joint_map_source
 from .c_source import comment_block, fill, float_literal, guard_name
 from .c_table import REAL_MACROS_C, REAL_TYPES_H, describe, table_header, table_source
@@ -69,6 +70,15 @@ _SOURCE_CONTROLLER = r"""
 #define GD_STAND_AFTER_S @STAND_AFTER_S@
 #define GD_EASING_JERK_MPS3 @EASING_JERK_MPS3@
 #define GD_EASING_S @EASING_S@
+#define GD_BAND @BAND@                            /* the table has a walk -> run band (BandSlew) */
+#define GD_BAND_LOW_MPS @BAND_LOW_MPS@
+#define GD_BAND_HIGH_MPS @BAND_HIGH_MPS@
+#define GD_BAND_STRIDE_S @BAND_STRIDE_S@         /* one stride at the band's top */
+#define GD_BAND_STOP_SHARE @BAND_STOP_SHARE@
+#define GD_BAND_RATE_CHANGE_MPS3 @BAND_RATE_CHANGE_MPS3@
+#define GD_BAND_APPROACH_MPS @BAND_APPROACH_MPS@
+#define GD_BAND_CATCH_UP_PER_S @BAND_CATCH_UP_PER_S@
+#define GD_BAND_SNAP_MPS @BAND_SNAP_MPS@
 #define GD_INF ((gd_real)INFINITY)
 #ifdef GD_DOUBLE
 #define GD_ASIN asin
@@ -102,6 +112,7 @@ void gd_default_config(gd_config *config) {
     config->stop_drift_mps = @STOP_DRIFT_MPS@;
     config->stop_distance_m = @STOP_DISTANCE_M@;
     config->zero_dwell_s = @ZERO_DWELL_S@;
+    config->band_slew = 1;
 }
 
 void gd_gnss_10hz_config(gd_config *config) {      /* StandstillThresholds.gnss_10hz() */
@@ -203,11 +214,9 @@ int gd_init(gd_controller *c, const gd_config *config, gd_real start_phase) {
     if (!gd_finite_positive(k.start_drift_mps) || !gd_finite_positive(k.start_distance_m)
         || !gd_finite_positive(k.clean_start_distance_m) || !gd_finite_positive(k.quiet_s)
         || !gd_finite_positive(k.stop_drift_mps) || !gd_finite_positive(k.stop_distance_m)
-        || !gd_finite_positive(k.zero_dwell_s)) return GD_E_CONFIG;
+        || !gd_finite_positive(k.zero_dwell_s) || (k.band_slew != 0 && k.band_slew != 1)) return GD_E_CONFIG;
     if (!(GD_FABS(start_phase) <= GD_MAX_PHASE_CYCLES)) return GD_E_CONFIG;
     c->config = k;
-    c->top = gd_table_top_speed_mps();
-    c->omega = GD_TWO_PI * k.speed_filter_hz;
     c->limiter = 0;
     for (j = 0; j < GD_JOINTS; ++j) {
         if (k.max_velocity_dps[j] < GD_INF || k.max_accel_dps2[j] < GD_INF) c->limiter = 1;
@@ -219,7 +228,7 @@ int gd_init(gd_controller *c, const gd_config *config, gd_real start_phase) {
 }
 
 int gd_reset(gd_controller *c, gd_real speed_mps, gd_real phase) {
-    gd_real speed = speed_mps > GD_R(0.0) ? gd_min(speed_mps, c->top) : GD_R(0.0);   /* NaN: 0 */
+    gd_real speed = speed_mps > GD_R(0.0) ? gd_min(speed_mps, gd_table_top_speed_mps()) : GD_R(0.0);   /* NaN: 0 */
     int k;
     if (GD_FABS(phase) <= GD_MAX_PHASE_CYCLES) {
         gd_split_phase(phase, &c->whole, &c->fraction);
@@ -232,6 +241,7 @@ int gd_reset(gd_controller *c, gd_real speed_mps, gd_real phase) {
     c->previous_increment = GD_R(0.0);
     c->mode = 0;
     c->shape = speed;
+    gd_band_reset(c, speed);
     c->inverse_length = GD_R(1.0) / gd_table_stride_length_m(speed);
     c->since_start = GD_START_BLEND_S;
     c->settle_from = GD_R(0.0);
@@ -272,7 +282,7 @@ int gd_reset(gd_controller *c, gd_real speed_mps, gd_real phase) {
 }
 
 gd_real gd_stop(gd_controller *c, gd_real stop_time_s) {
-    gd_real v0 = c->shape, a0 = c->omega > GD_R(0.0) ? c->trk_a : GD_R(0.0), frequency, shortest, length;
+    gd_real v0 = c->shape, a0 = c->config.speed_filter_hz > GD_R(0.0) ? c->trk_a : GD_R(0.0), frequency, shortest, length;
     a0 = v0 > GD_R(0.0) ? gd_min(gd_max(a0, -GD_MAX_ACCEL_MPS2), GD_MAX_ACCEL_MPS2) : GD_R(0.0);
     frequency = gd_table_stride_frequency_hz(v0);
     shortest = gd_shortest_stop_s(v0, a0);
@@ -291,7 +301,7 @@ gd_real gd_stop(gd_controller *c, gd_real stop_time_s) {
         }
         c->stop_t[n] = length; c->stop_v[n] = GD_R(0.0); ++n;
         c->stop_t[n] = length + GD_STAND_AFTER_S; c->stop_v[n] = GD_R(0.0); ++n;
-        c->stop_nodes = n;
+        c->stop_nodes = (signed char)n;
     }
     c->stop_elapsed = GD_R(0.0);
     c->stopping = 1;
@@ -299,55 +309,15 @@ gd_real gd_stop(gd_controller *c, gd_real stop_time_s) {
     return length;
 }
 
-@EMERGENCY@/* One tick's reading: increment (m), exact zero, measured speed (clipped), clipped; 0 for a fault. */
-typedef struct { gd_real increment, measured; int exact_zero, clipped; } gd_reading;
-
-static int gd_from_speed(gd_controller *c, gd_real dt, gd_real value, gd_reading *r) {
-    gd_real previous = c->previous_speed;
-    if (!isfinite(value) || GD_FABS(value - previous) > GD_SPEED_JUMP_MPS + GD_MAX_ACCEL_MPS2 * dt) return 0;
-    c->previous_speed = value;
-    r->clipped = value < GD_R(0.0) || value > c->top;
-    r->measured = value < GD_R(0.0) ? GD_R(0.0) : gd_min(value, c->top);
-    r->increment = GD_R(0.5) * (value + previous) * dt;
-    r->exact_zero = value == GD_R(0.0);
-    return 1;
+@EMERGENCY@@READINGS@/* Step 6 standing: the shape speed from its value at the stop to 0 over GD_SETTLE_S, then 0. */
+static gd_real gd_settle(gd_controller *c, gd_real dt) {
+    if (c->since_stop >= GD_SETTLE_S) return GD_R(0.0);
+    c->since_stop += dt;
+    if (c->since_stop >= GD_SETTLE_S) return GD_R(0.0);
+    return c->settle_from * (GD_R(1.0) - gd_smoothstep(c->since_stop / GD_SETTLE_S));
 }
 
-static int gd_from_distance(gd_controller *c, gd_real dt, gd_real distance, gd_reading *r) {
-    gd_real increment, speed;
-    if (!isfinite(distance)) return 0;
-    if (!c->has_distance) {
-        c->has_distance = 1;
-        c->previous_distance = distance;
-        r->increment = r->measured = GD_R(0.0);
-        r->exact_zero = 1;
-        r->clipped = 0;
-        return 1;
-    }
-    increment = distance - c->previous_distance;
-    if (GD_FABS(increment - c->previous_increment) > GD_DISTANCE_JUMP_M + GD_MAX_ACCEL_MPS2 * dt * dt) return 0;
-    c->previous_distance = distance;
-    c->previous_increment = increment;
-    speed = increment / dt;
-    r->increment = increment;
-    r->exact_zero = increment == GD_R(0.0);
-    r->measured = speed < GD_R(0.0) ? GD_R(0.0) : gd_min(speed, c->top);
-    r->clipped = increment < c->legs_offset - GD_R(1e-12) || speed > c->top;   /* behind the legs */
-    return 1;
-}
-
-static void gd_from_stop(gd_controller *c, gd_real dt, gd_reading *r) {
-    gd_real before = gd_stop_speed(c), t = c->stop_elapsed, after;
-    c->stop_elapsed = t + dt;
-    after = gd_stop_speed(c);
-    c->stop_elapsed = t;
-    r->increment = GD_R(0.5) * (before + after) * dt;
-    r->exact_zero = after == GD_R(0.0);
-    r->measured = after;
-    r->clipped = 0;
-}
-
-/* Steps 5 and 6: the shape speed, and the legs' distance gained this tick (*gained). */
+/* Steps 5 and 6: the shape speed (the read speed, through the walk -> run band), the legs' distance gained (*gained). */
 static gd_real gd_advance(gd_controller *c, gd_real dt, gd_real estimate, gd_real tracked, gd_real *gained) {
     gd_real shape, fresh;
     int resuming;
@@ -357,19 +327,18 @@ static gd_real gd_advance(gd_controller *c, gd_real dt, gd_real estimate, gd_rea
         c->since_start = GD_R(0.0);
     }
     if (!c->moving || c->waiting) {      /* standing, or behind the furthest distance reached */
-        if (c->since_stop >= GD_SETTLE_S) return GD_R(0.0);
-        c->since_stop += dt;
-        if (c->since_stop >= GD_SETTLE_S) return GD_R(0.0);
-        return c->settle_from * (GD_R(1.0) - gd_smoothstep(c->since_stop / GD_SETTLE_S));
+        shape = gd_settle(c, dt);
+        gd_band_reset(c, shape);
+        return shape;
     }
-    shape = estimate < GD_R(0.0) ? GD_R(0.0) : gd_min(estimate, c->top);
+    shape = estimate < GD_R(0.0) ? GD_R(0.0) : gd_min(estimate, gd_table_top_speed_mps());
     if (c->since_start < GD_START_BLEND_S) {
         c->since_start += dt;
         shape *= gd_smoothstep(c->since_start / GD_START_BLEND_S);
     }
     resuming = gd_resuming(c);
     if (resuming) shape = gd_resume_shape(c, shape, dt);
-    if (c->omega > GD_R(0.0)) {
+    if (c->config.speed_filter_hz > GD_R(0.0)) {
         fresh = tracked + (c->legs_offset + estimate * dt - tracked) * c->trk_rho;   /* rho = exp(-omega dt) */
     } else {
         fresh = tracked;
@@ -384,6 +353,7 @@ static gd_real gd_advance(gd_controller *c, gd_real dt, gd_real estimate, gd_rea
         shape = gd_min(shape, after);
         *gained = gd_min(*gained, GD_R(0.5) * (before + after) * dt);
     }
+    if (GD_BAND && c->config.band_slew) shape = gd_band_read(c, shape, dt);   /* what the table is read at */
     return shape;
 }
 
@@ -417,7 +387,7 @@ static int gd_tick(gd_controller *c, gd_real dt, int kind, gd_real value, gd_set
         return GD_OK;
     }
     if (kind != 0) {                      /* keep to one kind of input until the reset */
-        if (c->mode == 0) c->mode = kind;
+        if (c->mode == 0) c->mode = (signed char)kind;
         else if (c->mode != kind) return GD_E_INPUT;
     } else if (!c->stopping && c->emergency == 0) {
         return GD_E_INPUT;
@@ -441,7 +411,7 @@ static int gd_tick(gd_controller *c, gd_real dt, int kind, gd_real value, gd_set
     c->carrier += r.increment;
     c->tracked_offset -= r.increment;
     c->legs_offset -= r.increment;
-    if (c->omega > GD_R(0.0)) {           /* step 3 */
+    if (c->config.speed_filter_hz > GD_R(0.0)) {           /* step 3 */
         gd_tracker_update(c, dt);
         estimate = c->trk_v;
         tracked = c->tracked_offset;
@@ -458,7 +428,7 @@ static int gd_tick(gd_controller *c, gd_real dt, int kind, gd_real value, gd_set
             c->settle_from = c->shape;
             c->since_stop = GD_R(0.0);
             gd_resume_end(c);
-            if (c->omega > GD_R(0.0)) {
+            if (c->config.speed_filter_hz > GD_R(0.0)) {
                 c->tracked_offset = GD_R(0.0);
                 c->trk_v = c->trk_a = c->trk_j = GD_R(0.0);
             }
@@ -524,7 +494,8 @@ int gd_update(gd_controller *c, gd_real dt_s, gd_setpoints *out) { return gd_tic
 
 #: The whole source part: the tracker, detector, follower and stop profile (`C_BLOCKS`) and the emergency stop
 #: (`C_EMERGENCY`, `gaitdata.exports.c_blocks`) in their places.
-_SOURCE_CONTROLLER = _SOURCE_CONTROLLER.replace("@BLOCKS@", C_BLOCKS, 1).replace("@EMERGENCY@", C_EMERGENCY, 1)
+_SOURCE_CONTROLLER = _SOURCE_CONTROLLER.replace("@BLOCKS@", C_BLOCKS + C_BAND, 1).replace("@EMERGENCY@", C_EMERGENCY, 1).replace(
+    "@READINGS@", C_READINGS, 1)
 
 
 def real_literal(value: float) -> str:
@@ -561,7 +532,22 @@ def _constants() -> dict:
         "QUIET_S": real_literal(thresholds.quiet_s), "STOP_DRIFT_MPS": real_literal(thresholds.stop_drift_mps),
         "STOP_DISTANCE_M": real_literal(thresholds.stop_distance_m),
         "ZERO_DWELL_S": real_literal(thresholds.zero_dwell_s),
+        "BAND_STOP_SHARE": real_literal(band_module.BAND_STOP_SHARE),
+        "BAND_RATE_CHANGE_MPS3": real_literal(band_module.BAND_RATE_CHANGE_MPS3),
+        "BAND_APPROACH_MPS": real_literal(band_module.BAND_APPROACH_MPS),
+        "BAND_CATCH_UP_PER_S": real_literal(band_module.BAND_CATCH_UP_PER_S),
+        "BAND_SNAP_MPS": real_literal(band_module.SNAP_MPS),
     }
+
+
+def _band_constants(table: CompactTable) -> dict:
+    """The table's walk -> run band and one stride at its top, as `GaitController` takes them (`loop._band_slew`)."""
+    slew = loop._band_slew(table, table.reader(), True)
+    if slew is None:
+        return {"BAND": 0, "BAND_LOW_MPS": real_literal(0.0), "BAND_HIGH_MPS": real_literal(0.0),
+                "BAND_STRIDE_S": real_literal(1.0)}
+    return {"BAND": 1, "BAND_LOW_MPS": real_literal(slew.low_mps), "BAND_HIGH_MPS": real_literal(slew.high_mps),
+            "BAND_STRIDE_S": real_literal(slew.stride_s)}
 
 
 def c_files(table: CompactTable, metadata: dict, header_name: str, stem: str, *,
@@ -581,6 +567,6 @@ def c_files(table: CompactTable, metadata: dict, header_name: str, stem: str, *,
     header = "".join([head, f"#ifndef {guard}\n#define {guard}\n\n", REAL_TYPES_H, table_header(table),
                       HEADER_CONTROLLER, joint_map_header() if mapped else "", f"\n#endif /* {guard} */\n"])
     source = "".join([head, "#include <math.h>\n", f'#include "{header_name}"\n\n', REAL_MACROS_C,
-                      table_source(table), fill(_SOURCE_CONTROLLER, **_constants()),
+                      table_source(table), fill(_SOURCE_CONTROLLER, **_constants(), **_band_constants(table)),
                       joint_map_source(joint_map) if mapped else ""])
     return source, header

@@ -118,6 +118,7 @@ _CONFIGURE = {
     "limits": lambda args: {"max_velocity_dps": args[0], "max_accel_dps2": args[1]},
     "elimits": lambda args: {"emergency_velocity_dps": args[0], "emergency_accel_dps2": args[1]},
     "gnss10": lambda args: {"standstill": "gnss-10hz"},
+    "noband": lambda args: {"band_slew": False},
 }
 _COMMANDS = {
     "stop": lambda controller, args: controller.stop(stop_time_s=args[0] if args[0] > 0 else None),

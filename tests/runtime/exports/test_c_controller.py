@@ -27,8 +27,11 @@ ACCEL = slice(24, 30)
 #: build's shape speed differenced over a tick (its rate) and over two (its change) carries float32 rounding, and
 #: where a follower (limits, an emergency stand) switches from accelerating to braking, float32 may switch a tick
 #: apart (its velocity then differs by up to A dt and its acceleration by up to A for that tick; measured: velocity
-#: 0.0022 of the peak, acceleration 0.021).
-FEED_FORWARD_SHARE = {True: {"velocity": 1e-6, "accel": 1e-4}, False: {"velocity": 5e-3, "accel": 5e-2}}
+#: 0.0022 of the peak, acceleration 0.021). Through the walk -> run band the read speed's slew (its rate eased from
+#: the last tick's, a second-order recursion) integrates float32 rounding: the float build's read speed is within
+#: 2.4e-4 m/s of Python's, so a speed node of the table (where d2A/dv2 steps) may be crossed a tick apart
+#: (measured: acceleration 0.052 of the peak, CPFA's stop; double 5.6e-10).
+FEED_FORWARD_SHARE = {True: {"velocity": 1e-6, "accel": 1e-4}, False: {"velocity": 5e-3, "accel": 6e-2}}
 FUZZ = Path(__file__).parent / "c" / "fuzz.c"
 SANITIZE = ("-fsanitize=address,undefined,float-cast-overflow", "-fno-sanitize-recover=all", "-fno-omit-frame-pointer",
             "-g")

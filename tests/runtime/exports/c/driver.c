@@ -3,6 +3,7 @@
  * Lines (numbers as text):
  *   filter HZ | limits V A | elimits V A     configuration (before init; V, A deg/s, deg/s^2; inf allowed)
  *   gnss10                                  gd_gnss_10hz_config (first: it sets the defaults too)
+ *   noband                                  config.band_slew = 0 (the table read at the tracked speed)
  *   init PHASE                              gd_init with that configuration
  *   s DT SPEED | d DT DISTANCE | n DT       one tick: speed, distance or no input; prints a row
  *   stop T | resume | hold | stand T | reset SPEED PHASE | size
@@ -74,6 +75,7 @@ int main(int argc, char **argv) {
         if (n < 1) continue;
         if (!strcmp(word, "gnss10")) gd_gnss_10hz_config(&config);
         else if (!strcmp(word, "filter")) config.speed_filter_hz = number(a);
+        else if (!strcmp(word, "noband")) config.band_slew = 0;
         else if (!strcmp(word, "limits") || !strcmp(word, "elimits")) {
             for (k = 0; k < GD_JOINTS; ++k) {
                 if (word[0] == 'l') { config.max_velocity_dps[k] = number(a); config.max_accel_dps2[k] = number(b); }
