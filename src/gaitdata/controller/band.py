@@ -12,7 +12,9 @@ of `Setpoints.speed_mps`), as a state that follows the tracked shape speed ``v``
 1. **Inside the band** ``u`` moves at most at ``W / T_c`` (m/s^2), ``W`` the band's width and
    ``T_c = min(T, BAND_STOP_SHARE v / -v')``: ``T`` one stride at the band's top (as the planner's
    window), shortened while the carrier slows to a share of the time its deceleration ``-v'`` leaves
-   until it stands, so that the change of style is over well before the legs must stand.
+   until it stands (during `GaitController.stop`, also to `PROFILE_STOP_SHARE` of the stop profile's
+   time left: its deceleration is still to come), so that the change of style is over well before
+   the legs must stand, and the lag it leaves is small.
 2. **Approaching it** (within `BAND_APPROACH_MPS`, moving toward it) ``u``'s rate is at most
    ``sqrt((W / T_c)^2 + 2 BAND_RATE_CHANGE_MPS3 d)``, ``d`` its distance to the band: it brakes
    into the band at `BAND_RATE_CHANGE_MPS3` instead of stepping down its rate at the edge.
@@ -37,11 +39,13 @@ from __future__ import annotations
 
 import math
 
-__all__ = ["BandSlew", "BAND_STOP_SHARE", "BAND_APPROACH_MPS", "BAND_RATE_CHANGE_MPS3", "BAND_CATCH_UP_PER_S",
+__all__ = ["BandSlew", "BAND_STOP_SHARE", "PROFILE_STOP_SHARE", "BAND_APPROACH_MPS", "BAND_RATE_CHANGE_MPS3", "BAND_CATCH_UP_PER_S",
            "SNAP_MPS"]
 
 #: The band's crossing takes at most this share of the time to standing at the carrier's deceleration.
 BAND_STOP_SHARE = 0.5
+#: During `GaitController.stop` the crossing takes at most this share of the stop profile's time left.
+PROFILE_STOP_SHARE = 0.25
 #: How fast the read speed's rate may change where it brakes into the band or its catch-up eases in, m/s^3.
 BAND_RATE_CHANGE_MPS3 = 100.0
 #: Within this distance of the band the read speed brakes into it (10 m/s^2, the largest rate the
@@ -86,8 +90,13 @@ class BandSlew:
         """The read speed less the shape speed after the last tick, m/s (0: no lag)."""
         return self._lag
 
-    def read_speed(self, shape_mps: float, read_mps: float, read_rate_mps2: float, dt: float) -> float:
-        """The read speed this tick (m/s) from the shape speed ``v`` (m/s), the last read speed and its rate (m/s^2)."""
+    def read_speed(self, shape_mps: float, read_mps: float, read_rate_mps2: float, dt: float,
+                   stop_left_s: float = math.inf) -> float:
+        """The read speed this tick (m/s) from the shape speed ``v`` (m/s), the last read speed and its rate (m/s^2).
+
+        ``stop_left_s``: the time left of a stop profile in force (`GaitController.stop`), s: the crossing then takes
+        at most `PROFILE_STOP_SHARE` of it (the profile's deceleration is still to come when it starts).
+        """
         previous, lag = self._previous, self._lag
         self._previous = shape_mps
         low, high = self.low_mps, self.high_mps
@@ -101,7 +110,7 @@ class BandSlew:
         # step 3: the lag's ratio to the shape speed decays (u = v rho, rho - 1 = lag / v_previous)
         free = lag * (shape_mps / previous) * math.exp(-BAND_CATCH_UP_PER_S * dt) if previous > 0.0 else 0.0
         move = change + (free - lag)          # the read speed's step if nothing limits it
-        cap = self._cap(read_mps, move > 0.0, shape_mps, change / dt) * dt
+        cap = self._cap(read_mps, move > 0.0, shape_mps, change / dt, stop_left_s) * dt
         limited = move > cap or -move > cap
         if limited:
             move = cap if move > 0.0 else -cap
@@ -115,12 +124,14 @@ class BandSlew:
         self._lag, self._rate = lag, move / dt
         return shape_mps + lag
 
-    def _cap(self, read_mps: float, rising: bool, shape_mps: float, rate: float) -> float:
+    def _cap(self, read_mps: float, rising: bool, shape_mps: float, rate: float, stop_left_s: float) -> float:
         """The read speed's largest rate (m/s^2) at ``read_mps`` moving up (``rising``) or down: steps 1 and 2."""
         low, high = self.low_mps, self.high_mps
         crossing = self.stride_s
         if rate < 0.0 and BAND_STOP_SHARE * shape_mps < crossing * -rate:
             crossing = BAND_STOP_SHARE * shape_mps / -rate
+        if PROFILE_STOP_SHARE * stop_left_s < crossing:
+            crossing = PROFILE_STOP_SHARE * stop_left_s
         inside = (high - low) / crossing
         if low <= read_mps <= high:
             return inside

@@ -444,7 +444,8 @@ class GaitController(ControllerStatus, CarrierInput, EmergencyStop, TableQueries
             shape = min(shape, after)
             gained = min(gained, 0.5 * (before + after) * dt)
         if self._band is not None:      # the walk -> run band: what the table is read at slews through it
-            shape = self._band.read_speed(shape, self._shape, self._shape_rate, dt)
+            left = self._stop[0][-2] - self._stop_elapsed if self._stopping and self._stop is not None else _INF
+            shape = self._band.read_speed(shape, self._shape, self._shape_rate, dt, left)
         return shape, gained
 
     def _settle(self, dt: float) -> float:

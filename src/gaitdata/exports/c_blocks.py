@@ -420,10 +420,12 @@ static void gd_from_stop(gd_controller *c, gd_real dt, gd_reading *r) {
 #: blocks above (the state's functions use it).
 C_BAND = r"""/* ---- the walk -> run band (gaitdata.controller.band.BandSlew): what the table is read at ---- */
 /* The read speed's largest rate (m/s^2) at read, moving up (rising) or down: inside the band its width over a stride
-   (or a share of the time to standing while the carrier slows); approaching it, braking into it. */
-static gd_real gd_band_cap(gd_real read, int rising, gd_real shape, gd_real rate) {
+   (or a share of the time to standing while the carrier slows, or of a stop profile's time left); approaching it,
+   braking into it. */
+static gd_real gd_band_cap(gd_real read, int rising, gd_real shape, gd_real rate, gd_real stop_left) {
     gd_real crossing = GD_BAND_STRIDE_S, inside, distance;
     if (rate < GD_R(0.0) && GD_BAND_STOP_SHARE * shape < crossing * -rate) crossing = GD_BAND_STOP_SHARE * shape / -rate;
+    if (GD_BAND_PROFILE_STOP_SHARE * stop_left < crossing) crossing = GD_BAND_PROFILE_STOP_SHARE * stop_left;
     inside = (GD_BAND_HIGH_MPS - GD_BAND_LOW_MPS) / crossing;
     if (GD_BAND_LOW_MPS <= read && read <= GD_BAND_HIGH_MPS) return inside;
     distance = rising ? GD_BAND_LOW_MPS - read : read - GD_BAND_HIGH_MPS;
@@ -447,7 +449,7 @@ static gd_real gd_band_eased(gd_real move, gd_real last_rate, gd_real dt) {
 
 /* This tick's read speed from the shape speed (m/s): the shape speed itself unless it lags or is near the band. The
    last shape speed, the lag and the read speed's rate are carried exactly (never recovered from the rounded read speed). */
-static gd_real gd_band_read(gd_controller *c, gd_real shape, gd_real dt) {
+static gd_real gd_band_read(gd_controller *c, gd_real shape, gd_real dt, gd_real stop_left) {
     gd_real previous = c->band_previous, lag = c->band_lag, read = c->shape, last_rate, change, free, move, cap;
     int limited;
     c->band_previous = shape;
@@ -461,7 +463,7 @@ static gd_real gd_band_read(gd_controller *c, gd_real shape, gd_real dt) {
     change = shape - previous;
     free = previous > GD_R(0.0) ? lag * (shape / previous) * GD_EXP(-GD_BAND_CATCH_UP_PER_S * dt) : GD_R(0.0);
     move = change + (free - lag);             /* the read speed's step if nothing limits it */
-    cap = gd_band_cap(read, move > GD_R(0.0), shape, change / dt) * dt;
+    cap = gd_band_cap(read, move > GD_R(0.0), shape, change / dt, stop_left) * dt;
     limited = move > cap || -move > cap;
     if (limited) move = move > GD_R(0.0) ? cap : -cap;
     if (limited || lag != GD_R(0.0) || (GD_BAND_LOW_MPS <= read && read <= GD_BAND_HIGH_MPS)) {

@@ -75,6 +75,7 @@ _SOURCE_CONTROLLER = r"""
 #define GD_BAND_HIGH_MPS @BAND_HIGH_MPS@
 #define GD_BAND_STRIDE_S @BAND_STRIDE_S@         /* one stride at the band's top */
 #define GD_BAND_STOP_SHARE @BAND_STOP_SHARE@
+#define GD_BAND_PROFILE_STOP_SHARE @BAND_PROFILE_STOP_SHARE@
 #define GD_BAND_RATE_CHANGE_MPS3 @BAND_RATE_CHANGE_MPS3@
 #define GD_BAND_APPROACH_MPS @BAND_APPROACH_MPS@
 #define GD_BAND_CATCH_UP_PER_S @BAND_CATCH_UP_PER_S@
@@ -353,7 +354,10 @@ static gd_real gd_advance(gd_controller *c, gd_real dt, gd_real estimate, gd_rea
         shape = gd_min(shape, after);
         *gained = gd_min(*gained, GD_R(0.5) * (before + after) * dt);
     }
-    if (GD_BAND && c->config.band_slew) shape = gd_band_read(c, shape, dt);   /* what the table is read at */
+    if (GD_BAND && c->config.band_slew) {     /* what the table is read at: through the band, the read speed */
+        gd_real left = c->stopping && c->stop_nodes > 0 ? c->stop_t[c->stop_nodes - 2] - c->stop_elapsed : GD_INF;
+        shape = gd_band_read(c, shape, dt, left);
+    }
     return shape;
 }
 
@@ -533,6 +537,7 @@ def _constants() -> dict:
         "STOP_DISTANCE_M": real_literal(thresholds.stop_distance_m),
         "ZERO_DWELL_S": real_literal(thresholds.zero_dwell_s),
         "BAND_STOP_SHARE": real_literal(band_module.BAND_STOP_SHARE),
+        "BAND_PROFILE_STOP_SHARE": real_literal(band_module.PROFILE_STOP_SHARE),
         "BAND_RATE_CHANGE_MPS3": real_literal(band_module.BAND_RATE_CHANGE_MPS3),
         "BAND_APPROACH_MPS": real_literal(band_module.BAND_APPROACH_MPS),
         "BAND_CATCH_UP_PER_S": real_literal(band_module.BAND_CATCH_UP_PER_S),
