@@ -20,6 +20,9 @@ from the repository root. One table, a row per figure, each with its target and 
 - offline / online: largest difference through each preset's start and stop and in its
   steady gait; for CPFA also with the planner's look-ahead window (its run weight over time) and
   the controller's tracker each switched off, which separates the two causes at 8 km/h;
+- the walk -> run band (`benchmarks/track_band.py`): braking at 4 m/s^2 from 8 km/h and the start to
+  8 km/h, default adult, 1.80 m adult, 1.154 m child: shoulder and knee peak velocity and acceleration,
+  read at the tracked speed (before) -> with the band's slew (after), the planner's beside them;
 - update time, us per tick (plain and with motor limits);
 - the C controller (`benchmarks/track_c.py`): the compact table's error against the planner and
   its flash (``size`` of a ``gcc -Os`` object), the whole controller's flash, the state, the C
@@ -362,12 +365,13 @@ def offline_cause_rows(ctx: Context) -> list[Row]:
                                                  **options)
         time_s, steady = planned.time_s, phases["steady_s"]
         in_steady = (time_s > steady[0] + 2.0) & (time_s < steady[1] - 0.5)
-        for filter_hz in (5.0, None):
-            controller = GaitController(table=table, speed_filter_hz=filter_hz)
+        for filter_hz, slew in ((5.0, True), (5.0, False), (None, True), (None, False)):
+            controller = GaitController(table=table, speed_filter_hz=filter_hz, band_slew=slew)
             ticks = [controller.update(DT if k else 0.0, speed_mps=float(v)) for k, v in enumerate(planned.speed_mps)]
             difference = np.abs(_angles(ticks) - planned.to_numpy()[:, 3:]).max(axis=1)
             ends, middle = difference[~in_steady].max(), difference[in_steady].max()
-            case = (f"{'window' if window else 'w(v)'}, {'5 Hz' if filter_hz else 'unfiltered'}")
+            case = (f"{'window' if window else 'w(v)'}, {'5 Hz' if filter_hz else 'unfiltered'}"
+                    f"{', band slew' if slew else ''}")
             met = ends <= 1.0 and middle <= 0.05
             rows.append(Row("offline - online, CPFA, planner run weight / controller: start and stop / steady, deg",
                             case, f"{ends:.3f} / {middle:.3f}", "<= 1 / 0.05", met,
@@ -421,8 +425,16 @@ def c_rows(ctx: Context) -> list[Row]:
 
 
 #: The table's rows, in order (append functions returning `Row`s for more).
+def band_rows(ctx: Context) -> list[Row]:
+    """Through the walk -> run band (`benchmarks/track_band.py`): shoulder and knee peaks, before -> after, planner's."""
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    from track_band import band_rows as rows
+
+    return rows(ctx, Row)
+
+
 ROWS = [distance_rows, stop_rows, resume_rows, standstill_rows, emergency_rows, limiter_rows, offline_rows,
-        offline_cause_rows, timing_rows, c_rows]
+        offline_cause_rows, band_rows, timing_rows, c_rows]
 
 
 def figure(ctx: Context, path: Path) -> str:

@@ -476,7 +476,9 @@ def test_at_8_kmh_only_the_look_ahead_and_the_filter_separate_offline_and_online
     through start, steady gait and stop: the table, the phase from distance and the stride rule are
     the planner's inside the band. What separates them by default is those two alone (measured:
     8.28 deg / 0.69 deg steady as they are; 2.73 / 0.185 with w(v) and the 5 Hz tracker, whose
-    32 ms transient at each change of jerk the band's steep blend magnifies; 0.009 / 0.006 here).
+    32 ms transient at each change of jerk the band's steep blend magnifies; 0.009 / 0.006 here). The controller
+    reads the table at the tracked speed here (``band_slew=False``): its default slew through the band is causal,
+    the planner's window is not (`gaitdata.controller.band`).
     """
     preset = next(p for p in presets() if p.name == name)
     profile, phases = preset.profile()
@@ -485,7 +487,7 @@ def test_at_8_kmh_only_the_look_ahead_and_the_filter_separate_offline_and_online
     monkeypatch.setattr(tr.RunWeightSchedule, "run_weight_at", lambda self, time_s, speeds: None)
     planned = tr.plan_trajectory(model, profile, 1000.0, duration_s=phases["duration_s"], **options)
     assert table.plan.transition_mps[0] < preset.speed_mps < table.plan.transition_mps[1]
-    controller = GaitController(table=table, speed_filter_hz=None)
+    controller = GaitController(table=table, speed_filter_hz=None, band_slew=False)
     ticks = [controller.update(DT if k else 0.0, speed_mps=float(v)) for k, v in enumerate(planned.speed_mps)]
     assert np.abs(_angles(ticks) - planned.to_numpy()[:, 3:]).max() <= 0.05
     assert np.abs(planned.phase - np.array([t.phase for t in ticks])).max() <= 2e-4      # cycles

@@ -21,8 +21,10 @@ of `Setpoints.speed_mps`), as a state that follows the tracked shape speed ``v``
 3. **Behind** ``v`` (out of the band or in it), the lag is a ratio ``rho = u / v`` that decays to 1 at
    `BAND_CATCH_UP_PER_S` (``rho <- 1 + (rho - 1) exp(-k dt)``, then ``u = rho v``): as ``v`` goes to 0,
    so does ``u``, so the legs stand with the carrier as before. While ``u`` lags or is in the band,
-   its rate grows by at most `BAND_RATE_CHANGE_MPS3` a second beyond its last (it may fall freely):
-   the catch-up after the band eases in, and the feed-forward velocity (``A_v u'``) stays continuous.
+   its rate grows by at most `BAND_RATE_CHANGE_MPS3` a second beyond its last (it may fall freely;
+   inside the band by at most ``(W / T_c) / (BAND_EASE_SHARE T_c)``, where the angles change steeply
+   with speed): the catch-up after the band eases in, and the feed-forward (``A_v u'``, ``A_v u''``)
+   stays continuous and small.
 4. ``u`` equals ``v`` again (exactly) once both are outside the band within `SNAP_MPS`; ``v == 0``
    reads 0.
 
@@ -39,7 +41,7 @@ from __future__ import annotations
 
 import math
 
-__all__ = ["BandSlew", "BAND_STOP_SHARE", "PROFILE_STOP_SHARE", "BAND_APPROACH_MPS", "BAND_RATE_CHANGE_MPS3", "BAND_CATCH_UP_PER_S",
+__all__ = ["BandSlew", "BAND_STOP_SHARE", "PROFILE_STOP_SHARE", "BAND_EASE_SHARE", "BAND_APPROACH_MPS", "BAND_RATE_CHANGE_MPS3", "BAND_CATCH_UP_PER_S",
            "SNAP_MPS"]
 
 #: The band's crossing takes at most this share of the time to standing at the carrier's deceleration.
@@ -51,6 +53,8 @@ BAND_RATE_CHANGE_MPS3 = 100.0
 #: Within this distance of the band the read speed brakes into it (10 m/s^2, the largest rate the
 #: controller takes for physical, `MAX_ACCEL_MPS2`, brakes to 0 within it at `BAND_RATE_CHANGE_MPS3`), m/s.
 BAND_APPROACH_MPS = 10.0 ** 2 / (2.0 * BAND_RATE_CHANGE_MPS3)
+#: Inside the band the read speed's rate reaches the crossing's within this share of the crossing time at most.
+BAND_EASE_SHARE = 0.25
 #: A lagging read speed's ratio to the shape speed decays to 1 at this rate, 1/s.
 BAND_CATCH_UP_PER_S = 20.0
 #: Outside the band, a read speed this close to the shape speed becomes it, m/s.
@@ -110,12 +114,13 @@ class BandSlew:
         # step 3: the lag's ratio to the shape speed decays (u = v rho, rho - 1 = lag / v_previous)
         free = lag * (shape_mps / previous) * math.exp(-BAND_CATCH_UP_PER_S * dt) if previous > 0.0 else 0.0
         move = change + (free - lag)          # the read speed's step if nothing limits it
-        cap = self._cap(read_mps, move > 0.0, shape_mps, change / dt, stop_left_s) * dt
+        cap, jerk = self._cap(read_mps, move > 0.0, shape_mps, change / dt, stop_left_s)
+        cap *= dt
         limited = move > cap or -move > cap
         if limited:
             move = cap if move > 0.0 else -cap
         if limited or lag != 0.0 or low <= read_mps <= high:
-            eased = _eased(move, last_rate, dt)
+            eased = _eased(move, last_rate, jerk * dt, dt)
             limited = limited or eased != move
             move = eased
         lag = (lag - change) + move if limited else free
@@ -124,8 +129,10 @@ class BandSlew:
         self._lag, self._rate = lag, move / dt
         return shape_mps + lag
 
-    def _cap(self, read_mps: float, rising: bool, shape_mps: float, rate: float, stop_left_s: float) -> float:
-        """The read speed's largest rate (m/s^2) at ``read_mps`` moving up (``rising``) or down: steps 1 and 2."""
+    def _cap(self, read_mps: float, rising: bool, shape_mps: float, rate: float,
+             stop_left_s: float) -> tuple[float, float]:
+        """The read speed's largest rate (m/s^2) at ``read_mps`` moving up (``rising``) or down, and how fast its rate
+        may grow there (m/s^3): steps 1-3."""
         low, high = self.low_mps, self.high_mps
         crossing = self.stride_s
         if rate < 0.0 and BAND_STOP_SHARE * shape_mps < crossing * -rate:
@@ -134,16 +141,15 @@ class BandSlew:
             crossing = PROFILE_STOP_SHARE * stop_left_s
         inside = (high - low) / crossing
         if low <= read_mps <= high:
-            return inside
+            return inside, min(BAND_RATE_CHANGE_MPS3, inside / (BAND_EASE_SHARE * crossing))
         distance = low - read_mps if rising else read_mps - high
         if distance <= 0.0 or distance >= BAND_APPROACH_MPS:
-            return math.inf
-        return math.sqrt(inside * inside + 2.0 * BAND_RATE_CHANGE_MPS3 * distance)
+            return math.inf, BAND_RATE_CHANGE_MPS3
+        return math.sqrt(inside * inside + 2.0 * BAND_RATE_CHANGE_MPS3 * distance), BAND_RATE_CHANGE_MPS3
 
 
-def _eased(move: float, last_rate: float, dt: float) -> float:
-    """Step 3's easing of a step (m/s): its rate grows by at most `BAND_RATE_CHANGE_MPS3` dt beyond the last (m/s^2)."""
-    step = BAND_RATE_CHANGE_MPS3 * dt
+def _eased(move: float, last_rate: float, step: float, dt: float) -> float:
+    """Step 3's easing of a step (m/s): its rate grows by at most ``step`` (m/s^2) beyond the last (m/s^2)."""
     rate = move / dt
     if rate < 0.0 and rate < min(last_rate, 0.0) - step:
         return dt * (min(last_rate, 0.0) - step)

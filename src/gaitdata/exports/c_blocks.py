@@ -422,12 +422,16 @@ C_BAND = r"""/* ---- the walk -> run band (gaitdata.controller.band.BandSlew): w
 /* The read speed's largest rate (m/s^2) at read, moving up (rising) or down: inside the band its width over a stride
    (or a share of the time to standing while the carrier slows, or of a stop profile's time left); approaching it,
    braking into it. */
-static gd_real gd_band_cap(gd_real read, int rising, gd_real shape, gd_real rate, gd_real stop_left) {
+static gd_real gd_band_cap(gd_real read, int rising, gd_real shape, gd_real rate, gd_real stop_left, gd_real *jerk) {
     gd_real crossing = GD_BAND_STRIDE_S, inside, distance;
     if (rate < GD_R(0.0) && GD_BAND_STOP_SHARE * shape < crossing * -rate) crossing = GD_BAND_STOP_SHARE * shape / -rate;
     if (GD_BAND_PROFILE_STOP_SHARE * stop_left < crossing) crossing = GD_BAND_PROFILE_STOP_SHARE * stop_left;
     inside = (GD_BAND_HIGH_MPS - GD_BAND_LOW_MPS) / crossing;
-    if (GD_BAND_LOW_MPS <= read && read <= GD_BAND_HIGH_MPS) return inside;
+    *jerk = GD_BAND_RATE_CHANGE_MPS3;
+    if (GD_BAND_LOW_MPS <= read && read <= GD_BAND_HIGH_MPS) {
+        *jerk = gd_min(GD_BAND_RATE_CHANGE_MPS3, inside / (GD_BAND_EASE_SHARE * crossing));
+        return inside;
+    }
     distance = rising ? GD_BAND_LOW_MPS - read : read - GD_BAND_HIGH_MPS;
     if (distance <= GD_R(0.0) || distance >= GD_BAND_APPROACH_MPS) return GD_INF;
     return GD_SQRT(inside * inside + GD_R(2.0) * GD_BAND_RATE_CHANGE_MPS3 * distance);
@@ -439,9 +443,9 @@ static void gd_band_reset(gd_controller *c, gd_real speed) {
     c->band_lag = c->band_rate = GD_R(0.0);
 }
 
-/* A step of the read speed (m/s) whose rate grows by at most GD_BAND_RATE_CHANGE_MPS3 dt beyond the last (m/s^2). */
-static gd_real gd_band_eased(gd_real move, gd_real last_rate, gd_real dt) {
-    gd_real step = GD_BAND_RATE_CHANGE_MPS3 * dt, rate = move / dt;
+/* A step of the read speed (m/s) whose rate grows by at most step (m/s^2) beyond the last (m/s^2). */
+static gd_real gd_band_eased(gd_real move, gd_real last_rate, gd_real step, gd_real dt) {
+    gd_real rate = move / dt;
     if (rate < GD_R(0.0) && rate < gd_min(last_rate, GD_R(0.0)) - step) return dt * (gd_min(last_rate, GD_R(0.0)) - step);
     if (rate > GD_R(0.0) && rate > gd_max(last_rate, GD_R(0.0)) + step) return dt * (gd_max(last_rate, GD_R(0.0)) + step);
     return move;
@@ -450,7 +454,7 @@ static gd_real gd_band_eased(gd_real move, gd_real last_rate, gd_real dt) {
 /* This tick's read speed from the shape speed (m/s): the shape speed itself unless it lags or is near the band. The
    last shape speed, the lag and the read speed's rate are carried exactly (never recovered from the rounded read speed). */
 static gd_real gd_band_read(gd_controller *c, gd_real shape, gd_real dt, gd_real stop_left) {
-    gd_real previous = c->band_previous, lag = c->band_lag, read = c->shape, last_rate, change, free, move, cap;
+    gd_real previous = c->band_previous, lag = c->band_lag, read = c->shape, last_rate, change, free, move, cap, jerk;
     int limited;
     c->band_previous = shape;
     if (lag == GD_R(0.0) && (shape < GD_BAND_LOW_MPS - GD_BAND_APPROACH_MPS
@@ -463,11 +467,11 @@ static gd_real gd_band_read(gd_controller *c, gd_real shape, gd_real dt, gd_real
     change = shape - previous;
     free = previous > GD_R(0.0) ? lag * (shape / previous) * GD_EXP(-GD_BAND_CATCH_UP_PER_S * dt) : GD_R(0.0);
     move = change + (free - lag);             /* the read speed's step if nothing limits it */
-    cap = gd_band_cap(read, move > GD_R(0.0), shape, change / dt, stop_left) * dt;
+    cap = gd_band_cap(read, move > GD_R(0.0), shape, change / dt, stop_left, &jerk) * dt;
     limited = move > cap || -move > cap;
     if (limited) move = move > GD_R(0.0) ? cap : -cap;
     if (limited || lag != GD_R(0.0) || (GD_BAND_LOW_MPS <= read && read <= GD_BAND_HIGH_MPS)) {
-        gd_real eased = gd_band_eased(move, last_rate, dt);
+        gd_real eased = gd_band_eased(move, last_rate, jerk * dt, dt);
         limited = limited || eased != move;
         move = eased;
     }

@@ -76,6 +76,7 @@ _SOURCE_CONTROLLER = r"""
 #define GD_BAND_STRIDE_S @BAND_STRIDE_S@         /* one stride at the band's top */
 #define GD_BAND_STOP_SHARE @BAND_STOP_SHARE@
 #define GD_BAND_PROFILE_STOP_SHARE @BAND_PROFILE_STOP_SHARE@
+#define GD_BAND_EASE_SHARE @BAND_EASE_SHARE@
 #define GD_BAND_RATE_CHANGE_MPS3 @BAND_RATE_CHANGE_MPS3@
 #define GD_BAND_APPROACH_MPS @BAND_APPROACH_MPS@
 #define GD_BAND_CATCH_UP_PER_S @BAND_CATCH_UP_PER_S@
@@ -538,6 +539,7 @@ def _constants() -> dict:
         "ZERO_DWELL_S": real_literal(thresholds.zero_dwell_s),
         "BAND_STOP_SHARE": real_literal(band_module.BAND_STOP_SHARE),
         "BAND_PROFILE_STOP_SHARE": real_literal(band_module.PROFILE_STOP_SHARE),
+        "BAND_EASE_SHARE": real_literal(band_module.BAND_EASE_SHARE),
         "BAND_RATE_CHANGE_MPS3": real_literal(band_module.BAND_RATE_CHANGE_MPS3),
         "BAND_APPROACH_MPS": real_literal(band_module.BAND_APPROACH_MPS),
         "BAND_CATCH_UP_PER_S": real_literal(band_module.BAND_CATCH_UP_PER_S),
