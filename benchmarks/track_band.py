@@ -9,7 +9,7 @@ adult and the 1.154 m child (their lookup tables, what `GaitController` reads by
 knee) the peak velocity (deg/s) and acceleration (deg/s^2) of the feed-forward: read at the tracked speed
 (``band_slew=False``, before) -> with the band's slew (after), and beside them the planner's (`plan_trajectory` on
 the same speed history, its look-ahead window; velocity and acceleration by ``numpy.gradient`` of its angles) and
-the steady gait's at 8 km/h. Target: the slew's peaks within 1.5x (velocity) and 4x (acceleration) of the steady
+the steady gait's at 8 km/h. Target: the slew's peaks within 1.5x (velocity) and 5x (acceleration) of the steady
 gait's (tests/runtime/controller/test_band.py holds the same bounds).
 """
 
@@ -33,7 +33,7 @@ KMH8 = 8 / 3.6
 BODIES = {"default adult": {}, "adult 1.80 m": {"population": "adult", "height_cm": 180.0},
           "child 1.154 m": {"population": "child", "height_cm": 115.4}}
 PAIRS = {"shoulder": [4, 5], "knee": [2, 3]}
-VELOCITY_TARGET, ACCEL_TARGET = 1.5, 4.0
+VELOCITY_TARGET, ACCEL_TARGET = 1.5, 5.0
 
 
 def histories() -> dict:

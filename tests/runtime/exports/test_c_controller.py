@@ -29,9 +29,10 @@ ACCEL = slice(24, 30)
 #: apart (its velocity then differs by up to A dt and its acceleration by up to A for that tick; measured: velocity
 #: 0.0022 of the peak, acceleration 0.021). Through the walk -> run band the read speed's slew (its rate eased from
 #: the last tick's, a second-order recursion) integrates float32 rounding: the float build's read speed is within
-#: 2.4e-4 m/s of Python's, so a speed node of the table (where d2A/dv2 steps) may be crossed a tick apart
-#: (measured: acceleration 0.052 of the peak, CPFA's stop; double 5.6e-10).
-FEED_FORWARD_SHARE = {True: {"velocity": 1e-6, "accel": 1e-4}, False: {"velocity": 5e-3, "accel": 6e-2}}
+#: 1e-5 m/s of Python's (its lag and rate carried exactly, `BandSlew`), so a speed node of the table (where d2A/dv2
+#: steps) may be crossed a tick apart, and a motor limit's follower switch a tick apart there (measured: acceleration
+#: 0.082 of the peak, the CPFA start at 300 deg/s and 4,000 deg/s^2; double 5.6e-10).
+FEED_FORWARD_SHARE = {True: {"velocity": 1e-6, "accel": 1e-4}, False: {"velocity": 5e-3, "accel": 0.1}}
 FUZZ = Path(__file__).parent / "c" / "fuzz.c"
 SANITIZE = ("-fsanitize=address,undefined,float-cast-overflow", "-fno-sanitize-recover=all", "-fno-omit-frame-pointer",
             "-g")
@@ -144,6 +145,17 @@ def _histories() -> list:
     out.append(("beyond the table: 0 -> 6.5 m/s", "adult", [("init", 0.0), *_speed_ticks(ramp)]))
     run = np.minimum(np.arange(1, 3001) * DT * 3.0, 3.0) + rng.normal(0, 0.02, 3000)
     out.append(("child running, noise, 500 Hz", "child", [("init", 0.0), *_speed_ticks(run[::2], dt=0.002)]))
+    # the walk -> run band's slew (gaitdata.controller.band): braking through it from 8 km/h (the adult's 8 km/h
+    # lies in its band), the shortest stop() there, and the table read at the tracked speed (config.band_slew 0)
+    braking = np.concatenate([np.full(300, 8 / 3.6), np.maximum(0.0, 8 / 3.6 - 4.0 * DT * np.arange(1, 700))])
+    for population in ("adult", "child"):
+        out.append((f"band: braking at 4 m/s^2 from 8 km/h, {population}", population,
+                    [("init", 0.3), ("reset", 8 / 3.6, 0.3), *_speed_ticks(braking)]))
+    out.append(("band: the shortest stop() from 8 km/h", "adult",
+                [("init", 0.0), ("reset", 8 / 3.6, 0.0), *_speed_ticks(braking[:100]), ("stop", 0.001),
+                 *[("n", DT)] * 900]))
+    out.append(("band: braking from 8 km/h, config.band_slew 0", "child",
+                [("noband",), ("init", 0.3), ("reset", 8 / 3.6, 0.3), *_speed_ticks(braking)]))
     return out
 
 

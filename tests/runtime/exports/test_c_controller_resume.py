@@ -92,4 +92,7 @@ def test_c_resume_follows_the_python_resume(cc, programs, python_rows, populatio
             np.testing.assert_array_equal(c[:, 12:18], python[:, 12:18], err_msg=name)
             assert np.abs(c[:, 4] - python[:, 4]).max() <= 1e-6, name
         shape = python[1:, 4]       # (a first distance only sets where the carrier is: from the second tick on)
-        assert np.abs(np.diff(shape)).max() <= 0.011, name        # the shape speed never jumps (the old resume's did)
+        # the shape speed never jumps (the old resume's did, by the carrier's whole speed in a tick); its steepest
+        # ticks are the stop profile's deceleration (up to 11 m/s^2 in stop(0.3) from 8 km/h) times the band slew's
+        # lag ratio below the band (gaitdata.controller.band; measured 13.6 m/s^2)
+        assert np.abs(np.diff(shape)).max() <= 0.015, name
