@@ -426,7 +426,7 @@ def c_rows(ctx: Context) -> list[Row]:
 
 #: The table's rows, in order (append functions returning `Row`s for more).
 def band_rows(ctx: Context) -> list[Row]:
-    """Through the walk -> run band (`benchmarks/track_band.py`): shoulder and knee peaks, before -> after, planner's."""
+    """Through the walk -> run band (`benchmarks/track_band.py`): shoulder and knee peaks, before -> after."""
     sys.path.insert(0, str(Path(__file__).resolve().parent))
     from track_band import band_rows as rows
 

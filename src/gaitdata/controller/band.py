@@ -6,8 +6,9 @@ wide. Read at the tracked speed, braking at 4 m/s^2 from 8 km/h crosses it in 30
 changes within that, and the shoulder swings at 1,500-2,100 deg/s (steady gait 165-306). The
 offline planner spreads the change over a stride with a window centred on the crossing; a
 controller cannot look ahead, and its table has no run weight of its own (that would need a table
-in speed *and* weight across the band and below it, where a lagging weight still holds running). So `BandSlew` keeps what the table is read at, the **read speed** ``u`` (the shape speed
-of `Setpoints.speed_mps`), as a state that follows the tracked shape speed ``v`` causally:
+in speed *and* weight across the band and below it, where a lagging weight still holds running).
+So `BandSlew` keeps what the table is read at, the **read speed** ``u`` (the shape speed of
+`Setpoints.speed_mps`), as a state that follows the tracked shape speed ``v`` causally:
 
 1. **Inside the band** ``u`` moves at most at ``W / T_c`` (m/s^2), ``W`` the band's width and
    ``T_c = min(T, BAND_STOP_SHARE v / -v')``: ``T`` one stride at the band's top (as the planner's
@@ -41,7 +42,8 @@ from __future__ import annotations
 
 import math
 
-__all__ = ["BandSlew", "BAND_STOP_SHARE", "PROFILE_STOP_SHARE", "BAND_EASE_SHARE", "BAND_APPROACH_MPS", "BAND_RATE_CHANGE_MPS3", "BAND_CATCH_UP_PER_S",
+__all__ = ["BandSlew", "BAND_STOP_SHARE", "PROFILE_STOP_SHARE", "BAND_EASE_SHARE", "BAND_APPROACH_MPS",
+           "BAND_RATE_CHANGE_MPS3", "BAND_CATCH_UP_PER_S",
            "SNAP_MPS"]
 
 #: The band's crossing takes at most this share of the time to standing at the carrier's deceleration.
@@ -131,8 +133,7 @@ class BandSlew:
 
     def _cap(self, read_mps: float, rising: bool, shape_mps: float, rate: float,
              stop_left_s: float) -> tuple[float, float]:
-        """The read speed's largest rate (m/s^2) at ``read_mps`` moving up (``rising``) or down, and how fast its rate
-        may grow there (m/s^3): steps 1-3."""
+        """The read speed's largest rate (m/s^2) at ``read_mps`` moving up or down, how fast it may grow (m/s^3)."""
         low, high = self.low_mps, self.high_mps
         crossing = self.stride_s
         if rate < 0.0 and BAND_STOP_SHARE * shape_mps < crossing * -rate:

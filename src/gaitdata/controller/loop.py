@@ -86,6 +86,7 @@ from ..trajectory.output import JOINTS
 from ..trajectory.profiles import MAX_ACCEL_MPS2
 from ..trajectory.request import PlanRequest
 from ..trajectory.stop import shortest_stop_s, stop_profile
+from .band import BandSlew
 from .drive import MotorSetpoints, joint_map_of, motor_setpoints
 from .emergency import (
     INNER_HIGH_DEG,
@@ -94,7 +95,6 @@ from .emergency import (
     EmergencyStop,
     keep_in_range,
 )
-from .band import BandSlew
 from .feedforward import target_motion
 from .inputs import (
     DISTANCE_JUMP_M,

@@ -424,7 +424,9 @@ C_BAND = r"""/* ---- the walk -> run band (gaitdata.controller.band.BandSlew): w
    braking into it. */
 static gd_real gd_band_cap(gd_real read, int rising, gd_real shape, gd_real rate, gd_real stop_left, gd_real *jerk) {
     gd_real crossing = GD_BAND_STRIDE_S, inside, distance;
-    if (rate < GD_R(0.0) && GD_BAND_STOP_SHARE * shape < crossing * -rate) crossing = GD_BAND_STOP_SHARE * shape / -rate;
+    if (rate < GD_R(0.0) && GD_BAND_STOP_SHARE * shape < crossing * -rate) {
+        crossing = GD_BAND_STOP_SHARE * shape / -rate;
+    }
     if (GD_BAND_PROFILE_STOP_SHARE * stop_left < crossing) crossing = GD_BAND_PROFILE_STOP_SHARE * stop_left;
     inside = (GD_BAND_HIGH_MPS - GD_BAND_LOW_MPS) / crossing;
     *jerk = GD_BAND_RATE_CHANGE_MPS3;
@@ -446,13 +448,14 @@ static void gd_band_reset(gd_controller *c, gd_real speed) {
 /* A step of the read speed (m/s) whose rate grows by at most step (m/s^2) beyond the last (m/s^2). */
 static gd_real gd_band_eased(gd_real move, gd_real last_rate, gd_real step, gd_real dt) {
     gd_real rate = move / dt;
-    if (rate < GD_R(0.0) && rate < gd_min(last_rate, GD_R(0.0)) - step) return dt * (gd_min(last_rate, GD_R(0.0)) - step);
-    if (rate > GD_R(0.0) && rate > gd_max(last_rate, GD_R(0.0)) + step) return dt * (gd_max(last_rate, GD_R(0.0)) + step);
+    gd_real falling = gd_min(last_rate, GD_R(0.0)) - step, rising = gd_max(last_rate, GD_R(0.0)) + step;
+    if (rate < GD_R(0.0) && rate < falling) return dt * falling;
+    if (rate > GD_R(0.0) && rate > rising) return dt * rising;
     return move;
 }
 
 /* This tick's read speed from the shape speed (m/s): the shape speed itself unless it lags or is near the band. The
-   last shape speed, the lag and the read speed's rate are carried exactly (never recovered from the rounded read speed). */
+   last shape speed, the lag and the read speed's rate are carried exactly (never from the rounded read speed). */
 static gd_real gd_band_read(gd_controller *c, gd_real shape, gd_real dt, gd_real stop_left) {
     gd_real previous = c->band_previous, lag = c->band_lag, read = c->shape, last_rate, change, free, move, cap, jerk;
     int limited;

@@ -284,7 +284,8 @@ int gd_reset(gd_controller *c, gd_real speed_mps, gd_real phase) {
 }
 
 gd_real gd_stop(gd_controller *c, gd_real stop_time_s) {
-    gd_real v0 = c->shape, a0 = c->config.speed_filter_hz > GD_R(0.0) ? c->trk_a : GD_R(0.0), frequency, shortest, length;
+    gd_real v0 = c->shape, frequency, shortest, length;
+    gd_real a0 = c->config.speed_filter_hz > GD_R(0.0) ? c->trk_a : GD_R(0.0);
     a0 = v0 > GD_R(0.0) ? gd_min(gd_max(a0, -GD_MAX_ACCEL_MPS2), GD_MAX_ACCEL_MPS2) : GD_R(0.0);
     frequency = gd_table_stride_frequency_hz(v0);
     shortest = gd_shortest_stop_s(v0, a0);
@@ -319,7 +320,7 @@ static gd_real gd_settle(gd_controller *c, gd_real dt) {
     return c->settle_from * (GD_R(1.0) - gd_smoothstep(c->since_stop / GD_SETTLE_S));
 }
 
-/* Steps 5 and 6: the shape speed (the read speed, through the walk -> run band), the legs' distance gained (*gained). */
+/* Steps 5 and 6: the shape speed (the read speed through the walk -> run band), the legs' gain (*gained, m). */
 static gd_real gd_advance(gd_controller *c, gd_real dt, gd_real estimate, gd_real tracked, gd_real *gained) {
     gd_real shape, fresh;
     int resuming;
@@ -497,10 +498,11 @@ int gd_update_distance(gd_controller *c, gd_real dt_s, gd_real distance_m, gd_se
 int gd_update(gd_controller *c, gd_real dt_s, gd_setpoints *out) { return gd_tick(c, dt_s, 0, GD_R(0.0), out); }
 """
 
-#: The whole source part: the tracker, detector, follower and stop profile (`C_BLOCKS`) and the emergency stop
-#: (`C_EMERGENCY`, `gaitdata.exports.c_blocks`) in their places.
-_SOURCE_CONTROLLER = _SOURCE_CONTROLLER.replace("@BLOCKS@", C_BLOCKS + C_BAND, 1).replace("@EMERGENCY@", C_EMERGENCY, 1).replace(
-    "@READINGS@", C_READINGS, 1)
+#: The whole source part: the tracker, detector, follower and stop profile (`C_BLOCKS`), the band's read speed
+#: (`C_BAND`), the emergency stop (`C_EMERGENCY`) and the input's readings (`C_READINGS`, all
+#: `gaitdata.exports.c_blocks`) in their places.
+_SOURCE_CONTROLLER = (_SOURCE_CONTROLLER.replace("@BLOCKS@", C_BLOCKS + C_BAND, 1)
+                      .replace("@EMERGENCY@", C_EMERGENCY, 1).replace("@READINGS@", C_READINGS, 1))
 
 
 def real_literal(value: float) -> str:
