@@ -67,14 +67,15 @@ def _resumed_after_standing(table, speed: float) -> GaitController:
     return controller
 
 
-def _resume(table, kmh: int, phase: float, *, during_stop_s: float | None = None) -> tuple[np.ndarray, int]:
+def _resume(table, kmh: int, phase: float, *, during_stop_s: float | None = None,
+            band_slew: bool = True) -> tuple[np.ndarray, int]:
     """A carrier steady at the speed, stop(), resume() once standing (or ``during_stop_s`` into the stop).
 
     Returns every tick's row (angles, shape speed, phase, legs' and carrier's distance, feed-forward
     velocities) and the index of the first tick after the resume.
     """
     speed = KMH[kmh]
-    controller = GaitController(table=table, start_phase=phase)
+    controller = GaitController(table=table, start_phase=phase, band_slew=band_slew)
     controller.reset(speed_mps=speed)
     rows: list = []
     _record(controller, speed, 50, rows)
@@ -106,6 +107,28 @@ def runs(tables):
     return run
 
 
+@pytest.fixture(scope="module")
+def rule_runs(tables, runs):
+    """``rule_runs(population, kmh)``: as `runs`, the table read at the shape speed (``band_slew=False``).
+
+    The resume's own rule (its shape speed, the legs' gain, its slope's fade): at 8 km/h the easing crosses the
+    walk -> run band, where the read speed slews (`gaitdata.controller.band`, tests/runtime/controller/test_band.py);
+    at 5 km/h the band is far and the runs are `runs`' bit for bit (benchmarks/band_digests.py).
+    """
+    kept = {}
+
+    def run(population: str, kmh: int):
+        if kmh == 5:
+            return runs(population, kmh)
+        if (population, kmh) not in kept:
+            table = tables[population]
+            kept[population, kmh] = (None, [_resume(table, kmh, p, band_slew=False) for p in PHASES],
+                                     [_resume(table, kmh, p, during_stop_s=d, band_slew=False)
+                                      for p, d in ((0.0, 0.05), (0.5, 0.15))])
+        return kept[population, kmh]
+    return run
+
+
 @pytest.mark.parametrize("population, kmh", CASES)
 def test_a_resume_after_the_stop_moves_the_joints_no_faster_than_a_start(runs, population, kmh):
     """Stood after stop(), the carrier at 5 or 8 km/h: resume()'s peak joint velocities within a start's (+1 %)."""
@@ -116,14 +139,20 @@ def test_a_resume_after_the_stop_moves_the_joints_no_faster_than_a_start(runs, p
 
 
 @pytest.mark.parametrize("population, kmh", CASES)
-def test_a_resume_during_the_stop_is_continuous(runs, population, kmh):
+def test_a_resume_during_the_stop_is_continuous(runs, rule_runs, population, kmh):
     """resume() 0.05 / 0.15 s into a stop: the shape speed moves <= MAX_ACCEL_MPS2 dt a tick, joints within a start's.
 
     The feed-forward velocity changes across the resume by at most 1.5x its largest tick-to-tick
     change before it (steady gait and stop): the slope of the shape speed is continuous too. (Without
-    the slope's fade, `SLOPE_FADE_S`, it stepped by up to 201 deg/s, 11x, in the resume's tick.)
+    the slope's fade, `SLOPE_FADE_S`, it stepped by up to 201 deg/s, 11x, in the resume's tick.) The rule's
+    runs (`rule_runs`); the peaks against a start's with the band's slew as well (within 1.05x: at 8 km/h the stop
+    and the easing cross the walk -> run band, where the adult's shoulder peaks at 1.03x a start's; without the slew
+    both were 2-3x higher, the start's 471-615 deg/s).
     """
-    start, _, during = runs(population, kmh)
+    start, _, slewed = runs(population, kmh)
+    for rows, resumed in slewed:
+        assert (_pair_peaks(rows[resumed - 1:, :6]) <= (1.01 if kmh == 5 else 1.05) * start).all()
+    _, _, during = rule_runs(population, kmh)
     for rows, resumed in during:
         shape = rows[:, 6]
         assert shape[resumed - 1] > 0.5 * KMH[kmh]               # the stop was under way
@@ -134,10 +163,10 @@ def test_a_resume_during_the_stop_is_continuous(runs, population, kmh):
 
 
 @pytest.mark.parametrize("population, kmh", CASES)
-def test_the_legs_walk_at_the_shape_speed_while_it_eases_then_follow_the_carrier(runs, population, kmh):
+def test_the_legs_walk_at_the_shape_speed_while_it_eases_then_follow_the_carrier(rule_runs, population, kmh):
     """While easing, the legs' distance gains the shape speed's trapezoid; after it, the carrier's (gap within 1 mm)."""
     speed = KMH[kmh]
-    _, after_stop, during = runs(population, kmh)
+    _, after_stop, during = rule_runs(population, kmh)
     for rows, resumed in after_stop + during:
         shape, legs, carrier = rows[:, 6], rows[:, 8], rows[:, 9]
         eased = resumed + np.flatnonzero(shape[resumed:] < speed - 1e-9)
@@ -150,10 +179,10 @@ def test_the_legs_walk_at_the_shape_speed_while_it_eases_then_follow_the_carrier
 
 
 @pytest.mark.parametrize("population, kmh", CASES)
-def test_a_resume_from_standing_is_a_whole_start(runs, population, kmh):
+def test_a_resume_from_standing_is_a_whole_start(rule_runs, population, kmh):
     """Stood, the carrier steady: the shape speed is v smoothstep(t A / v), reaching v after v / A (A: RESUME_ACCEL)."""
     speed = KMH[kmh]
-    _, after_stop, _ = runs(population, kmh)
+    _, after_stop, _ = rule_runs(population, kmh)
     rows, resumed = after_stop[0]
     assert rows[resumed - 1, 6] == 0.0 and (rows[resumed - 1, :6] == 0.0).all()     # standing
     t = np.arange(1, len(rows) - resumed + 1) * DT

@@ -320,6 +320,8 @@ class GaitController(ControllerStatus, CarrierInput, EmergencyStop, TableQueries
         self._stop_elapsed = 0.0
         self._stopping = True
         self._resume.end()
+        if self._band is not None:      # the stop profile starts at the read speed: no lag behind it
+            self._band.reset(v0)
         return length
 
     def resume(self) -> None:
@@ -333,6 +335,8 @@ class GaitController(ControllerStatus, CarrierInput, EmergencyStop, TableQueries
         if self._stopping:
             self._stopping = False
             self._resume.begin(self._shape, self._shape_rate)
+            if self._band is not None:      # the easing starts at the read speed: no lag behind it
+                self._band.reset(self._shape)
 
     # -- one tick ------------------------------------------------------------------------------
     def update(self, dt_s: float, speed_mps: float | None = None, distance_m: float | None = None) -> Setpoints:
@@ -435,8 +439,6 @@ class GaitController(ControllerStatus, CarrierInput, EmergencyStop, TableQueries
             new = tracked
         gained = new - self._legs if new > self._legs else 0.0
         self._legs += gained
-        if resuming:        # the legs walk at the eased shape speed (the gait's cadence), as in a start
-            gained = min(gained, 0.5 * (self._shape + shape) * dt)
         if self._stopping:
             before = self._stop_speed()
             self._stop_elapsed += dt
@@ -446,6 +448,8 @@ class GaitController(ControllerStatus, CarrierInput, EmergencyStop, TableQueries
         if self._band is not None:      # the walk -> run band: what the table is read at slews through it
             left = self._stop[0][-2] - self._stop_elapsed if self._stopping and self._stop is not None else _INF
             shape = self._band.read_speed(shape, self._shape, self._shape_rate, dt, left)
+        if resuming:        # the legs walk at the eased (read) speed, the gait's cadence, as in a start
+            gained = min(gained, 0.5 * (self._shape + shape) * dt)
         return shape, gained
 
     def _settle(self, dt: float) -> float:

@@ -234,6 +234,7 @@ void gd_resume(gd_controller *c) {
     c->resume_from = c->shape;
     c->resume_slope = c->shape_rate;
     c->resume_x = c->resume_rate = GD_R(0.0);
+    gd_band_reset(c, c->shape);     /* the easing starts at the read speed: no lag behind it */
 }
 
 /* ResumeEasing.shape_mps: the shape speed of a tick of the resume, from the clipped tracked speed. */
@@ -416,8 +417,8 @@ static void gd_from_stop(gd_controller *c, gd_real dt, gd_reading *r) {
 
 """
 
-#: The read speed through the walk -> run band (``gd_band_read``, `gaitdata.controller.band.BandSlew`), after the
-#: blocks above (the state's functions use it).
+#: The read speed through the walk -> run band (``gd_band_read``, `gaitdata.controller.band.BandSlew`), before
+#: `C_BLOCKS` (its ``gd_resume`` and the state's functions use it).
 C_BAND = r"""/* ---- the walk -> run band (gaitdata.controller.band.BandSlew): what the table is read at ---- */
 /* The read speed's largest rate (m/s^2) at read, moving up (rising) or down: inside the band its width over a stride
    (or a share of the time to standing while the carrier slows, or of a stop profile's time left); approaching it,

@@ -309,6 +309,7 @@ gd_real gd_stop(gd_controller *c, gd_real stop_time_s) {
     c->stop_elapsed = GD_R(0.0);
     c->stopping = 1;
     gd_resume_end(c);
+    gd_band_reset(c, v0);     /* the stop profile starts at the read speed: no lag behind it */
     return length;
 }
 
@@ -348,7 +349,6 @@ static gd_real gd_advance(gd_controller *c, gd_real dt, gd_real estimate, gd_rea
     }
     *gained = fresh > c->legs_offset ? fresh - c->legs_offset : GD_R(0.0);
     c->legs_offset += *gained;
-    if (resuming) *gained = gd_min(*gained, GD_R(0.5) * (c->shape + shape) * dt);   /* the legs at the shape speed */
     if (c->stopping) {
         gd_real before = gd_stop_speed(c), after;
         c->stop_elapsed += dt;
@@ -360,6 +360,7 @@ static gd_real gd_advance(gd_controller *c, gd_real dt, gd_real estimate, gd_rea
         gd_real left = c->stopping && c->stop_nodes > 0 ? c->stop_t[c->stop_nodes - 2] - c->stop_elapsed : GD_INF;
         shape = gd_band_read(c, shape, dt, left);
     }
+    if (resuming) *gained = gd_min(*gained, GD_R(0.5) * (c->shape + shape) * dt);   /* the legs at the (read) speed */
     return shape;
 }
 
@@ -498,10 +499,10 @@ int gd_update_distance(gd_controller *c, gd_real dt_s, gd_real distance_m, gd_se
 int gd_update(gd_controller *c, gd_real dt_s, gd_setpoints *out) { return gd_tick(c, dt_s, 0, GD_R(0.0), out); }
 """
 
-#: The whole source part: the tracker, detector, follower and stop profile (`C_BLOCKS`), the band's read speed
-#: (`C_BAND`), the emergency stop (`C_EMERGENCY`) and the input's readings (`C_READINGS`, all
+#: The whole source part: the band's read speed (`C_BAND`), the tracker, detector, follower and stop profile
+#: (`C_BLOCKS`), the emergency stop (`C_EMERGENCY`) and the input's readings (`C_READINGS`, all
 #: `gaitdata.exports.c_blocks`) in their places.
-_SOURCE_CONTROLLER = (_SOURCE_CONTROLLER.replace("@BLOCKS@", C_BLOCKS + C_BAND, 1)
+_SOURCE_CONTROLLER = (_SOURCE_CONTROLLER.replace("@BLOCKS@", C_BAND + C_BLOCKS, 1)
                       .replace("@EMERGENCY@", C_EMERGENCY, 1).replace("@READINGS@", C_READINGS, 1))
 
 
