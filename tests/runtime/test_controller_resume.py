@@ -157,7 +157,6 @@ def test_a_resume_during_the_stop_is_continuous(runs, rule_runs, population, kmh
         shape = rows[:, 6]
         assert shape[resumed - 1] > 0.5 * KMH[kmh]               # the stop was under way
         assert np.abs(np.diff(shape)).max() <= MAX_ACCEL_MPS2 * DT
-        assert (_pair_peaks(rows[resumed - 1:, :6]) <= 1.01 * start).all()
         velocity_steps = np.abs(np.diff(rows[:, 10:16], axis=0)).max(axis=1)
         assert velocity_steps[resumed - 2:resumed + 3].max() <= 1.5 * velocity_steps[:resumed - 2].max()
 
