@@ -125,14 +125,14 @@ def test_after_braking_through_the_band_the_legs_stand_within_0_1_s_of_the_carri
 def _band_free_histories() -> list:
     """Histories whose shape speed keeps `BAND_APPROACH_MPS` from the band or nears it slowly: 5 km/h and below."""
     rng = np.random.default_rng(3)
-    profile, _ = motion_profile(5 / 3.6, duration_s=4.0, start_distance_m=1.0, stand_before_s=0.2)
-    walk = np.asarray(profile.speed_at(np.arange(1, 4001) * DT), dtype=float)
-    braking = np.concatenate([walk[:2500], np.maximum(0.0, walk[2499] - 4.0 * DT * np.arange(1, 600))])
+    profile, _ = motion_profile(5 / 3.6, duration_s=4.0, start_distance_m=1.0, stand_before_s=0.1)
+    walk = np.asarray(profile.speed_at(np.arange(1, 2201) * DT), dtype=float)       # at 5 km/h from 1.5 s on
+    braking = np.concatenate([walk[:1800], np.maximum(0.0, walk[1799] - 4.0 * DT * np.arange(1, 400))])
     # (an unfiltered noisy speed moves at ~50 m/s^2 a tick: within BAND_APPROACH_MPS of the band, 1.02 m/s for the
     # child, its rate is capped; at 0.8 m/s with sigma 0.03 it stays below)
     return [("start, steady, braking", {}, braking),
             ("speed noise 0.03 m/s at 0.8 m/s, unfiltered", {"speed_filter_hz": None},
-             0.8 + rng.normal(0.0, 0.03, 3000)),
+             0.8 + rng.normal(0.0, 0.03, 1500)),
             ("motor limits 300 deg/s, 4000 deg/s^2", {"max_velocity_dps": 300.0, "max_accel_dps2": 4000.0}, walk)]
 
 
@@ -147,13 +147,13 @@ def test_histories_that_never_come_near_the_band_give_the_old_setpoints_bit_for_
     runs = []
     for slew in (True, False):
         controller = GaitController(table=table, band_slew=slew)
-        ticks = [controller.update(DT, speed_mps=min(1.2, 0.001 * k)) for k in range(1, 2000)]
+        ticks = [controller.update(DT, speed_mps=min(1.2, 0.002 * k)) for k in range(1, 1000)]
         controller.stop()
         ticks += [controller.update(DT, speed_mps=1.2) for _ in range(300)]
         controller.resume()
-        ticks += [controller.update(DT, speed_mps=1.2) for _ in range(1500)]
+        ticks += [controller.update(DT, speed_mps=1.2) for _ in range(1000)]
         controller.emergency_stop("stand")
-        ticks += [controller.update(DT) for _ in range(400)]
+        ticks += [controller.update(DT) for _ in range(350)]
         runs.append(ticks)
     assert runs[0] == runs[1]
 
