@@ -38,7 +38,7 @@ from .shapes import blend_weight
 from .sizing import SIZING_RATE_HZ, motor_sizing
 
 __all__ = ["SafeStop", "plan_safe_stop", "safe_stop_at", "stop_profile", "shortest_stop_s", "stop_top_mps",
-           "default_stop_limits", "STAND_AFTER_S", "SLOWING_SHARE"]
+           "default_stop_limits", "falling_easing_fits", "STAND_AFTER_S", "SLOWING_SHARE"]
 
 #: Standing after the stop, s.
 STAND_AFTER_S = 0.5
@@ -149,14 +149,14 @@ def plan_safe_stop(model, *, speed_mps, phase=0.0, acceleration_mps2=0.0, rate_h
         return SafeStop(trajectory, profile, 0.0, 0.0, 0.0, {}, {}, True, "standing already: nothing to stop")
     plan = _stop_plan(model, v0, a0, request)
     limits, source, asked = _limits(model, v0, max_velocity_dps, max_accel_dps2, request, plan, a0=a0, phase0=phase0)
-    length, swing, ok = _stop_length(model, v0, a0, phase0, limits, request, plan)
+    length, swing, ok, eased = _stop_length(model, v0, a0, phase0, limits, request, plan)
     ok = ok and asked
-    profile = stop_profile(v0, a0, length)
+    profile = stop_profile(v0, a0, length, eased=eased)
     trajectory = plan_trajectory(model, profile, rate_hz, request=request.replace(start_phase=phase0),
                                  speed_plan=plan)
     distance = float(profile.distance_at(length))
     return SafeStop(trajectory, profile, 0.0, length, distance, swing, dict(limits, source=source), ok,
-                    _note(0.0, length, distance, swing, source, ok))
+                    _note(0.0, length, distance, swing, source, ok, _falling_easing(a0, eased)))
 
 
 def safe_stop_at(model, speed_profile, stop_at_s, rate_hz, *, max_velocity_dps=None, max_accel_dps2=None,
@@ -206,23 +206,23 @@ def safe_stop_at(model, speed_profile, stop_at_s, rate_hz, *, max_velocity_dps=N
                              request=request).speed_plan
         phase0 = _phase_at(model, profile, t_s, request, run)
         if v0 == 0.0:
-            length, swing, ok, limits, source = 0.0, {}, True, {}, "none needed"
+            length, swing, ok, limits, source, eased = 0.0, {}, True, {}, "none needed", None
         else:
             plan = _stop_plan(model, v0, a0, stop_request)
             if own_peaks:
                 limits = _own_peaks(motor_sizing(model, profile, duration_s=duration, request=request,
                                                  speed_plan=run))
                 source = "the run's own peaks"
-                length, swing, ok = _stop_length(model, v0, a0, phase0, limits, stop_request, plan)
+                length, swing, ok, eased = _stop_length(model, v0, a0, phase0, limits, stop_request, plan)
             else:
                 limits, source, asked = _limits(model, v0, max_velocity_dps, max_accel_dps2, stop_request, plan)
-                length, swing, ok = _stop_length(model, v0, a0, phase0, limits, stop_request, plan)
+                length, swing, ok, eased = _stop_length(model, v0, a0, phase0, limits, stop_request, plan)
                 ok = ok and asked
-    whole = _joined(profile, t_s, v0, a0, length)
+    whole = _joined(profile, t_s, v0, a0, length, eased)
     trajectory = plan_trajectory(model, whole, rate_hz, request=request)
     distance = float(whole.distance_at(t_s + length) - whole.distance_at(t_s))
     return SafeStop(trajectory, whole, t_s, length, distance, swing, dict(limits, source=source), ok,
-                    _note(t_s, length, distance, swing, source, ok))
+                    _note(t_s, length, distance, swing, source, ok, _falling_easing(a0, eased)))
 
 
 def _finite(value, name: str, unit: str) -> float:
@@ -244,20 +244,40 @@ def _phase_at(model, profile: SpeedProfile, t_s: float, request: PlanRequest, pl
     return float(np.interp(t_s, time_s, phase, left=phase[0] - 0.0, right=phase[1]))
 
 
-def stop_profile(v0: float, a0: float, length: float) -> SpeedProfile:
+def stop_profile(v0: float, a0: float, length: float, *, eased: bool | None = None) -> SpeedProfile:
     """The stop's speed profile: from (v0 m/s, a0 m/s^2) at t = 0 to speed 0 at ``length`` s, standing after.
 
     Standing lasts `STAND_AFTER_S`. `GaitController.stop` follows the same profile in real time.
 
     Still speeding up at the command (``a0 > 0``), the speed first levels off over `_easing_s`
     (acceleration falling linearly to 0: speed ``v0 + a0 tau / 2``), then the S-curve down; a
-    single cubic from a rising speed would overshoot far above it.
+    single cubic from a rising speed would overshoot far above it. Slowing at the command
+    (``a0 < 0``), the single cubic with those end values and slopes (``eased=False``) lasts at
+    most ``3 v0 / -a0`` (longer, it dips below 0; the longest is ``v0 (1 - t / T)^3``) and keeps
+    slowing at about ``a0`` at first; ``eased=True`` levels the deceleration off the same way
+    first (to ``v0 + a0 tau / 2``, `falling_easing_fits`), then the S-curve of any length down.
+    By default (``eased=None``) the cubic where it can last, the easing beyond ``3 v0 / -a0``.
     """
-    if a0 > 0:
-        tau = _easing_s(a0)
-        return SpeedProfile([0.0, tau, length, length + STAND_AFTER_S], [v0, stop_top_mps(v0, a0), 0.0, 0.0],
+    falling = a0 < 0 and (eased or (eased is None and not _cubic_lasts(v0, a0, length)))
+    if a0 > 0 or falling:
+        tau = _easing_s(abs(a0))
+        return SpeedProfile([0.0, tau, length, length + STAND_AFTER_S], [v0, v0 + 0.5 * a0 * tau, 0.0, 0.0],
                             [a0, 0.0, 0.0, 0.0])
     return SpeedProfile([0.0, length, length + STAND_AFTER_S], [v0, 0.0, 0.0], [a0, 0.0, 0.0])
+
+
+def falling_easing_fits(v0: float, a0: float, length: float) -> bool:
+    """Whether a stop from a slowing state (v0 m/s, a0 < 0 m/s^2) can ease its deceleration off first within ``length`` s.
+
+    The easing (`_easing_s` of ``-a0``) must end above standing and leave the S-curve down from
+    its speed ``u = v0 + a0 tau / 2`` a deceleration within `MAX_ACCEL_MPS2` (``1.5 u / (length -
+    tau)``), as `shortest_stop_s` asks of every stop.
+    """
+    if a0 >= 0:
+        return False
+    tau = _easing_s(-a0)
+    level = v0 + 0.5 * a0 * tau
+    return level > 0.0 and length - tau >= 1.5 * level / MAX_ACCEL_MPS2
 
 
 def shortest_stop_s(v0: float, a0: float = 0.0) -> float:
@@ -289,11 +309,12 @@ def _easing_s(a0: float) -> float:
     return max(jerk_limited, math.sqrt(jerk_limited * EASING_S))
 
 
-def _joined(profile: SpeedProfile, t_s: float, v0: float, a0: float, length: float) -> SpeedProfile:
-    """``profile`` up to ``t_s`` (its cubic pieces unchanged), then the stop and standing."""
+def _joined(profile: SpeedProfile, t_s: float, v0: float, a0: float, length: float,
+            eased: bool | None = None) -> SpeedProfile:
+    """``profile`` up to ``t_s`` (its cubic pieces unchanged), then the stop (`stop_profile`'s ``eased``) and standing."""
     keep = profile.time_s < t_s
     if length:
-        stop = stop_profile(v0, a0, length)
+        stop = stop_profile(v0, a0, length, eased=eased)
         tail_t, tail_v, tail_a = stop.time_s + t_s, stop.speed_mps, stop.acceleration_mps2
     else:
         tail_t, tail_v, tail_a = np.array([t_s, t_s + STAND_AFTER_S]), np.zeros(2), np.zeros(2)
@@ -384,8 +405,9 @@ def default_stop_limits(model, speed_mps: float, acceleration_mps2: float = 0.0,
         sizing = motor_sizing(model, speed, duration_s=_two_strides_s(model, speed, plan), request=request,
                               speed_plan=plan)
         _raise_to(limits, _own_peaks(sizing), 1.0 + SLOWING_SHARE)
-    if a0 > 0 and v0 > 0:
-        easing = motor_sizing(model, stop_profile(v0, a0, _MAX_STOP_S), duration_s=_easing_s(a0) + _EASING_TAIL_S,
+    if v0 > 0 and (a0 > 0 or falling_easing_fits(v0, a0, _MAX_STOP_S)):
+        easing = motor_sizing(model, stop_profile(v0, a0, _MAX_STOP_S, eased=True),
+                              duration_s=_easing_s(abs(a0)) + _EASING_TAIL_S,
                               request=request.replace(start_phase=_finite(phase, "phase at the stop", "cycles")),
                               speed_plan=plan)
         _raise_to(limits, _own_peaks(easing), 1.0)
@@ -415,27 +437,60 @@ def _own_peaks(sizing) -> dict:
 
 
 def _stop_length(model, v0: float, a0: float, phase0: float, limits: dict, request: PlanRequest, plan):
-    """The shortest stop length (s) meeting the swing and the limits; the swing left; whether met."""
+    """The shortest stop length (s) meeting the swing and the limits; the swing left; whether met; its shape.
+
+    At each length the shapes of `_shapes` in turn (the cubic first); the shape returned is
+    `stop_profile`'s ``eased``. The search ends at `_MAX_STOP_S`, or from a slowing state that
+    cannot ease its deceleration off first (`falling_easing_fits`) at ``3 v0 / -a0``, beyond which
+    the cubic would dip below 0.
+    """
     length = shortest_stop_s(v0, a0)
-    if a0 < 0:
-        longest = 3.0 * v0 / -a0  # longer, and the cubic from (v0, a0) would dip below 0
-    else:
-        longest = _MAX_STOP_S
-    swing = None
+    longest = _MAX_STOP_S
+    if a0 < 0 and not falling_easing_fits(v0, a0, _MAX_STOP_S):
+        longest = 3.0 * v0 / -a0
+    swing = _swing_left(plan, v0, phase0)
     while True:
-        profile = stop_profile(v0, a0, length)
-        if swing is None:
-            swing = _swing_left(plan, v0, phase0)
-        finished = _swing_finished(plan, profile, length, swing)
-        if finished:
-            sizing = motor_sizing(model, profile, max_velocity_dps=limits["velocity_dps"] or None,
-                                  max_accel_dps2=limits["accel_dps2"] or None,
-                                  request=request.replace(start_phase=phase0), speed_plan=plan)
-            if sizing.ok:
-                return length, swing, True
+        for eased in _shapes(v0, a0, length):
+            if _stop_met(model, stop_profile(v0, a0, length, eased=eased), length, phase0, swing, limits,
+                         request, plan):
+                return length, swing, True, eased
         if length * _GROWTH > min(longest, _MAX_STOP_S):
-            return length, swing, False
+            return length, swing, False, (falling_easing_fits(v0, a0, length) if a0 < 0 else None)
         length *= _GROWTH
+
+
+def _shapes(v0: float, a0: float, length: float) -> tuple:
+    """The stop shapes tried at ``length`` (`stop_profile`'s ``eased``): from a slowing state the cubic, then the easing.
+
+    The cubic where it lasts (``length <= 3 v0 / -a0``): the stops met before the easing was tried
+    keep their shape. The easing where it fits (`falling_easing_fits`): a cubic keeps slowing at
+    about ``a0`` at first, so at the bottom of walking the amplitude fell below 90 % before a swing
+    just begun could end (0.5 m/s at -0.25 m/s^2, 0.6-0.7 m/s at -0.5: no stop met).
+    """
+    if a0 >= 0:
+        return (None,)
+    shapes = (False,) if _cubic_lasts(v0, a0, length) else ()
+    return shapes + ((True,) if falling_easing_fits(v0, a0, length) else ())
+
+
+def _cubic_lasts(v0: float, a0: float, length: float) -> bool:
+    """Whether the single cubic from (v0, a0 < 0) to 0 over ``length`` s stays >= 0: ``length <= 3 v0 / -a0``.
+
+    The bound with a relative margin of 1e-9, so that `GaitController.stop`'s ``a0 = -3 v0 / length``
+    (its clamp) keeps the cubic whatever the rounding.
+    """
+    return -a0 * length <= 3.0 * v0 * (1.0 + 1e-9)
+
+
+def _stop_met(model, profile: SpeedProfile, length: float, phase0: float, swing: dict, limits: dict,
+              request: PlanRequest, plan) -> bool:
+    """Whether a candidate stop finishes the swing (`_swing_finished`) and keeps within the limits."""
+    if not _swing_finished(plan, profile, length, swing):
+        return False
+    sizing = motor_sizing(model, profile, max_velocity_dps=limits["velocity_dps"] or None,
+                          max_accel_dps2=limits["accel_dps2"] or None,
+                          request=request.replace(start_phase=phase0), speed_plan=plan)
+    return sizing.ok
 
 
 def _swing_left(plan, speed: float, phase0: float) -> dict:
@@ -471,8 +526,17 @@ def _swing_finished(plan, profile: SpeedProfile, length: float, swing: dict) -> 
     return advance[last] >= max(swing.values())
 
 
-def _note(begins_s: float, length: float, distance: float, swing: dict, source: str, ok: bool) -> str:
+def _falling_easing(a0: float, eased: bool | None) -> str:
+    """The note's words for a slowing state's easing (`stop_profile`'s ``eased``), or nothing for the cubic."""
+    if a0 < 0 and eased:
+        return f"the deceleration ({a0:.3g} m/s^2) eased off over {_easing_s(-a0):.3f} s first"
+    return ""
+
+
+def _note(begins_s: float, length: float, distance: float, swing: dict, source: str, ok: bool,
+          shape: str = "") -> str:
     legs = ", ".join(f"the {leg} leg finishes its swing ({left:.2f} cycle)" for leg, left in swing.items())
+    legs = "; ".join(part for part in (shape, legs) if part)
     if "cannot be met" in source:
         verdict = f"; {source}"
     elif ok:
