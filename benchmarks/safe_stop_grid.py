@@ -37,13 +37,13 @@ def _floats(text: str) -> tuple[float, ...]:
 
 
 def _why(model, stop, speed: float, accel: float, phase: float) -> str:
-    """Which rule ended a stop that is not met: the swing, the limits, or the cubic's bound."""
+    """Which rule ended a stop that is not met: the swing, the limits, or the cubic's bound ``3 v0 / -a0``."""
     plan = stopping._stop_plan(model, speed, accel, trajectory.PlanRequest.of(None))
     swing = stopping._swing_left(plan, speed, phase)
-    profile = stopping.stop_profile(speed, accel, stop.stop_time_s)
-    if not stopping._swing_finished(plan, profile, stop.stop_time_s, swing):
+    if not stopping._swing_finished(plan, stop.profile, stop.stop_time_s, swing):
         return "swing"
-    if accel < 0 and stop.stop_time_s * stopping._GROWTH > 3.0 * speed / -accel:
+    if accel < 0 and stop.stop_time_s * stopping._GROWTH > 3.0 * speed / -accel \
+            and not stopping.falling_easing_fits(speed, accel, stopping._MAX_STOP_S):
         return "bound+limits"
     return "limits"
 

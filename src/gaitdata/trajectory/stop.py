@@ -2,8 +2,13 @@
 
 The stop is a speed change from the state at the stop command (speed ``v0``, acceleration ``a0``)
 to standing, the cubic with those values and slopes at its ends (an S-curve when ``a0 = 0``), so
-speed and acceleration stay continuous. Its length ``T`` is the shortest (from ``1.5 v0 /
-MAX_ACCEL_MPS2`` up, in steps of 25 %) for which
+speed and acceleration stay continuous. Still speeding up, the speed first levels off (the
+acceleration to 0 at a jerk of at most `EASING_JERK_MPS3`), then the S-curve down. Slowing, the
+cubic where it lasts (``T <= 3 v0 / -a0``), else, or where the cubic meets no rule below, the
+deceleration eased off the same way first (`stop_profile`'s ``eased``, `falling_easing_fits`):
+the cubic keeps slowing at about ``a0`` at first, so from a fall at the bottom of walking the
+amplitude was gone before a swing just begun could end. Its length ``T`` is the shortest (from
+``1.5 v0 / MAX_ACCEL_MPS2`` up, in steps of 25 %) for which
 
 1. **the swing is finished**: a leg that is swinging at the command (its knee between the stance
    extension and the swing extension control points) reaches the end of its swing while the
@@ -13,7 +18,8 @@ MAX_ACCEL_MPS2`` up, in steps of 25 %) for which
    its own rate) within the given limits; by default, the stop never asks more of a motor than
    the run itself does (`safe_stop_at`: the run's own peaks, start and planned stop included) or,
    for a state given alone (`plan_safe_stop`), than the steady gait at any speed it passes through
-   does, plus `SLOWING_SHARE` for the speed change itself (`default_stop_limits`).
+   does, plus `SLOWING_SHARE` for the speed change itself, or than the state at the command itself
+   asks while its acceleration eases off (`default_stop_limits`).
 
 At speed 0 every joint is at the standing pose (the planner's standing rule), so the stop ends
 there; the mannequin then stands. The result reports the stop's time and distance.
@@ -155,8 +161,9 @@ def plan_safe_stop(model, *, speed_mps, phase=0.0, acceleration_mps2=0.0, rate_h
     trajectory = plan_trajectory(model, profile, rate_hz, request=request.replace(start_phase=phase0),
                                  speed_plan=plan)
     distance = float(profile.distance_at(length))
+    unmet = not ok and not _swing_finished(plan, profile, length, swing)
     return SafeStop(trajectory, profile, 0.0, length, distance, swing, dict(limits, source=source), ok,
-                    _note(0.0, length, distance, swing, source, ok, _falling_easing(a0, eased)))
+                    _note(0.0, length, distance, swing, source, ok, _falling_easing(a0, eased), unmet))
 
 
 def safe_stop_at(model, speed_profile, stop_at_s, rate_hz, *, max_velocity_dps=None, max_accel_dps2=None,
@@ -206,7 +213,7 @@ def safe_stop_at(model, speed_profile, stop_at_s, rate_hz, *, max_velocity_dps=N
                              request=request).speed_plan
         phase0 = _phase_at(model, profile, t_s, request, run)
         if v0 == 0.0:
-            length, swing, ok, limits, source, eased = 0.0, {}, True, {}, "none needed", None
+            length, swing, ok, limits, source, eased, unmet = 0.0, {}, True, {}, "none needed", None, False
         else:
             plan = _stop_plan(model, v0, a0, stop_request)
             if own_peaks:
@@ -218,11 +225,12 @@ def safe_stop_at(model, speed_profile, stop_at_s, rate_hz, *, max_velocity_dps=N
                 limits, source, asked = _limits(model, v0, max_velocity_dps, max_accel_dps2, stop_request, plan)
                 length, swing, ok, eased = _stop_length(model, v0, a0, phase0, limits, stop_request, plan)
                 ok = ok and asked
+            unmet = not ok and not _swing_finished(plan, stop_profile(v0, a0, length, eased=eased), length, swing)
     whole = _joined(profile, t_s, v0, a0, length, eased)
     trajectory = plan_trajectory(model, whole, rate_hz, request=request)
     distance = float(whole.distance_at(t_s + length) - whole.distance_at(t_s))
     return SafeStop(trajectory, whole, t_s, length, distance, swing, dict(limits, source=source), ok,
-                    _note(t_s, length, distance, swing, source, ok, _falling_easing(a0, eased)))
+                    _note(t_s, length, distance, swing, source, ok, _falling_easing(a0, eased), unmet))
 
 
 def _finite(value, name: str, unit: str) -> float:
@@ -267,7 +275,7 @@ def stop_profile(v0: float, a0: float, length: float, *, eased: bool | None = No
 
 
 def falling_easing_fits(v0: float, a0: float, length: float) -> bool:
-    """Whether a stop from a slowing state (v0 m/s, a0 < 0 m/s^2) can ease its deceleration off first within ``length`` s.
+    """Whether a stop from a slowing state (v0 m/s, a0 < 0 m/s^2) can ease off its deceleration first, in ``length`` s.
 
     The easing (`_easing_s` of ``-a0``) must end above standing and leave the S-curve down from
     its speed ``u = v0 + a0 tau / 2`` a deceleration within `MAX_ACCEL_MPS2` (``1.5 u / (length -
@@ -311,7 +319,7 @@ def _easing_s(a0: float) -> float:
 
 def _joined(profile: SpeedProfile, t_s: float, v0: float, a0: float, length: float,
             eased: bool | None = None) -> SpeedProfile:
-    """``profile`` up to ``t_s`` (its cubic pieces unchanged), then the stop (`stop_profile`'s ``eased``) and standing."""
+    """``profile`` up to ``t_s`` (its cubic pieces unchanged), then the stop (`stop_profile`, ``eased``), standing."""
     keep = profile.time_s < t_s
     if length:
         stop = stop_profile(v0, a0, length, eased=eased)
@@ -368,10 +376,13 @@ def default_stop_limits(model, speed_mps: float, acceleration_mps2: float = 0.0,
     (`stop_top_mps`; both included; below ``v_lo`` the steady gait asks less: its amplitude and stride
     frequency both fall), times ``1 + SLOWING_SHARE`` for what the speed change itself adds
     (``d theta / dv x dv/dt`` and its derivative, which shrink as the stop lengthens). From a rising
-    speed, at least what the easing asks (`stop_profile`'s first piece, 0.1 % above): it is the same
-    in every stop from that state (its length and jerk follow from ``a0`` alone), so no stop asks
-    less (from 0.6 m/s at +0.25 m/s^2 its jerk of 5 m/s^3 takes the hip's acceleration 0.7 % above
-    the steady peaks + 3 %). The peaks at the top alone were no bound:
+    speed, or a slowing one whose deceleration can ease off (`falling_easing_fits`), at least what
+    the easing asks (`stop_profile`'s first piece with ``eased=True``, 0.1 % above): it is the same
+    in every such stop from that state (its length and jerk follow from ``a0`` alone), and it begins
+    with the state's own motion, which no stop changes (from 0.6 m/s at +0.25 m/s^2 its jerk of
+    5 m/s^3 takes the hip's acceleration 0.7 % above the steady peaks + 3 %; at 2.05 m/s and
+    -1 m/s^2, phase 0.25, the hip already moves at 265.1 deg/s, 257.0 allowed without it: no stop
+    was met). The peaks at the top alone were no bound:
     near the top of walking the knee's acceleration peaks at 1.72 m/s (7,068 deg/s^2, 3.1 % above
     its 6,853 at 2.0 m/s), and the slowing adds ~1 % to the hip's velocity, so from 2.0 m/s no stop up
     to a minute met them.
@@ -460,7 +471,7 @@ def _stop_length(model, v0: float, a0: float, phase0: float, limits: dict, reque
 
 
 def _shapes(v0: float, a0: float, length: float) -> tuple:
-    """The stop shapes tried at ``length`` (`stop_profile`'s ``eased``): from a slowing state the cubic, then the easing.
+    """The stop shapes tried at ``length`` (`stop_profile`'s ``eased``): slowing, the cubic, then the easing.
 
     The cubic where it lasts (``length <= 3 v0 / -a0``): the stops met before the easing was tried
     keep their shape. The easing where it fits (`falling_easing_fits`): a cubic keeps slowing at
@@ -534,13 +545,18 @@ def _falling_easing(a0: float, eased: bool | None) -> str:
 
 
 def _note(begins_s: float, length: float, distance: float, swing: dict, source: str, ok: bool,
-          shape: str = "") -> str:
-    legs = ", ".join(f"the {leg} leg finishes its swing ({left:.2f} cycle)" for leg, left in swing.items())
+          shape: str = "", unfinished: bool = False) -> str:
+    """The stop's one line; ``shape``: a slowing state's easing (`_falling_easing`); ``unfinished``: the swing unmet."""
+    does = "'s swing cannot end ({left:.2f} cycle)" if unfinished else " finishes its swing ({left:.2f} cycle)"
+    legs = ", ".join(f"the {leg} leg" + does.format(left=left) for leg, left in swing.items())
     legs = "; ".join(part for part in (shape, legs) if part)
     if "cannot be met" in source:
         verdict = f"; {source}"
     elif ok:
         verdict = f"; within the limits ({source})"
+    elif unfinished:
+        verdict = (f"; NOT met even by a {length:.3g} s stop: no swing ends while the amplitude is >= "
+                   f"{_AMPLITUDE_KEPT:.0%} of its value at the command (limits: {source})")
     else:
         verdict = f"; the limits ({source}) are NOT met even by a {length:.1f} s stop"
     return (f"safe stop at t = {begins_s:.3f} s: standing after {length:.3f} s and {distance:.3f} m"

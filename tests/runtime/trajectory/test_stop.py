@@ -106,15 +106,19 @@ def test_the_stop_is_continuous_in_the_acceleration_at_its_command(v0):
 
 
 def test_a_stop_from_a_decelerating_state_stays_at_or_above_zero_speed(model):
-    """A stop from (0.9 m/s, -1.5 m/s^2) that cannot finish the swing in time ends within 3 v0 / -a0, its speed >= 0."""
-    # a longer cubic from a falling speed dips below 0 before its end (its curvature there has the sign
-    # of 3 v0 + a0 T): the search stops at that bound and says the stop is not met (trajectory/stop.py)
+    """A stop from (0.9 m/s, -1.5 m/s^2) stays >= 0 and never speeds up: met now by easing the deceleration off first.
+
+    The single cubic cannot finish the swing within 3 v0 / -a0 = 1.8 s (longer, it dips below 0: its curvature
+    at the end has the sign of 3 v0 + a0 T); before, the search stopped at that bound, NOT met. The stop that
+    levels the deceleration off first (over 0.15 s, at 10 m/s^3) and then takes the S-curve down finishes it.
+    """
     v0, a0 = 0.9, -1.5
     stop = tr.plan_safe_stop(model, speed_mps=v0, acceleration_mps2=a0, phase=0.0, rate_hz=200)
-    assert 0.0 < stop.stop_time_s <= 3.0 * v0 / -a0
-    assert not stop.ok                                  # the bound, not the swing or the limits, ended the search
+    assert stop.ok, stop.note
+    assert "eased off over 0.150 s" in stop.note
     times = np.linspace(0.0, stop.stop_time_s, 4001)
-    assert stop.profile.speed_at(times).min() >= 0.0
+    speeds = stop.profile.speed_at(times)
+    assert speeds.min() >= 0.0 and np.diff(speeds).max() <= 0.0
     assert stop.trajectory.speed_mps.min() >= 0.0 and stop.trajectory.speed_mps[-1] == 0.0
 
 
