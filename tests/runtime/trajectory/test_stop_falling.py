@@ -104,14 +104,17 @@ def test_a_fall_too_steep_to_ease_off_ends_at_the_cubic_s_bound(model):
 
 
 def test_a_stop_during_a_slowing_run_eases_its_deceleration_off(model):
-    """safe_stop_at while a run slows from 0.6 m/s at -0.58 m/s^2: speed and acceleration continuous at the command."""
-    profile = tr.SpeedProfile([0.0, 1.0, 2.0], [0.6, 0.6, 0.0])     # held, then the S-curve to standing over 1 s
-    t_s = 1.0 + 0.2
+    """safe_stop_at 0.2 s into a run's S-curve from 0.6 m/s to standing (-0.58 m/s^2): met, eased, continuous.
+
+    The run's own peaks bound it; its swing (0.41 cycle left) did not end within the cubic's 3 v0 / -a0 (NOT met).
+    """
+    profile = tr.SpeedProfile([0.0, 3.0, 4.0], [0.6, 0.6, 0.0])     # held, then the S-curve to standing over 1 s
+    t_s = 3.2
     v0, a0 = float(profile.speed_at(t_s)), float(profile.acceleration_at(t_s))
-    assert a0 < -0.5
     stop = tr.safe_stop_at(model, profile, t_s, 200)
+    assert stop.ok and "eased off" in stop.note, stop.note
     joined = stop.profile
-    before, after = t_s - 1e-6, t_s + 1e-6
-    assert float(joined.speed_at(after)) == pytest.approx(v0, abs=1e-5)
-    assert float(joined.acceleration_at(before)) == pytest.approx(float(joined.acceleration_at(after)), abs=1e-3)
-    assert stop.profile.speed_at(np.linspace(t_s, t_s + stop.stop_time_s, 2001)).min() >= 0.0
+    assert float(joined.speed_at(t_s + 1e-9)) == pytest.approx(v0, abs=1e-6)
+    assert float(joined.acceleration_at(t_s + 1e-9)) == pytest.approx(a0, abs=1e-6)
+    assert float(joined.acceleration_at(t_s - 1e-9)) == pytest.approx(a0, abs=1e-6)
+    assert joined.speed_at(np.linspace(t_s, t_s + stop.stop_time_s, 2001)).min() >= 0.0
