@@ -48,7 +48,7 @@ __all__ = ["SafeStop", "plan_safe_stop", "safe_stop_at", "stop_profile", "shorte
 
 #: Standing after the stop, s.
 STAND_AFTER_S = 0.5
-#: Largest jerk of a stop's easing (a rising speed levelling off before the stop), m/s^3.
+#: Largest jerk of a stop's easing (a rising or, in an eased stop, falling speed levelling off first), m/s^3.
 EASING_JERK_MPS3 = 10.0
 #: The easing's time at an acceleration of EASING_JERK_MPS3 x EASING_S (1 m/s^2), s; shorter below, jerk-limited above.
 EASING_S = 0.1
@@ -57,7 +57,7 @@ EASING_S = 0.1
 #: matching terms): from 2.0 m/s they add 1-3 % to the hip velocity and the shoulder's over stops of 1.5-10 s
 #: (10 s: the hip's peak 240.6 deg/s = 237.3 of the phase's advance + 3.3 of the speed's change), and shrink as
 #: the stop lengthens (``dv/dt`` ~ 1 / T), so where its length is free a stop exists that keeps within 3 % (a
-#: falling speed's cubic lasts at most ``3 v0 / -a0``).
+#: falling speed's cubic lasts at most ``3 v0 / -a0``, its eased stop as long as needed: `stop_profile`).
 SLOWING_SHARE = 0.03
 #: Spacing of the steady speeds whose peaks bound the default limits, m/s (v_lo and the top among them).
 _STEADY_STEP_MPS = 0.05
