@@ -10,12 +10,14 @@ from gaitdata import trajectory as tr
 from gaitdata.trajectory.stop import SLOWING_SHARE, default_stop_limits, stop_top_mps
 
 #: Starts of the property: the adult's walking and running domains (0.499-2.216 and 1.928-4.981 m/s at
-#: the default 1.80 m, kept inside their ends), speeding up at up to 1 m/s^2 or slowing at up to 0.25.
-#: A falling speed at the bottom of walking (0.5 m/s at -0.25 m/s^2, 0.6-0.7 m/s at -0.5) leaves no stop that
-#: finishes the swing at >= 90 % of the amplitude within 3 v0 / -a0 (the swing rule, not the limits:
-#: trajectory/stop.py), so the walking end starts at 0.6 m/s and the fall at -0.25 m/s^2.
-SPEEDS_MPS = st.floats(0.6, 4.88)
-ACCELERATIONS_MPS2 = st.floats(-0.25, 1.0)
+#: the default 1.80 m, kept inside their ends), speeding up or slowing at up to 1 m/s^2 (`benchmarks/
+#: safe_stop_grid.py` maps it). A slowing state was met only down to -0.25 m/s^2 from 0.6 m/s: the single cubic
+#: from a fall at the bottom of walking lost the amplitude before the swing ended, and near the top of walking
+#: (1.8-2.05 m/s at -0.5 to -1) the state itself asked more than the steady peaks + 3 %; both met now
+#: (trajectory/stop.py: the deceleration eased off first, the limits bound that easing). Below walking a steep
+#: fall is not met: 0.4 m/s at -1 m/s^2 loses 11 % of the amplitude in the easing alone.
+SPEEDS_MPS = st.floats(0.5, 4.88)
+ACCELERATIONS_MPS2 = st.floats(-1.0, 1.0)
 
 
 def _peaks(sizing) -> dict:
@@ -28,6 +30,8 @@ def _peaks(sizing) -> dict:
 @example(speed=2.0, acceleration=0.0, phase=0.3)      # NOT met by the steady peaks at 2.0 m/s (50.8 s searched)
 @example(speed=2.0, acceleration=0.5, phase=0.3)      # likewise at the top of its easing, 2.02 m/s
 @example(speed=0.6, acceleration=0.25, phase=0.55)    # the easing's jerk: 0.7 % above the steady peaks + 3 %
+@example(speed=0.5, acceleration=-0.25, phase=0.0)    # NOT met by the cubic: the swing ended below 90 % amplitude
+@example(speed=2.05, acceleration=-1.0, phase=0.25)   # NOT met: the hip at the command above the steady peaks + 3 %
 def test_a_default_stop_from_any_start_is_met_within_its_limits(model, speed, acceleration, phase):
     """From any start in the walking and running domains, rising or falling, the default stop is met and
     its own motion (sized again here) keeps within the limits, which bound the steady gait at the stop's top.
