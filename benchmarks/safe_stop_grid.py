@@ -3,9 +3,9 @@
 Run: ``.venv/bin/python benchmarks/safe_stop_grid.py [--phases 0,0.25,0.5,0.75] [--speeds ...] [--accels ...]
 [--digest]`` from the repository root. For every start speed (m/s, rows) and acceleration (m/s^2,
 columns) it plans the default stop (`default_stop_limits`, 50 Hz setpoints) from each phase and
-prints one cell: ``ok`` with the longest stop time (s) over the phases, or ``NO`` with the phases
-that failed and why (``swing``: no stop finished the swing at >= 90 % of the amplitude; ``limits``:
-the limits were not met; ``bound``: the search ended at the cubic's ``3 v0 / -a0``). ``--digest``
+prints one cell: ``ok`` with the longest stop time (s) over the phases, or ``NO`` with how many
+phases failed and why (``swing``: no stop finished the swing at >= 90 % of the amplitude; ``limits``:
+the limits were not met; ``bound+limits``: the search ended at the cubic's ``3 v0 / -a0``). ``--digest``
 prints a sha256 per cell of the stop's setpoints and limits (to compare stops before and after a
 change). CPU time (`time.process_time`) is printed at the end: the machine is shared.
 """
@@ -62,8 +62,10 @@ def _cell(model, speed: float, accel: float, phases, digests: list) -> str:
         if stop.ok:
             longest = max(longest, stop.stop_time_s)
         else:
-            fails.append(f"{phase:g}:{_why(model, stop, speed, accel, phase)}")
-    return f"NO {' '.join(fails)}" if fails else f"ok {longest:.2f}"
+            fails.append(_why(model, stop, speed, accel, phase))
+    if not fails:
+        return f"ok {longest:.2f}"
+    return "NO " + ",".join(f"{fails.count(why)} {why}" for why in dict.fromkeys(fails))
 
 
 def main(argv=None) -> int:
@@ -76,8 +78,9 @@ def main(argv=None) -> int:
     model = GaitModel.load()
     start = time.process_time()
     digests: list = []
-    print(f"phases {', '.join(f'{p:g}' for p in args.phases)}; cell: ok + longest stop s, or NO + phase:why")
-    print("v0 \\ a0  " + "".join(f"{a:>+22g}" for a in args.accels))
+    print(f"phases {', '.join(f'{p:g}' for p in args.phases)}; cell: ok + the longest stop (s), or NO + how many "
+          "phases failed and why")
+    print("v0 \\ a0 " + "".join(f"{a:>+17g}" for a in args.accels))
     met = total = 0
     for speed in args.speeds:
         cells = []
@@ -88,7 +91,7 @@ def main(argv=None) -> int:
             cells.append(cell)
             met += cell.startswith("ok")
             total += 1
-        print(f"{speed:<8g} " + "".join(f"{cell:>22}" for cell in cells), flush=True)
+        print(f"{speed:<8g} " + "".join(f"{cell:>17}" for cell in cells), flush=True)
     print(f"met {met} of {total} cells; {time.process_time() - start:.1f} CPU-s")
     if args.digest:
         print("\n".join(digests))
