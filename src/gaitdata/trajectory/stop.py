@@ -30,6 +30,7 @@ from __future__ import annotations
 import math
 import warnings
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -155,15 +156,14 @@ def plan_safe_stop(model, *, speed_mps, phase=0.0, acceleration_mps2=0.0, rate_h
         return SafeStop(trajectory, profile, 0.0, 0.0, 0.0, {}, {}, True, "standing already: nothing to stop")
     plan = _stop_plan(model, v0, a0, request)
     limits, source, asked = _limits(model, v0, max_velocity_dps, max_accel_dps2, request, plan, a0=a0, phase0=phase0)
-    length, swing, ok, eased = _stop_length(model, v0, a0, phase0, limits, request, plan)
-    ok = ok and asked
-    profile = stop_profile(v0, a0, length, eased=eased)
+    found = _stop_length(model, v0, a0, phase0, limits, request, plan)
+    ok = found.ok and asked
+    profile = stop_profile(v0, a0, found.length_s, eased=found.eased)
     trajectory = plan_trajectory(model, profile, rate_hz, request=request.replace(start_phase=phase0),
                                  speed_plan=plan)
-    distance = float(profile.distance_at(length))
-    unmet = not ok and not _swing_finished(plan, profile, length, swing)
-    return SafeStop(trajectory, profile, 0.0, length, distance, swing, dict(limits, source=source), ok,
-                    _note(0.0, length, distance, swing, source, ok, _falling_easing(a0, eased), unmet))
+    distance = float(profile.distance_at(found.length_s))
+    return SafeStop(trajectory, profile, 0.0, found.length_s, distance, found.swing, dict(limits, source=source), ok,
+                    _note(0.0, distance, source, ok, found, a0))
 
 
 def safe_stop_at(model, speed_profile, stop_at_s, rate_hz, *, max_velocity_dps=None, max_accel_dps2=None,
@@ -213,24 +213,22 @@ def safe_stop_at(model, speed_profile, stop_at_s, rate_hz, *, max_velocity_dps=N
                              request=request).speed_plan
         phase0 = _phase_at(model, profile, t_s, request, run)
         if v0 == 0.0:
-            length, swing, ok, limits, source, eased, unmet = 0.0, {}, True, {}, "none needed", None, False
+            found, ok, limits, source = _StopFound(0.0, {}, True, None, 0.0, False), True, {}, "none needed"
         else:
             plan = _stop_plan(model, v0, a0, stop_request)
             if own_peaks:
                 limits = _own_peaks(motor_sizing(model, profile, duration_s=duration, request=request,
                                                  speed_plan=run))
-                source = "the run's own peaks"
-                length, swing, ok, eased = _stop_length(model, v0, a0, phase0, limits, stop_request, plan)
+                source, asked = "the run's own peaks", True
             else:
                 limits, source, asked = _limits(model, v0, max_velocity_dps, max_accel_dps2, stop_request, plan)
-                length, swing, ok, eased = _stop_length(model, v0, a0, phase0, limits, stop_request, plan)
-                ok = ok and asked
-            unmet = not ok and not _swing_finished(plan, stop_profile(v0, a0, length, eased=eased), length, swing)
-    whole = _joined(profile, t_s, v0, a0, length, eased)
+            found = _stop_length(model, v0, a0, phase0, limits, stop_request, plan)
+            ok = found.ok and asked
+    whole = _joined(profile, t_s, v0, a0, found.length_s, found.eased)
     trajectory = plan_trajectory(model, whole, rate_hz, request=request)
-    distance = float(whole.distance_at(t_s + length) - whole.distance_at(t_s))
-    return SafeStop(trajectory, whole, t_s, length, distance, swing, dict(limits, source=source), ok,
-                    _note(t_s, length, distance, swing, source, ok, _falling_easing(a0, eased), unmet))
+    distance = float(whole.distance_at(t_s + found.length_s) - whole.distance_at(t_s))
+    return SafeStop(trajectory, whole, t_s, found.length_s, distance, found.swing, dict(limits, source=source), ok,
+                    _note(t_s, distance, source, ok, found, a0))
 
 
 def _finite(value, name: str, unit: str) -> float:
@@ -264,9 +262,11 @@ def stop_profile(v0: float, a0: float, length: float, *, eased: bool | None = No
     most ``3 v0 / -a0`` (longer, it dips below 0; the longest is ``v0 (1 - t / T)^3``) and keeps
     slowing at about ``a0`` at first; ``eased=True`` levels the deceleration off the same way
     first (to ``v0 + a0 tau / 2``, `falling_easing_fits`), then the S-curve of any length down.
-    By default (``eased=None``) the cubic where it can last, the easing beyond ``3 v0 / -a0``.
+    By default (``eased=None``) the cubic where it can last, the easing beyond ``3 v0 / -a0`` where
+    it fits (`falling_easing_fits`), else the cubic still (its speed clipped at 0).
     """
-    falling = a0 < 0 and (eased or (eased is None and not _cubic_lasts(v0, a0, length)))
+    beyond = eased is None and not _cubic_lasts(v0, a0, length) and falling_easing_fits(v0, a0, length)
+    falling = a0 < 0 and (eased or beyond)
     if a0 > 0 or falling:
         tau = _easing_s(abs(a0))
         return SpeedProfile([0.0, tau, length, length + STAND_AFTER_S], [v0, v0 + 0.5 * a0 * tau, 0.0, 0.0],
@@ -447,26 +447,46 @@ def _own_peaks(sizing) -> dict:
             for quantity in ("velocity_dps", "accel_dps2")}
 
 
-def _stop_length(model, v0: float, a0: float, phase0: float, limits: dict, request: PlanRequest, plan):
-    """The shortest stop length (s) meeting the swing and the limits; the swing left; whether met; its shape.
+class _StopFound(NamedTuple):
+    """What the search for a stop's length found (`_stop_length`)."""
+
+    length_s: float         # the stop's length, s
+    swing: dict             # leg -> the cycles left of its swing at the command (`_swing_left`)
+    ok: bool                # whether the swing rule and the limits are met
+    eased: bool | None      # `stop_profile`'s ``eased``
+    searched_s: float       # the longest stop searched, s
+    unfinished: bool        # not met because no swing ends while the amplitude is kept
+
+
+def _stop_length(model, v0: float, a0: float, phase0: float, limits: dict, request: PlanRequest,
+                 plan) -> _StopFound:
+    """The shortest stop (s) meeting the swing and the limits, and how it was found (`_StopFound`).
 
     At each length the shapes of `_shapes` in turn (the cubic first); the shape returned is
     `stop_profile`'s ``eased``. The search ends at `_MAX_STOP_S`, or from a slowing state that
     cannot ease its deceleration off first (`falling_easing_fits`) at ``3 v0 / -a0``, beyond which
-    the cubic would dip below 0.
+    the cubic would dip below 0. From a slowing state
+    that no length meets, the stop returned is the last cubic that lasts, as before the easing was
+    tried (the longest eased one would creep toward standing for up to a minute: from 0.056 m/s at
+    -0.62 m/s^2, a preset's stop, 52.9 s against the cubic's 0.25 s).
     """
     length = shortest_stop_s(v0, a0)
     longest = _MAX_STOP_S
     if a0 < 0 and not falling_easing_fits(v0, a0, _MAX_STOP_S):
         longest = 3.0 * v0 / -a0
     swing = _swing_left(plan, v0, phase0)
+    fallback = length
     while True:
         for eased in _shapes(v0, a0, length):
             if _stop_met(model, stop_profile(v0, a0, length, eased=eased), length, phase0, swing, limits,
                          request, plan):
-                return length, swing, True, eased
+                return _StopFound(length, swing, True, eased, length, False)
+        if a0 < 0 and _cubic_lasts(v0, a0, length):
+            fallback = length
         if length * _GROWTH > min(longest, _MAX_STOP_S):
-            return length, swing, False, (falling_easing_fits(v0, a0, length) if a0 < 0 else None)
+            found, eased = (fallback, False) if a0 < 0 else (length, None)
+            unfinished = not _swing_finished(plan, stop_profile(v0, a0, found, eased=eased), found, swing)
+            return _StopFound(found, swing, False, eased, length, unfinished)
         length *= _GROWTH
 
 
@@ -544,20 +564,19 @@ def _falling_easing(a0: float, eased: bool | None) -> str:
     return ""
 
 
-def _note(begins_s: float, length: float, distance: float, swing: dict, source: str, ok: bool,
-          shape: str = "", unfinished: bool = False) -> str:
-    """The stop's one line; ``shape``: a slowing state's easing (`_falling_easing`); ``unfinished``: the swing unmet."""
-    does = "'s swing cannot end ({left:.2f} cycle)" if unfinished else " finishes its swing ({left:.2f} cycle)"
-    legs = ", ".join(f"the {leg} leg" + does.format(left=left) for leg, left in swing.items())
-    legs = "; ".join(part for part in (shape, legs) if part)
+def _note(begins_s: float, distance: float, source: str, ok: bool, found: _StopFound, a0: float) -> str:
+    """The stop's one line: its length, distance, the easing of a slowing state, the swing, the verdict."""
+    does = "'s swing cannot end ({left:.2f} cycle)" if found.unfinished else " finishes its swing ({left:.2f} cycle)"
+    legs = ", ".join(f"the {leg} leg" + does.format(left=left) for leg, left in found.swing.items())
+    legs = "; ".join(part for part in (_falling_easing(a0, found.eased), legs) if part)
     if "cannot be met" in source:
         verdict = f"; {source}"
     elif ok:
         verdict = f"; within the limits ({source})"
-    elif unfinished:
-        verdict = (f"; NOT met even by a {length:.3g} s stop: no swing ends while the amplitude is >= "
+    elif found.unfinished:
+        verdict = (f"; NOT met even by a {found.searched_s:.3g} s stop: no swing ends while the amplitude is >= "
                    f"{_AMPLITUDE_KEPT:.0%} of its value at the command (limits: {source})")
     else:
-        verdict = f"; the limits ({source}) are NOT met even by a {length:.1f} s stop"
-    return (f"safe stop at t = {begins_s:.3f} s: standing after {length:.3f} s and {distance:.3f} m"
+        verdict = f"; the limits ({source}) are NOT met even by a {found.searched_s:.1f} s stop"
+    return (f"safe stop at t = {begins_s:.3f} s: standing after {found.length_s:.3f} s and {distance:.3f} m"
             + (f"; {legs}" if legs else "") + verdict)

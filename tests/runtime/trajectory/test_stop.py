@@ -249,6 +249,19 @@ def test_a_fall_too_steep_to_ease_off_ends_at_the_cubic_s_bound(model):
     assert stop.profile.speed_at(np.linspace(0.0, stop.stop_time_s, 2001)).min() >= 0.0
 
 
+def test_a_slowing_stop_that_no_length_meets_is_the_cubic_not_a_minute_of_creeping(model):
+    """From 0.4 m/s at -1 m/s^2 no stop keeps 90 % of the amplitude (the easing alone loses 11 %): NOT met, said.
+
+    The eased stops were searched up to 52.9 s, but the stop returned is the last cubic within 3 v0 / -a0 = 1.2 s,
+    as before the easing: the longest eased one would creep toward standing for almost a minute.
+    """
+    stop = tr.plan_safe_stop(model, speed_mps=0.4, acceleration_mps2=-1.0, phase=0.0, rate_hz=50)
+    assert not stop.ok
+    assert 0.0 < stop.stop_time_s <= 1.2 and len(stop.profile) == 3          # the cubic and its standing
+    assert "NOT met even by a 52.9 s stop: no swing ends while the amplitude is >= 90%" in stop.note
+    assert "swing cannot end" in stop.note and "finishes its swing" not in stop.note
+
+
 def test_a_stop_during_a_slowing_run_eases_its_deceleration_off(model):
     """safe_stop_at 0.2 s into a run's S-curve from 0.6 m/s to standing (-0.58 m/s^2): met, eased, continuous.
 
