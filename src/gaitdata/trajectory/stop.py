@@ -280,6 +280,19 @@ def falling_easing_fits(v0: float, a0: float, length: float) -> bool:
     The easing (`_easing_s` of ``-a0``) must end above standing and leave the S-curve down from
     its speed ``u = v0 + a0 tau / 2`` a deceleration within `MAX_ACCEL_MPS2` (``1.5 u / (length -
     tau)``), as `shortest_stop_s` asks of every stop.
+
+    Parameters
+    ----------
+    v0, a0 : float
+        Speed (m/s) and acceleration (m/s^2) at the command.
+    length : float
+        The stop's length, s.
+
+    Returns
+    -------
+    bool
+        False for ``a0 >= 0`` (nothing to ease off), or where the easing ends at or below standing
+        (0.3 m/s at -3 m/s^2: 0.3 s, 0.45 m/s lost) or leaves the S-curve too short.
     """
     if a0 >= 0:
         return False
