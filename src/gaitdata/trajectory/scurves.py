@@ -1,4 +1,6 @@
-"""Made speed profiles: S-curve starts and stops over a given distance (`ramp_profile`, `motion_profile`).
+"""Made speed profiles: S-curve starts and stops (`ramp_profile`, `motion_profile`), the safe stop's (`stop_profile`).
+
+The safe stop's goes from any state to standing: the S-curve, after easing a changing speed off.
 
 An S-curve from ``v0`` to ``v1`` is ``v0 + (v1 - v0) (3 x^2 - 2 x^3)``, ``x = t / T``: it is exactly
 the monotone cubic of `gaitdata.trajectory.profiles` between two rows with flat neighbours, so a
@@ -8,11 +10,24 @@ continuous, the jerk bounded (``6 |v1 - v0| / T^2``), the peak acceleration ``1.
 
 from __future__ import annotations
 
+import math
+
 from .._checks import check_positive
 from ..errors import InputValueError
-from .profiles import SpeedProfile, check_profile
+from .profiles import MAX_ACCEL_MPS2, SpeedProfile, check_profile
 
-__all__ = ["s_curve_seconds", "ramp_profile", "motion_profile"]
+__all__ = ["s_curve_seconds", "ramp_profile", "motion_profile", "stop_profile", "falling_easing_fits",
+           "shortest_stop_s", "stop_top_mps", "easing_s", "cubic_lasts", "STAND_AFTER_S", "EASING_JERK_MPS3",
+           "EASING_S", "MIN_STOP_S"]
+
+#: Standing after a safe stop (`stop_profile`), s.
+STAND_AFTER_S = 0.5
+#: Largest jerk of a stop's easing (a rising or, in an eased stop, falling speed levelling off first), m/s^3.
+EASING_JERK_MPS3 = 10.0
+#: The easing's time at an acceleration of EASING_JERK_MPS3 x EASING_S (1 m/s^2), s; shorter below, jerk-limited above.
+EASING_S = 0.1
+#: The shortest stop, s (`shortest_stop_s`).
+MIN_STOP_S = 0.2
 
 
 def s_curve_seconds(start_speed_mps: float, end_speed_mps: float, distance_m: float) -> float:
@@ -143,3 +158,93 @@ def _motion_knots(speed, before, start, steady, stop, after):
         times.append(clock + 1.0)
         speeds.append(speeds[0])
     return times, speeds
+
+
+# -- the safe stop's speed profile (`gaitdata.trajectory.stop.plan_safe_stop`, `GaitController.stop`) --
+def stop_profile(v0: float, a0: float, length: float, *, eased: bool | None = None) -> SpeedProfile:
+    """The stop's speed profile: from (v0 m/s, a0 m/s^2) at t = 0 to speed 0 at ``length`` s, standing after.
+
+    Standing lasts `STAND_AFTER_S`. `GaitController.stop` follows the same profile in real time.
+
+    Still speeding up at the command (``a0 > 0``), the speed first levels off over `easing_s`
+    (acceleration falling linearly to 0: speed ``v0 + a0 tau / 2``), then the S-curve down; a
+    single cubic from a rising speed would overshoot far above it. Slowing at the command
+    (``a0 < 0``), the single cubic with those end values and slopes (``eased=False``) lasts at
+    most ``3 v0 / -a0`` (longer, it dips below 0; the longest is ``v0 (1 - t / T)^3``) and keeps
+    slowing at about ``a0`` at first; ``eased=True`` levels the deceleration off the same way
+    first (to ``v0 + a0 tau / 2``, `falling_easing_fits`), then the S-curve of any length down.
+    By default (``eased=None``) the cubic where it can last, the easing beyond ``3 v0 / -a0`` where
+    it fits (`falling_easing_fits`), else the cubic still (its speed clipped at 0).
+    """
+    beyond = eased is None and not cubic_lasts(v0, a0, length) and falling_easing_fits(v0, a0, length)
+    falling = a0 < 0 and (eased or beyond)
+    if a0 > 0 or falling:
+        tau = easing_s(abs(a0))
+        return SpeedProfile([0.0, tau, length, length + STAND_AFTER_S], [v0, v0 + 0.5 * a0 * tau, 0.0, 0.0],
+                            [a0, 0.0, 0.0, 0.0])
+    return SpeedProfile([0.0, length, length + STAND_AFTER_S], [v0, 0.0, 0.0], [a0, 0.0, 0.0])
+
+
+def falling_easing_fits(v0: float, a0: float, length: float) -> bool:
+    """Whether a stop from a slowing state (v0 m/s, a0 < 0 m/s^2) can ease off its deceleration first, in ``length`` s.
+
+    The easing (`easing_s` of ``-a0``) must end above standing and leave the S-curve down from
+    its speed ``u = v0 + a0 tau / 2`` a deceleration within `MAX_ACCEL_MPS2` (``1.5 u / (length -
+    tau)``), as `shortest_stop_s` asks of every stop.
+
+    Parameters
+    ----------
+    v0, a0 : float
+        Speed (m/s) and acceleration (m/s^2) at the command.
+    length : float
+        The stop's length, s.
+
+    Returns
+    -------
+    bool
+        False for ``a0 >= 0`` (nothing to ease off), or where the easing ends at or below standing
+        (0.3 m/s at -3 m/s^2: 0.3 s, 0.45 m/s lost) or leaves the S-curve too short.
+    """
+    if a0 >= 0:
+        return False
+    tau = easing_s(-a0)
+    level = v0 + 0.5 * a0 * tau
+    return level > 0.0 and length - tau >= 1.5 * level / MAX_ACCEL_MPS2
+
+
+def shortest_stop_s(v0: float, a0: float = 0.0) -> float:
+    """The shortest stop (s) the planner considers from (v0 m/s, a0 m/s^2): its search's first length.
+
+    ``max(1.5 u / MAX_ACCEL_MPS2, 0.2 s)`` (the cubic's peak deceleration ``1.5 u / T`` within
+    `MAX_ACCEL_MPS2`), plus the easing of a rising speed (`stop_profile`) when ``a0 > 0``; ``u`` is
+    the speed the cubic starts from: ``v0``, or the top of the easing ``v0 + a0 tau / 2`` (from
+    ``v0`` alone the stop of a run still speeding up broke the bound: 10.19 m/s^2).
+    """
+    easing = easing_s(a0) if a0 > 0 else 0.0
+    return max(1.5 * stop_top_mps(v0, a0) / MAX_ACCEL_MPS2 * (1.0 + 1e-9), MIN_STOP_S) + easing
+
+
+def stop_top_mps(v0: float, a0: float = 0.0) -> float:
+    """The highest speed of a stop from (v0 m/s, a0 m/s^2), m/s: ``v0``, or if rising the top ``v0 + a0 tau / 2``."""
+    return v0 + 0.5 * a0 * easing_s(a0) if a0 > 0 else v0
+
+
+def easing_s(a0: float) -> float:
+    """Time (s) to bring an acceleration of size ``a0`` (m/s^2, > 0) to 0, jerk at most `EASING_JERK_MPS3`.
+
+    ``max(a0 / J, sqrt(a0 / J x EASING_S))``: the jerk-limited time, or, below an acceleration of
+    ``J x EASING_S`` (1 m/s^2), the geometric mean of that and `EASING_S`, gentler still. It goes to
+    0 with ``a0``, so a stop's length is continuous in the acceleration at its command (a flat
+    0.1 s at least made it jump by 0.1 s between ``a0 = 0`` and ``a0 = 1e-12 m/s^2``).
+    """
+    jerk_limited = a0 / EASING_JERK_MPS3
+    return max(jerk_limited, math.sqrt(jerk_limited * EASING_S))
+
+
+def cubic_lasts(v0: float, a0: float, length: float) -> bool:
+    """Whether the single cubic from (v0, a0 < 0) to 0 over ``length`` s stays >= 0: ``length <= 3 v0 / -a0``.
+
+    The bound with a relative margin of 1e-9, so that `GaitController.stop`'s ``a0 = -3 v0 / length``
+    (its clamp) keeps the cubic whatever the rounding.
+    """
+    return -a0 * length <= 3.0 * v0 * (1.0 + 1e-9)

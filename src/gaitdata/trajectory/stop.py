@@ -39,20 +39,28 @@ from ..errors import InputValueError
 from ..parameters import JOINT_EXTREMA
 from .evaluate import SetpointStream, plan_trajectory, speed_plan_for, stride_frequency_hz
 from .planner import lerp, lowest_speed_mps
-from .profiles import MAX_ACCEL_MPS2, SpeedProfile, as_speed_profile
+from .profiles import SpeedProfile, as_speed_profile
 from .request import PlanRequest
+from .scurves import (
+    EASING_JERK_MPS3,
+    EASING_S,
+    MIN_STOP_S,
+    STAND_AFTER_S,
+    cubic_lasts,
+    easing_s,
+    falling_easing_fits,
+    shortest_stop_s,
+    stop_profile,
+    stop_top_mps,
+)
 from .shapes import blend_weight
 from .sizing import SIZING_RATE_HZ, motor_sizing
 
+#: The stop's speed profile is `gaitdata.trajectory.scurves`' (`stop_profile` and its helpers): named here too.
 __all__ = ["SafeStop", "plan_safe_stop", "safe_stop_at", "stop_profile", "shortest_stop_s", "stop_top_mps",
-           "default_stop_limits", "falling_easing_fits", "STAND_AFTER_S", "SLOWING_SHARE"]
+           "default_stop_limits", "falling_easing_fits", "STAND_AFTER_S", "SLOWING_SHARE", "EASING_JERK_MPS3",
+           "EASING_S"]
 
-#: Standing after the stop, s.
-STAND_AFTER_S = 0.5
-#: Largest jerk of a stop's easing (a rising or, in an eased stop, falling speed levelling off first), m/s^3.
-EASING_JERK_MPS3 = 10.0
-#: The easing's time at an acceleration of EASING_JERK_MPS3 x EASING_S (1 m/s^2), s; shorter below, jerk-limited above.
-EASING_S = 0.1
 #: What the default limits of a state given alone allow above the steady gait's peaks for the speed change itself.
 #: The slowing gait's velocity is the steady gait's plus ``d theta / dv x dv/dt`` (its acceleration gains the
 #: matching terms): from 2.0 m/s they add 1-3 % to the hip velocity and the shoulder's over stops of 1.5-10 s
@@ -68,7 +76,8 @@ _EASING_TAIL_S = 0.005
 _AMPLITUDE_KEPT = 0.9
 _GROWTH = 1.25
 _MAX_STOP_S = 60.0
-_MIN_STOP_S = 0.2
+#: The shortest stop, s (`MIN_STOP_S`; exports/c_controller.py reads it here).
+_MIN_STOP_S = MIN_STOP_S
 
 
 @dataclass
@@ -250,86 +259,6 @@ def _phase_at(model, profile: SpeedProfile, t_s: float, request: PlanRequest, pl
     return float(np.interp(t_s, time_s, phase, left=phase[0] - 0.0, right=phase[1]))
 
 
-def stop_profile(v0: float, a0: float, length: float, *, eased: bool | None = None) -> SpeedProfile:
-    """The stop's speed profile: from (v0 m/s, a0 m/s^2) at t = 0 to speed 0 at ``length`` s, standing after.
-
-    Standing lasts `STAND_AFTER_S`. `GaitController.stop` follows the same profile in real time.
-
-    Still speeding up at the command (``a0 > 0``), the speed first levels off over `_easing_s`
-    (acceleration falling linearly to 0: speed ``v0 + a0 tau / 2``), then the S-curve down; a
-    single cubic from a rising speed would overshoot far above it. Slowing at the command
-    (``a0 < 0``), the single cubic with those end values and slopes (``eased=False``) lasts at
-    most ``3 v0 / -a0`` (longer, it dips below 0; the longest is ``v0 (1 - t / T)^3``) and keeps
-    slowing at about ``a0`` at first; ``eased=True`` levels the deceleration off the same way
-    first (to ``v0 + a0 tau / 2``, `falling_easing_fits`), then the S-curve of any length down.
-    By default (``eased=None``) the cubic where it can last, the easing beyond ``3 v0 / -a0`` where
-    it fits (`falling_easing_fits`), else the cubic still (its speed clipped at 0).
-    """
-    beyond = eased is None and not _cubic_lasts(v0, a0, length) and falling_easing_fits(v0, a0, length)
-    falling = a0 < 0 and (eased or beyond)
-    if a0 > 0 or falling:
-        tau = _easing_s(abs(a0))
-        return SpeedProfile([0.0, tau, length, length + STAND_AFTER_S], [v0, v0 + 0.5 * a0 * tau, 0.0, 0.0],
-                            [a0, 0.0, 0.0, 0.0])
-    return SpeedProfile([0.0, length, length + STAND_AFTER_S], [v0, 0.0, 0.0], [a0, 0.0, 0.0])
-
-
-def falling_easing_fits(v0: float, a0: float, length: float) -> bool:
-    """Whether a stop from a slowing state (v0 m/s, a0 < 0 m/s^2) can ease off its deceleration first, in ``length`` s.
-
-    The easing (`_easing_s` of ``-a0``) must end above standing and leave the S-curve down from
-    its speed ``u = v0 + a0 tau / 2`` a deceleration within `MAX_ACCEL_MPS2` (``1.5 u / (length -
-    tau)``), as `shortest_stop_s` asks of every stop.
-
-    Parameters
-    ----------
-    v0, a0 : float
-        Speed (m/s) and acceleration (m/s^2) at the command.
-    length : float
-        The stop's length, s.
-
-    Returns
-    -------
-    bool
-        False for ``a0 >= 0`` (nothing to ease off), or where the easing ends at or below standing
-        (0.3 m/s at -3 m/s^2: 0.3 s, 0.45 m/s lost) or leaves the S-curve too short.
-    """
-    if a0 >= 0:
-        return False
-    tau = _easing_s(-a0)
-    level = v0 + 0.5 * a0 * tau
-    return level > 0.0 and length - tau >= 1.5 * level / MAX_ACCEL_MPS2
-
-
-def shortest_stop_s(v0: float, a0: float = 0.0) -> float:
-    """The shortest stop (s) the planner considers from (v0 m/s, a0 m/s^2): its search's first length.
-
-    ``max(1.5 u / MAX_ACCEL_MPS2, 0.2 s)`` (the cubic's peak deceleration ``1.5 u / T`` within
-    `MAX_ACCEL_MPS2`), plus the easing of a rising speed (`stop_profile`) when ``a0 > 0``; ``u`` is
-    the speed the cubic starts from: ``v0``, or the top of the easing ``v0 + a0 tau / 2`` (from
-    ``v0`` alone the stop of a run still speeding up broke the bound: 10.19 m/s^2).
-    """
-    easing = _easing_s(a0) if a0 > 0 else 0.0
-    return max(1.5 * stop_top_mps(v0, a0) / MAX_ACCEL_MPS2 * (1.0 + 1e-9), _MIN_STOP_S) + easing
-
-
-def stop_top_mps(v0: float, a0: float = 0.0) -> float:
-    """The highest speed of a stop from (v0 m/s, a0 m/s^2), m/s: ``v0``, or if rising the top ``v0 + a0 tau / 2``."""
-    return v0 + 0.5 * a0 * _easing_s(a0) if a0 > 0 else v0
-
-
-def _easing_s(a0: float) -> float:
-    """Time (s) to bring a rising speed's acceleration ``a0`` (m/s^2, > 0) to 0, jerk at most `EASING_JERK_MPS3`.
-
-    ``max(a0 / J, sqrt(a0 / J x EASING_S))``: the jerk-limited time, or, below an acceleration of
-    ``J x EASING_S`` (1 m/s^2), the geometric mean of that and `EASING_S`, gentler still. It goes to
-    0 with ``a0``, so a stop's length is continuous in the acceleration at its command (a flat
-    0.1 s at least made it jump by 0.1 s between ``a0 = 0`` and ``a0 = 1e-12 m/s^2``).
-    """
-    jerk_limited = a0 / EASING_JERK_MPS3
-    return max(jerk_limited, math.sqrt(jerk_limited * EASING_S))
-
-
 def _joined(profile: SpeedProfile, t_s: float, v0: float, a0: float, length: float,
             eased: bool | None = None) -> SpeedProfile:
     """``profile`` up to ``t_s`` (its cubic pieces unchanged), then the stop (`stop_profile`, ``eased``), standing."""
@@ -431,7 +360,7 @@ def default_stop_limits(model, speed_mps: float, acceleration_mps2: float = 0.0,
         _raise_to(limits, _own_peaks(sizing), 1.0 + SLOWING_SHARE)
     if v0 > 0 and (a0 > 0 or falling_easing_fits(v0, a0, _MAX_STOP_S)):
         easing = motor_sizing(model, stop_profile(v0, a0, _MAX_STOP_S, eased=True),
-                              duration_s=_easing_s(abs(a0)) + _EASING_TAIL_S,
+                              duration_s=easing_s(abs(a0)) + _EASING_TAIL_S,
                               request=request.replace(start_phase=_finite(phase, "phase at the stop", "cycles")),
                               speed_plan=plan)
         _raise_to(limits, _own_peaks(easing), 1.0)
@@ -494,7 +423,7 @@ def _stop_length(model, v0: float, a0: float, phase0: float, limits: dict, reque
             if _stop_met(model, stop_profile(v0, a0, length, eased=eased), length, phase0, swing, limits,
                          request, plan):
                 return _StopFound(length, swing, True, eased, length, False)
-        if a0 < 0 and _cubic_lasts(v0, a0, length):
+        if a0 < 0 and cubic_lasts(v0, a0, length):
             fallback = length
         if length * _GROWTH > min(longest, _MAX_STOP_S):
             found, eased = (fallback, False) if a0 < 0 else (length, None)
@@ -513,17 +442,8 @@ def _shapes(v0: float, a0: float, length: float) -> tuple:
     """
     if a0 >= 0:
         return (None,)
-    shapes = (False,) if _cubic_lasts(v0, a0, length) else ()
+    shapes = (False,) if cubic_lasts(v0, a0, length) else ()
     return shapes + ((True,) if falling_easing_fits(v0, a0, length) else ())
-
-
-def _cubic_lasts(v0: float, a0: float, length: float) -> bool:
-    """Whether the single cubic from (v0, a0 < 0) to 0 over ``length`` s stays >= 0: ``length <= 3 v0 / -a0``.
-
-    The bound with a relative margin of 1e-9, so that `GaitController.stop`'s ``a0 = -3 v0 / length``
-    (its clamp) keeps the cubic whatever the rounding.
-    """
-    return -a0 * length <= 3.0 * v0 * (1.0 + 1e-9)
 
 
 def _stop_met(model, profile: SpeedProfile, length: float, phase0: float, swing: dict, limits: dict,
@@ -573,7 +493,7 @@ def _swing_finished(plan, profile: SpeedProfile, length: float, swing: dict) -> 
 def _falling_easing(a0: float, eased: bool | None) -> str:
     """The note's words for a slowing state's easing (`stop_profile`'s ``eased``), or nothing for the cubic."""
     if a0 < 0 and eased:
-        return f"the deceleration ({a0:.3g} m/s^2) eased off over {_easing_s(-a0):.3f} s first"
+        return f"the deceleration ({a0:.3g} m/s^2) eased off over {easing_s(-a0):.3f} s first"
     return ""
 
 

@@ -126,12 +126,12 @@ def test_a_stop_from_a_decelerating_state_stays_at_or_above_zero_speed(model):
 
 def test_a_stop_from_a_gently_rising_speed_is_planned_over_the_speeds_it_reaches(model):
     """From (1.39 m/s, +0.5 m/s^2) the stop levels off above v0 first, is planned up to that top and begins at t = 0."""
-    from gaitdata.trajectory.stop import _easing_s
+    from gaitdata.trajectory.scurves import easing_s
 
     v0, a0 = 1.39, 0.5
     stop = tr.plan_safe_stop(model, speed_mps=v0, acceleration_mps2=a0, phase=0.3, rate_hz=200,
                              max_velocity_dps=2000, max_accel_dps2=1e5)
-    top = v0 + 0.5 * a0 * _easing_s(a0)
+    top = v0 + 0.5 * a0 * easing_s(a0)
     assert stop.ok and stop.begins_s == 0.0 and stop.trajectory.time_s[0] == 0.0
     assert stop.trajectory.speed_mps.max() == pytest.approx(top, abs=1e-4) and top > v0 + 0.01
 
