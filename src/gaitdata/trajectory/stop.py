@@ -407,10 +407,10 @@ def _stop_length(model, v0: float, a0: float, phase0: float, limits: dict, reque
     At each length the shapes of `_shapes` in turn (the cubic first); the shape returned is
     `stop_profile`'s ``eased``. The search ends at `_MAX_STOP_S`, or from a slowing state that
     cannot ease its deceleration off first (`falling_easing_fits`) at ``3 v0 / -a0``, beyond which
-    the cubic would dip below 0. From a slowing state
-    that no length meets, the stop returned is the last cubic that lasts, as before the easing was
-    tried (the longest eased one would creep toward standing for up to a minute: from 0.056 m/s at
-    -0.62 m/s^2, a preset's stop, 52.9 s against the cubic's 0.25 s).
+    the cubic would dip below 0. From a slowing state that no length meets, the stop returned is
+    the last cubic that lasts, as before the easing was tried (the longest eased one would creep
+    toward standing for up to a minute: from 0.056 m/s at -0.62 m/s^2, in euroncap-cpna's stop,
+    52.9 s against the cubic's 0.25 s).
     """
     length = shortest_stop_s(v0, a0)
     longest = _MAX_STOP_S
