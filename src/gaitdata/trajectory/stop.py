@@ -2,8 +2,13 @@
 
 The stop is a speed change from the state at the stop command (speed ``v0``, acceleration ``a0``)
 to standing, the cubic with those values and slopes at its ends (an S-curve when ``a0 = 0``), so
-speed and acceleration stay continuous. Its length ``T`` is the shortest (from ``1.5 v0 /
-MAX_ACCEL_MPS2`` up, in steps of 25 %) for which
+speed and acceleration stay continuous. Still speeding up, the speed first levels off (the
+acceleration to 0 at a jerk of at most `EASING_JERK_MPS3`), then the S-curve down. Slowing, the
+cubic where it lasts (``T <= 3 v0 / -a0``), else, or where the cubic meets no rule below, the
+deceleration eased off the same way first (`stop_profile`'s ``eased``, `falling_easing_fits`):
+the cubic keeps slowing at about ``a0`` at first, so from a fall at the bottom of walking the
+amplitude was gone before a swing just begun could end. Its length ``T`` is the shortest (from
+``1.5 v0 / MAX_ACCEL_MPS2`` up, in steps of 25 %) for which
 
 1. **the swing is finished**: a leg that is swinging at the command (its knee between the stance
    extension and the swing extension control points) reaches the end of its swing while the
@@ -13,7 +18,8 @@ MAX_ACCEL_MPS2`` up, in steps of 25 %) for which
    its own rate) within the given limits; by default, the stop never asks more of a motor than
    the run itself does (`safe_stop_at`: the run's own peaks, start and planned stop included) or,
    for a state given alone (`plan_safe_stop`), than the steady gait at any speed it passes through
-   does, plus `SLOWING_SHARE` for the speed change itself (`default_stop_limits`).
+   does, plus `SLOWING_SHARE` for the speed change itself, or than the state at the command itself
+   asks while its acceleration eases off (`default_stop_limits`).
 
 At speed 0 every joint is at the standing pose (the planner's standing rule), so the stop ends
 there; the mannequin then stands. The result reports the stop's time and distance.
@@ -24,6 +30,7 @@ from __future__ import annotations
 import math
 import warnings
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -32,26 +39,34 @@ from ..errors import InputValueError
 from ..parameters import JOINT_EXTREMA
 from .evaluate import SetpointStream, plan_trajectory, speed_plan_for, stride_frequency_hz
 from .planner import lerp, lowest_speed_mps
-from .profiles import MAX_ACCEL_MPS2, SpeedProfile, as_speed_profile
+from .profiles import SpeedProfile, as_speed_profile
 from .request import PlanRequest
+from .scurves import (
+    EASING_JERK_MPS3,
+    EASING_S,
+    MIN_STOP_S,
+    STAND_AFTER_S,
+    cubic_lasts,
+    easing_s,
+    falling_easing_fits,
+    shortest_stop_s,
+    stop_profile,
+    stop_top_mps,
+)
 from .shapes import blend_weight
 from .sizing import SIZING_RATE_HZ, motor_sizing
 
+#: The stop's speed profile is `gaitdata.trajectory.scurves`' (`stop_profile` and its helpers): named here too.
 __all__ = ["SafeStop", "plan_safe_stop", "safe_stop_at", "stop_profile", "shortest_stop_s", "stop_top_mps",
-           "default_stop_limits", "STAND_AFTER_S", "SLOWING_SHARE"]
+           "default_stop_limits", "falling_easing_fits", "STAND_AFTER_S", "SLOWING_SHARE", "EASING_JERK_MPS3",
+           "EASING_S"]
 
-#: Standing after the stop, s.
-STAND_AFTER_S = 0.5
-#: Largest jerk of a stop's easing (a rising speed levelling off before the stop), m/s^3.
-EASING_JERK_MPS3 = 10.0
-#: The easing's time at an acceleration of EASING_JERK_MPS3 x EASING_S (1 m/s^2), s; shorter below, jerk-limited above.
-EASING_S = 0.1
 #: What the default limits of a state given alone allow above the steady gait's peaks for the speed change itself.
 #: The slowing gait's velocity is the steady gait's plus ``d theta / dv x dv/dt`` (its acceleration gains the
 #: matching terms): from 2.0 m/s they add 1-3 % to the hip velocity and the shoulder's over stops of 1.5-10 s
 #: (10 s: the hip's peak 240.6 deg/s = 237.3 of the phase's advance + 3.3 of the speed's change), and shrink as
 #: the stop lengthens (``dv/dt`` ~ 1 / T), so where its length is free a stop exists that keeps within 3 % (a
-#: falling speed's cubic lasts at most ``3 v0 / -a0``).
+#: falling speed's cubic lasts at most ``3 v0 / -a0``, its eased stop as long as needed: `stop_profile`).
 SLOWING_SHARE = 0.03
 #: Spacing of the steady speeds whose peaks bound the default limits, m/s (v_lo and the top among them).
 _STEADY_STEP_MPS = 0.05
@@ -61,7 +76,8 @@ _EASING_TAIL_S = 0.005
 _AMPLITUDE_KEPT = 0.9
 _GROWTH = 1.25
 _MAX_STOP_S = 60.0
-_MIN_STOP_S = 0.2
+#: The shortest stop, s (`MIN_STOP_S`; exports/c_controller.py reads it here).
+_MIN_STOP_S = MIN_STOP_S
 
 
 @dataclass
@@ -149,14 +165,14 @@ def plan_safe_stop(model, *, speed_mps, phase=0.0, acceleration_mps2=0.0, rate_h
         return SafeStop(trajectory, profile, 0.0, 0.0, 0.0, {}, {}, True, "standing already: nothing to stop")
     plan = _stop_plan(model, v0, a0, request)
     limits, source, asked = _limits(model, v0, max_velocity_dps, max_accel_dps2, request, plan, a0=a0, phase0=phase0)
-    length, swing, ok = _stop_length(model, v0, a0, phase0, limits, request, plan)
-    ok = ok and asked
-    profile = stop_profile(v0, a0, length)
+    found = _stop_length(model, v0, a0, phase0, limits, request, plan)
+    ok = found.ok and asked
+    profile = stop_profile(v0, a0, found.length_s, eased=found.eased)
     trajectory = plan_trajectory(model, profile, rate_hz, request=request.replace(start_phase=phase0),
                                  speed_plan=plan)
-    distance = float(profile.distance_at(length))
-    return SafeStop(trajectory, profile, 0.0, length, distance, swing, dict(limits, source=source), ok,
-                    _note(0.0, length, distance, swing, source, ok))
+    distance = float(profile.distance_at(found.length_s))
+    return SafeStop(trajectory, profile, 0.0, found.length_s, distance, found.swing, dict(limits, source=source), ok,
+                    _note(0.0, distance, source, ok, found, a0))
 
 
 def safe_stop_at(model, speed_profile, stop_at_s, rate_hz, *, max_velocity_dps=None, max_accel_dps2=None,
@@ -206,23 +222,22 @@ def safe_stop_at(model, speed_profile, stop_at_s, rate_hz, *, max_velocity_dps=N
                              request=request).speed_plan
         phase0 = _phase_at(model, profile, t_s, request, run)
         if v0 == 0.0:
-            length, swing, ok, limits, source = 0.0, {}, True, {}, "none needed"
+            found, ok, limits, source = _StopFound(0.0, {}, True, None, 0.0, False), True, {}, "none needed"
         else:
             plan = _stop_plan(model, v0, a0, stop_request)
             if own_peaks:
                 limits = _own_peaks(motor_sizing(model, profile, duration_s=duration, request=request,
                                                  speed_plan=run))
-                source = "the run's own peaks"
-                length, swing, ok = _stop_length(model, v0, a0, phase0, limits, stop_request, plan)
+                source, asked = "the run's own peaks", True
             else:
                 limits, source, asked = _limits(model, v0, max_velocity_dps, max_accel_dps2, stop_request, plan)
-                length, swing, ok = _stop_length(model, v0, a0, phase0, limits, stop_request, plan)
-                ok = ok and asked
-    whole = _joined(profile, t_s, v0, a0, length)
+            found = _stop_length(model, v0, a0, phase0, limits, stop_request, plan)
+            ok = found.ok and asked
+    whole = _joined(profile, t_s, v0, a0, found.length_s, found.eased)
     trajectory = plan_trajectory(model, whole, rate_hz, request=request)
-    distance = float(whole.distance_at(t_s + length) - whole.distance_at(t_s))
-    return SafeStop(trajectory, whole, t_s, length, distance, swing, dict(limits, source=source), ok,
-                    _note(t_s, length, distance, swing, source, ok))
+    distance = float(whole.distance_at(t_s + found.length_s) - whole.distance_at(t_s))
+    return SafeStop(trajectory, whole, t_s, found.length_s, distance, found.swing, dict(limits, source=source), ok,
+                    _note(t_s, distance, source, ok, found, a0))
 
 
 def _finite(value, name: str, unit: str) -> float:
@@ -244,56 +259,12 @@ def _phase_at(model, profile: SpeedProfile, t_s: float, request: PlanRequest, pl
     return float(np.interp(t_s, time_s, phase, left=phase[0] - 0.0, right=phase[1]))
 
 
-def stop_profile(v0: float, a0: float, length: float) -> SpeedProfile:
-    """The stop's speed profile: from (v0 m/s, a0 m/s^2) at t = 0 to speed 0 at ``length`` s, standing after.
-
-    Standing lasts `STAND_AFTER_S`. `GaitController.stop` follows the same profile in real time.
-
-    Still speeding up at the command (``a0 > 0``), the speed first levels off over `_easing_s`
-    (acceleration falling linearly to 0: speed ``v0 + a0 tau / 2``), then the S-curve down; a
-    single cubic from a rising speed would overshoot far above it.
-    """
-    if a0 > 0:
-        tau = _easing_s(a0)
-        return SpeedProfile([0.0, tau, length, length + STAND_AFTER_S], [v0, stop_top_mps(v0, a0), 0.0, 0.0],
-                            [a0, 0.0, 0.0, 0.0])
-    return SpeedProfile([0.0, length, length + STAND_AFTER_S], [v0, 0.0, 0.0], [a0, 0.0, 0.0])
-
-
-def shortest_stop_s(v0: float, a0: float = 0.0) -> float:
-    """The shortest stop (s) the planner considers from (v0 m/s, a0 m/s^2): its search's first length.
-
-    ``max(1.5 u / MAX_ACCEL_MPS2, 0.2 s)`` (the cubic's peak deceleration ``1.5 u / T`` within
-    `MAX_ACCEL_MPS2`), plus the easing of a rising speed (`stop_profile`) when ``a0 > 0``; ``u`` is
-    the speed the cubic starts from: ``v0``, or the top of the easing ``v0 + a0 tau / 2`` (from
-    ``v0`` alone the stop of a run still speeding up broke the bound: 10.19 m/s^2).
-    """
-    easing = _easing_s(a0) if a0 > 0 else 0.0
-    return max(1.5 * stop_top_mps(v0, a0) / MAX_ACCEL_MPS2 * (1.0 + 1e-9), _MIN_STOP_S) + easing
-
-
-def stop_top_mps(v0: float, a0: float = 0.0) -> float:
-    """The highest speed of a stop from (v0 m/s, a0 m/s^2), m/s: ``v0``, or if rising the top ``v0 + a0 tau / 2``."""
-    return v0 + 0.5 * a0 * _easing_s(a0) if a0 > 0 else v0
-
-
-def _easing_s(a0: float) -> float:
-    """Time (s) to bring a rising speed's acceleration ``a0`` (m/s^2, > 0) to 0, jerk at most `EASING_JERK_MPS3`.
-
-    ``max(a0 / J, sqrt(a0 / J x EASING_S))``: the jerk-limited time, or, below an acceleration of
-    ``J x EASING_S`` (1 m/s^2), the geometric mean of that and `EASING_S`, gentler still. It goes to
-    0 with ``a0``, so a stop's length is continuous in the acceleration at its command (a flat
-    0.1 s at least made it jump by 0.1 s between ``a0 = 0`` and ``a0 = 1e-12 m/s^2``).
-    """
-    jerk_limited = a0 / EASING_JERK_MPS3
-    return max(jerk_limited, math.sqrt(jerk_limited * EASING_S))
-
-
-def _joined(profile: SpeedProfile, t_s: float, v0: float, a0: float, length: float) -> SpeedProfile:
-    """``profile`` up to ``t_s`` (its cubic pieces unchanged), then the stop and standing."""
+def _joined(profile: SpeedProfile, t_s: float, v0: float, a0: float, length: float,
+            eased: bool | None = None) -> SpeedProfile:
+    """``profile`` up to ``t_s`` (its cubic pieces unchanged), then the stop (`stop_profile`, ``eased``), standing."""
     keep = profile.time_s < t_s
     if length:
-        stop = stop_profile(v0, a0, length)
+        stop = stop_profile(v0, a0, length, eased=eased)
         tail_t, tail_v, tail_a = stop.time_s + t_s, stop.speed_mps, stop.acceleration_mps2
     else:
         tail_t, tail_v, tail_a = np.array([t_s, t_s + STAND_AFTER_S]), np.zeros(2), np.zeros(2)
@@ -347,10 +318,13 @@ def default_stop_limits(model, speed_mps: float, acceleration_mps2: float = 0.0,
     (`stop_top_mps`; both included; below ``v_lo`` the steady gait asks less: its amplitude and stride
     frequency both fall), times ``1 + SLOWING_SHARE`` for what the speed change itself adds
     (``d theta / dv x dv/dt`` and its derivative, which shrink as the stop lengthens). From a rising
-    speed, at least what the easing asks (`stop_profile`'s first piece, 0.1 % above): it is the same
-    in every stop from that state (its length and jerk follow from ``a0`` alone), so no stop asks
-    less (from 0.6 m/s at +0.25 m/s^2 its jerk of 5 m/s^3 takes the hip's acceleration 0.7 % above
-    the steady peaks + 3 %). The peaks at the top alone were no bound:
+    speed, or a slowing one whose deceleration can ease off (`falling_easing_fits`), at least what
+    the easing asks (`stop_profile`'s first piece with ``eased=True``, 0.1 % above): it is the same
+    in every such stop from that state (its length and jerk follow from ``a0`` alone), and it begins
+    with the state's own motion, which no stop changes (from 0.6 m/s at +0.25 m/s^2 its jerk of
+    5 m/s^3 takes the hip's acceleration 0.7 % above the steady peaks + 3 %; at 2.05 m/s and
+    -1 m/s^2, phase 0.25, the hip already moves at 265.1 deg/s, 257.0 allowed without it: no stop
+    was met). The peaks at the top alone were no bound:
     near the top of walking the knee's acceleration peaks at 1.72 m/s (7,068 deg/s^2, 3.1 % above
     its 6,853 at 2.0 m/s), and the slowing adds ~1 % to the hip's velocity, so from 2.0 m/s no stop up
     to a minute met them.
@@ -384,8 +358,9 @@ def default_stop_limits(model, speed_mps: float, acceleration_mps2: float = 0.0,
         sizing = motor_sizing(model, speed, duration_s=_two_strides_s(model, speed, plan), request=request,
                               speed_plan=plan)
         _raise_to(limits, _own_peaks(sizing), 1.0 + SLOWING_SHARE)
-    if a0 > 0 and v0 > 0:
-        easing = motor_sizing(model, stop_profile(v0, a0, _MAX_STOP_S), duration_s=_easing_s(a0) + _EASING_TAIL_S,
+    if v0 > 0 and (a0 > 0 or falling_easing_fits(v0, a0, _MAX_STOP_S)):
+        easing = motor_sizing(model, stop_profile(v0, a0, _MAX_STOP_S, eased=True),
+                              duration_s=easing_s(abs(a0)) + _EASING_TAIL_S,
                               request=request.replace(start_phase=_finite(phase, "phase at the stop", "cycles")),
                               speed_plan=plan)
         _raise_to(limits, _own_peaks(easing), 1.0)
@@ -414,28 +389,72 @@ def _own_peaks(sizing) -> dict:
             for quantity in ("velocity_dps", "accel_dps2")}
 
 
-def _stop_length(model, v0: float, a0: float, phase0: float, limits: dict, request: PlanRequest, plan):
-    """The shortest stop length (s) meeting the swing and the limits; the swing left; whether met."""
+class _StopFound(NamedTuple):
+    """What the search for a stop's length found (`_stop_length`)."""
+
+    length_s: float         # the stop's length, s
+    swing: dict             # leg -> the cycles left of its swing at the command (`_swing_left`)
+    ok: bool                # whether the swing rule and the limits are met
+    eased: bool | None      # `stop_profile`'s ``eased``
+    searched_s: float       # the longest stop searched, s
+    unfinished: bool        # not met because no swing ends while the amplitude is kept
+
+
+def _stop_length(model, v0: float, a0: float, phase0: float, limits: dict, request: PlanRequest,
+                 plan) -> _StopFound:
+    """The shortest stop (s) meeting the swing and the limits, and how it was found (`_StopFound`).
+
+    At each length the shapes of `_shapes` in turn (the cubic first); the shape returned is
+    `stop_profile`'s ``eased``. The search ends at `_MAX_STOP_S`, or from a slowing state that
+    cannot ease its deceleration off first (`falling_easing_fits`) at ``3 v0 / -a0``, beyond which
+    the cubic would dip below 0. From a slowing state that no length meets, the stop returned is
+    the last cubic that lasts, as before the easing was tried (the longest eased one would creep
+    toward standing for up to a minute: from 0.056 m/s at -0.62 m/s^2, in euroncap-cpna's stop,
+    52.9 s against the cubic's 0.25 s).
+    """
     length = shortest_stop_s(v0, a0)
-    if a0 < 0:
-        longest = 3.0 * v0 / -a0  # longer, and the cubic from (v0, a0) would dip below 0
-    else:
-        longest = _MAX_STOP_S
-    swing = None
+    longest = _MAX_STOP_S
+    if a0 < 0 and not falling_easing_fits(v0, a0, _MAX_STOP_S):
+        longest = 3.0 * v0 / -a0
+    swing = _swing_left(plan, v0, phase0)
+    fallback = length
     while True:
-        profile = stop_profile(v0, a0, length)
-        if swing is None:
-            swing = _swing_left(plan, v0, phase0)
-        finished = _swing_finished(plan, profile, length, swing)
-        if finished:
-            sizing = motor_sizing(model, profile, max_velocity_dps=limits["velocity_dps"] or None,
-                                  max_accel_dps2=limits["accel_dps2"] or None,
-                                  request=request.replace(start_phase=phase0), speed_plan=plan)
-            if sizing.ok:
-                return length, swing, True
+        for eased in _shapes(v0, a0, length):
+            if _stop_met(model, stop_profile(v0, a0, length, eased=eased), length, phase0, swing, limits,
+                         request, plan):
+                return _StopFound(length, swing, True, eased, length, False)
+        if a0 < 0 and cubic_lasts(v0, a0, length):
+            fallback = length
         if length * _GROWTH > min(longest, _MAX_STOP_S):
-            return length, swing, False
+            found, eased = (fallback, False) if a0 < 0 else (length, None)
+            unfinished = not _swing_finished(plan, stop_profile(v0, a0, found, eased=eased), found, swing)
+            return _StopFound(found, swing, False, eased, length, unfinished)
         length *= _GROWTH
+
+
+def _shapes(v0: float, a0: float, length: float) -> tuple:
+    """The stop shapes tried at ``length`` (`stop_profile`'s ``eased``): slowing, the cubic, then the easing.
+
+    The cubic where it lasts (``length <= 3 v0 / -a0``): the stops met before the easing was tried
+    keep their shape. The easing where it fits (`falling_easing_fits`): a cubic keeps slowing at
+    about ``a0`` at first, so at the bottom of walking the amplitude fell below 90 % before a swing
+    just begun could end (0.5 m/s at -0.25 m/s^2, 0.6-0.7 m/s at -0.5: no stop met).
+    """
+    if a0 >= 0:
+        return (None,)
+    shapes = (False,) if cubic_lasts(v0, a0, length) else ()
+    return shapes + ((True,) if falling_easing_fits(v0, a0, length) else ())
+
+
+def _stop_met(model, profile: SpeedProfile, length: float, phase0: float, swing: dict, limits: dict,
+              request: PlanRequest, plan) -> bool:
+    """Whether a candidate stop finishes the swing (`_swing_finished`) and keeps within the limits."""
+    if not _swing_finished(plan, profile, length, swing):
+        return False
+    sizing = motor_sizing(model, profile, max_velocity_dps=limits["velocity_dps"] or None,
+                          max_accel_dps2=limits["accel_dps2"] or None,
+                          request=request.replace(start_phase=phase0), speed_plan=plan)
+    return sizing.ok
 
 
 def _swing_left(plan, speed: float, phase0: float) -> dict:
@@ -471,13 +490,26 @@ def _swing_finished(plan, profile: SpeedProfile, length: float, swing: dict) -> 
     return advance[last] >= max(swing.values())
 
 
-def _note(begins_s: float, length: float, distance: float, swing: dict, source: str, ok: bool) -> str:
-    legs = ", ".join(f"the {leg} leg finishes its swing ({left:.2f} cycle)" for leg, left in swing.items())
+def _falling_easing(a0: float, eased: bool | None) -> str:
+    """The note's words for a slowing state's easing (`stop_profile`'s ``eased``), or nothing for the cubic."""
+    if a0 < 0 and eased:
+        return f"the deceleration ({a0:.3g} m/s^2) eased off over {easing_s(-a0):.3f} s first"
+    return ""
+
+
+def _note(begins_s: float, distance: float, source: str, ok: bool, found: _StopFound, a0: float) -> str:
+    """The stop's one line: its length, distance, the easing of a slowing state, the swing, the verdict."""
+    does = "'s swing cannot end ({left:.2f} cycle)" if found.unfinished else " finishes its swing ({left:.2f} cycle)"
+    legs = ", ".join(f"the {leg} leg" + does.format(left=left) for leg, left in found.swing.items())
+    legs = "; ".join(part for part in (_falling_easing(a0, found.eased), legs) if part)
     if "cannot be met" in source:
         verdict = f"; {source}"
     elif ok:
         verdict = f"; within the limits ({source})"
+    elif found.unfinished:
+        verdict = (f"; NOT met even by a {found.searched_s:.3g} s stop: no swing ends while the amplitude is >= "
+                   f"{_AMPLITUDE_KEPT:.0%} of its value at the command (limits: {source})")
     else:
-        verdict = f"; the limits ({source}) are NOT met even by a {length:.1f} s stop"
-    return (f"safe stop at t = {begins_s:.3f} s: standing after {length:.3f} s and {distance:.3f} m"
+        verdict = f"; the limits ({source}) are NOT met even by a {found.searched_s:.1f} s stop"
+    return (f"safe stop at t = {begins_s:.3f} s: standing after {found.length_s:.3f} s and {distance:.3f} m"
             + (f"; {legs}" if legs else "") + verdict)
