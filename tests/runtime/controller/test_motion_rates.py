@@ -61,7 +61,10 @@ class _PlainReader:
 
 
 class _PlainTable:
+    """The table as the controller reads it (its ``info`` too: the walk -> run band's slew), with a `_PlainReader`."""
+
     def __init__(self, table):
+        self.info = table.info
         self._reader = _PlainReader(table.reader())
 
     def reader(self):
