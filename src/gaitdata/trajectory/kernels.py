@@ -316,67 +316,98 @@ class PlanEvaluator:
 
     def _fill_varying(self, joint: str, chunk: Chunk, phase, targets: list, tables: JointLookup,
                       corrections=None) -> None:
-        """Speeds varying per sample: geometry and shapes interpolated per sample, per (row, shift).
+        """Speeds varying per sample: geometry and shapes interpolated per sample, all (row, shift) targets at once.
 
-        ``corrections``: the C2 curvature corrections (A0, A1) of the joint's segments, interpolated
-        in speed like the geometry (`_corrections_for`), or None.
+        The targets are evaluated as one (T, n) stack (each operation one pass over all of them; the
+        per-sample tables broadcast over the targets): the same operations on the same numbers as
+        one target at a time, in T times fewer calls. ``corrections``: the C2 curvature corrections
+        (A0, A1) of the joint's segments, interpolated in speed like the geometry
+        (`_corrections_for`), or None.
         """
         work, n = self._workspace, phase.size
         index, weight = chunk.index, chunk.weight
-        scratch = work.floats("scratch", n)
         bounds = tables.bounds_at(index, weight, work)   # the first control point, then the offsets
         first, offsets = bounds[0], list(bounds[1:])
         node = np.multiply(index, tables.count, out=work.ints("node", n))
         two = TwoSegments.of(tables, node, weight, offsets[0], work) if tables.count == 2 else None
-        steps = None if two is not None else self._segment_steps(offsets)
-        bases = self._template_bases(joint, chunk)
-        for target, shift in targets:
-            rel = np.subtract(phase, first, out=work.floats("rel", n))
+        rel = self._relative_phases(phase, first, targets)
+        if two is not None:
+            segment, level, rise = two.locate(rel)
+        else:
+            segment, level, rise = self._locate(tables, node, weight, (offsets, self._segment_steps(offsets)), rel)
+        if chunk.amplitude is not None:
+            # stand + a (Y - stand), exactly per sample (the tables hold Y before the amplitude)
+            stand = STANDING_POSE_DEG[joint]
+            rise *= chunk.amplitude
+            level -= stand
+            level *= chunk.amplitude
+            level += stand
+        piece = None
+        if corrections is not None:  # before `_shape`, which reuses ``segment`` and ``rel``
+            flat = np.add(node, segment, out=work.ints("correction_flat", rel.shape))
+            piece, correction_piece, correction_tau = self._pieces(rel)
+        u = self._shape(joint, segment, rel, chunk, self._template_bases(joint, chunk), piece)
+        u *= rise
+        if corrections is None:
+            for (target, _), values, levels in zip(targets, u, level):
+                np.add(values, levels, out=target)
+            return
+        u += level
+        self._add_corrections(corrections, flat, weight, (correction_piece, correction_tau), chunk.amplitude, u,
+                              [target for target, _ in targets])
+
+    def _relative_phases(self, phase, first, targets: list) -> np.ndarray:
+        """(T, n): each target's phase after the first control point, in [0, 1) cycles (phase + shift - first)."""
+        work, n = self._workspace, phase.size
+        rel = work.floats("rel_stack", (len(targets), n))
+        base = np.subtract(phase, first, out=rel[0])
+        for row, (_, shift) in zip(rel[1:], targets[1:]):
             if np.ndim(shift) or shift:
-                rel += shift
-            rel -= np.floor(rel, out=scratch)
-            if two is not None:
-                segment, level, rise = two.locate(rel)
+                np.add(base, shift, out=row)
             else:
-                segment, level, rise = self._locate(tables, node, weight, (offsets, steps), rel)
-            if chunk.amplitude is not None:
-                # stand + a (Y - stand), exactly per sample (the tables hold Y before the amplitude)
-                stand = STANDING_POSE_DEG[joint]
-                rise *= chunk.amplitude
-                level -= stand
-                level *= chunk.amplitude
-                level += stand
-            if corrections is not None:  # before `_shape`, which reuses ``segment`` and ``rel``
-                flat = np.add(node, segment, out=work.ints("correction_flat", n))
-                position = work.floats("correction_position", n)
-                np.copyto(position, rel)
-            u = self._shape(joint, segment, rel, chunk, bases)
-            u *= rise
-            np.add(u, level, out=target)
-            if corrections is not None:
-                self._add_corrections(corrections, flat, weight, position, chunk.amplitude, target)
+                np.copyto(row, base)
+        if np.ndim(targets[0][1]) or targets[0][1]:
+            base += targets[0][1]
+        rel -= np.floor(rel, out=work.floats("floor_stack", rel.shape))
+        return rel
 
-    def _add_corrections(self, corrections, flat, weight, position, amplitude, target) -> None:
-        """Add ``A0 p(s) + A1 q(s)`` (`shapes.correction_basis`) to ``target``; ``position`` = s x m pieces.
+    def _pieces(self, x: np.ndarray):
+        """Shape piece of each sample (``x = s * m`` truncated), and the corrections' piece and position in it.
 
-        ``corrections``: (A0, A1) fused (`CorrectionBlocks`): one look-up gives both amplitudes, one
-        more the eight coefficients of p and q in the sample's piece.
+        The corrections' piece is the shape's clipped to the last piece (at ``s = 1`` the shape has
+        one constant piece more); ``x`` >= 0 here (within rounding of a segment's start, never below
+        -1), so its truncation is >= 0 and needs no clipping from below.
         """
-        work, n = self._workspace, target.size
-        piece = work.ints("correction_piece", n)
-        np.copyto(piece, position, casting="unsafe")
-        np.clip(piece, 0, PIECES - 1, out=piece)
-        tau = np.subtract(position, piece, out=work.floats("correction_tau", n))
-        amplitudes = corrections.at(flat, weight, work, "correction_amplitudes")    # (2, n) deg
+        work, shape = self._workspace, x.shape
+        piece = work.ints("piece", shape)
+        np.copyto(piece, x, casting="unsafe")  # truncation: x >= 0
+        correction_piece = np.minimum(piece, PIECES - 1, out=work.ints("correction_piece", shape))
+        tau = np.subtract(x, correction_piece, out=work.floats("correction_tau", shape))
+        return piece, correction_piece, tau
+
+    def _add_corrections(self, corrections, flat, weight, pieces: tuple, amplitude, values, targets: list) -> None:
+        """``targets`` = ``values + A0 p(s) + A1 q(s)`` (`shapes.correction_basis`), the sums in that order.
+
+        ``pieces``: each sample's piece and position in it (`_pieces`). ``corrections``: (A0, A1)
+        fused (`CorrectionBlocks`): one look-up gives both amplitudes, one more the eight coefficients
+        of p and q in the sample's piece. ``values`` (T, n) is overwritten.
+        """
+        work = self._workspace
+        piece, tau = pieces
+        amplitudes = corrections.at(flat, weight, work, "correction_amplitudes")    # (2, T, n) deg
         if amplitude is not None:
             amplitudes *= amplitude
-        basis = work.block("correction_basis", (8, n))
+        basis = work.block("correction_basis", (8,) + piece.shape)
         _CORRECTION_BASIS.take(piece, axis=1, out=basis, mode="clip")   # every piece lies in the basis
         for k in range(2):
             a, b, c, d = basis[4 * k:4 * k + 4]
             value = cubic_in_place(a, b, c, d, tau)
             value *= amplitudes[k]
-            target += value
+            if k == 0:
+                values += value
+            else:
+                for target, total, last in zip(targets, values, value):
+                    np.add(total, last, out=target)
 
     def _corrections_for(self, joint: str, gait, index):
         """The joint's (A0, A1) corrections at the grid intervals ``index`` of a run of samples, or None.
@@ -395,7 +426,7 @@ class PlanEvaluator:
         return blocks.covering(index)
 
     def _locate(self, tables: JointLookup, node, weight, bounds: tuple, rel: np.ndarray):
-        """Each sample's segment, its start angle and rise (deg); ``rel`` becomes the position.
+        """Each sample's segment, its start angle and rise (deg); ``rel`` (T, n) becomes the position.
 
         The position is in the segment's shape pieces: ``s * m``, ``s = (rel - start) / length``.
         ``bounds`` are the segments' starts after the first (the offsets) and their steps
@@ -403,19 +434,21 @@ class PlanEvaluator:
         by arithmetic, which the tables of starts and lengths would give by two look-ups more.
         """
         offsets, steps = bounds
-        work, n = self._workspace, rel.size
-        scratch = work.floats("scratch", n)
-        flag, segment, flat = work.flags("flag", n), work.ints("segment", n), work.ints("flat", n)
-        start = work.floats("start", n)
-        end = work.floats("end", n)
+        work, shape = self._workspace, rel.shape
+        scratch = work.floats("locate_scratch", shape)
+        flag, on = work.flags("locate_flag", shape), work.floats("locate_on", shape)
+        segment, flat = work.ints("segment", shape), work.ints("flat", shape)
+        start = work.floats("start", shape)
+        end = work.floats("end", shape)
         segment[:] = 0
         start[:] = 0.0
         np.copyto(end, offsets[0])
         for k, offset in enumerate(offsets):
             np.greater_equal(rel, offset, out=flag)
             segment += flag
-            start += np.multiply(steps[k], flag, out=scratch)
-            end += np.multiply(steps[k + 1], flag, out=scratch)
+            np.copyto(on, flag)   # 0.0 / 1.0 once: a product with a bool array converts it each time
+            start += np.multiply(steps[k], on, out=scratch)
+            end += np.multiply(steps[k + 1], on, out=scratch)
         np.add(node, segment, out=flat)
         rel -= start
         end -= start
@@ -442,48 +475,50 @@ class PlanEvaluator:
                 for g, (template, _) in chunk.coords.items()}
 
     def _shape(self, joint: str, segment: np.ndarray, x: np.ndarray, chunk: Chunk,
-               bases: dict) -> np.ndarray:
+               bases: dict, piece=None) -> np.ndarray:
         """Normalised shape ``u`` (0 -> 1) of each sample's segment at ``x = s * m`` pieces, over the gaits.
 
-        ``x`` is overwritten; the result may be ``x`` itself.
+        ``x`` (T, n) is overwritten; the result may be ``x`` itself. ``piece``: ``x`` truncated, if
+        already made (`_pieces`).
         """
         if self.plan.method == "linear":
             x *= 1.0 / PIECES
             return x
         if self.plan.method == "smootherstep":
             return smootherstep(x * (1.0 / PIECES))
-        work, n = self._workspace, x.size
-        piece = work.ints("piece", n)
-        np.copyto(piece, x, casting="unsafe")  # truncation: x >= 0
+        work, shape = self._workspace, x.shape
+        if piece is None:
+            piece = work.ints("piece", shape)
+            np.copyto(piece, x, casting="unsafe")  # truncation: x >= 0
         x -= piece
         segment *= PIECES + 1
         piece += segment
-        u = work.floats("u", n)
+        u = work.floats("u", shape)
         for part, gait, run_w in chunk.runs:
-            args = (joint, piece[part], x[part], chunk, bases, part)
+            args = (joint, piece[..., part], x[..., part], chunk, bases, part)
             if gait is not None:
-                self._template_shape(gait, *args, out=u[part])
+                self._template_shape(gait, *args, out=u[..., part])
                 continue
-            mixed = self._template_shape("walk", *args, out=u[part])
+            mixed = self._template_shape("walk", *args, out=u[..., part])
             mixed *= 1.0 - run_w
-            mixed += self._template_shape("run", *args, out=work.floats("mixed", n)[part]) * run_w
+            mixed += self._template_shape("run", *args, out=work.floats("mixed", shape)[..., part]) * run_w
         return u
 
     def _template_shape(self, gait: str, joint: str, piece, tau, chunk: Chunk, bases: dict,
                         part: slice, *, out: np.ndarray) -> np.ndarray:
-        """One gait's shape at piece ``piece`` (segment * (m + 1) + j) and ``tau``, into ``out``.
+        """One gait's shape at piece ``piece`` (segment * (m + 1) + j) and ``tau`` (T, n), into ``out``.
 
         Blended between the gait's templates at the samples' chain positions (``chunk.coords[gait]``,
         over the whole chunk, of which ``piece`` and ``tau`` are the samples ``part``).
         """
         shapes = self._shape_tables()[gait][joint]
-        work, n = self._workspace, piece.size
+        work, shape = self._workspace, piece.shape
         if shapes.templates == 1:
-            rows = work.block("shape_rows", (4, n))
+            rows = work.block("shape_rows", (4,) + shape)
             shapes.fused.take(piece, axis=1, out=rows, mode="clip")  # every piece lies in the table
             return cubic_in_place(rows[0], rows[1], rows[2], rows[3], tau, out=out)
-        index = np.add(piece, bases[gait][part], out=work.ints("shape_index", n))
-        rows = work.block("shape_rows", (8, n))   # one look-up: the coefficients and their steps
+        index = np.add(piece, bases[gait][part], out=work.ints("shape_index", shape))
+        rows = work.block("shape_rows", (8,) + shape)   # one look-up: the coefficients and their steps
         shapes.fused.take(index, axis=1, out=rows, mode="clip")
         coefficients = rows[4:]                   # step x weight + coefficient, in place
         coefficients *= chunk.coords[gait][1][part]

@@ -170,11 +170,15 @@ class FusedInterpolant:
         return fused
 
     def at(self, flat, weight, work: "Workspace", name: str) -> np.ndarray:
-        """Every value at flat indices ``flat`` (n,) and fractions ``weight`` (n,): (V, n)."""
-        n = flat.size
-        block = work.block(name, (self.terms * self.values, n))
+        """Every value at flat indices ``flat`` (n,) or (T, n) and fractions ``weight`` (n,): (V, n) or (V, T, n).
+
+        (T, n) indices are T evaluations of the same samples (a joint's targets), whose fractions
+        broadcast over them.
+        """
+        shape = flat.shape
+        block = work.block(name, (self.terms * self.values,) + shape)
         self.table.take(flat, axis=1, out=block, mode="clip")  # every index lies in the table
-        rows = block.reshape(self.terms, self.values, n)
+        rows = block.reshape((self.terms, self.values) + shape)
         out = rows[-1]                     # Horner in place: c3 w, + c2, x w, + c1, x w (or c1 w), + low
         out *= weight
         for term in range(self.terms - 2, 0, -1):
@@ -339,34 +343,36 @@ class Workspace:
         self._arrays: dict[tuple[str, str], np.ndarray] = {}
         self._views: dict[tuple[str, str, int], np.ndarray] = {}  # the first n of each, as asked for
 
-    def _array(self, name: str, kind: str, n: int) -> np.ndarray:
-        view = self._views.get((name, kind, n))
+    def _array(self, name: str, kind: str, shape: int | tuple) -> np.ndarray:
+        view = self._views.get((name, kind, shape))
         if view is not None:
             return view
+        size = math.prod(shape) if isinstance(shape, tuple) else shape
         array = self._arrays.get((name, kind))
-        if array is None or array.size < n:
-            array = np.empty(n, dtype=kind)
+        if array is None or array.size < size:
+            array = np.empty(size, dtype=kind)
             self._arrays[(name, kind)] = array
             self._views = {key: v for key, v in self._views.items() if key[:2] != (name, kind)}
         if len(self._views) > 4096:  # many chunk lengths (a stream read in odd sizes): start over
             self._views.clear()
-        view = self._views[(name, kind, n)] = array[:n]
+        view = array[:size].reshape(shape) if isinstance(shape, tuple) else array[:size]
+        self._views[(name, kind, shape)] = view
         return view
 
-    def floats(self, name: str, n: int) -> np.ndarray:
-        """A float64 array of length ``n`` (contents undefined)."""
+    def floats(self, name: str, n: int | tuple) -> np.ndarray:
+        """A float64 array of length ``n``, or C-contiguous of shape ``n`` if a tuple (contents undefined)."""
         return self._array(name, "float64", n)
 
     def block(self, name: str, shape: tuple) -> np.ndarray:
         """A C-contiguous float64 array of this shape (contents undefined)."""
-        return self._array(name, "float64", math.prod(shape)).reshape(shape)
+        return self._array(name, "float64", tuple(shape))
 
-    def ints(self, name: str, n: int) -> np.ndarray:
-        """An int64 array of length ``n`` (contents undefined)."""
+    def ints(self, name: str, n: int | tuple) -> np.ndarray:
+        """An int64 array of length (or shape) ``n`` (contents undefined)."""
         return self._array(name, "int64", n)
 
-    def flags(self, name: str, n: int) -> np.ndarray:
-        """A bool array of length ``n`` (contents undefined)."""
+    def flags(self, name: str, n: int | tuple) -> np.ndarray:
+        """A bool array of length (or shape) ``n`` (contents undefined)."""
         return self._array(name, "bool", n)
 
 
@@ -393,20 +399,26 @@ class TwoSegments:
         return cls(offset, piece_width, step, level, rise, work)
 
     def locate(self, rel: np.ndarray):
-        """Each sample's segment, its start angle and rise (deg); ``rel`` becomes the position in pieces."""
-        work, n = self.work, rel.size
-        flag = np.greater_equal(rel, self.offset, out=work.flags("flag", n))
-        scratch = work.floats("scratch", n)
-        rel -= np.multiply(self.offset, flag, out=scratch)
-        width = np.multiply(self.piece_width_step, flag, out=scratch)
+        """Each sample's segment, its start angle and rise (deg); ``rel`` becomes the position in pieces.
+
+        ``rel``: (n,) phases, or (T, n): T targets of the same samples (the tables broadcast).
+        """
+        work, shape = self.work, rel.shape
+        flag = np.greater_equal(rel, self.offset, out=work.flags("two_flag", shape))
+        # the flag as 0.0 / 1.0 once: a product with a bool array converts it to these floats each time
+        on = work.floats("two_on", shape)
+        np.copyto(on, flag)
+        scratch = work.floats("two_scratch", shape)
+        rel -= np.multiply(self.offset, on, out=scratch)
+        width = np.multiply(self.piece_width_step, on, out=scratch)
         width += self.piece_width
         rel /= width
-        level = np.multiply(self.rise, flag, out=work.floats("level", n))
+        level = np.multiply(self.rise, on, out=work.floats("level", shape))
         level += self.level
-        rise = np.multiply(self.rise, flag, out=work.floats("rise", n))
+        rise = np.multiply(self.rise, on, out=work.floats("rise", shape))
         rise *= -2.0
         rise += self.rise
-        segment = work.ints("segment", n)
+        segment = work.ints("segment", shape)
         np.copyto(segment, flag, casting="unsafe")
         return segment, level, rise
 
