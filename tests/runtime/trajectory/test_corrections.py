@@ -67,7 +67,7 @@ def test_only_the_blocks_reached_are_computed(plan):
 
 
 def test_the_fused_corrections_add_the_separate_look_ups_bit_for_bit(plan):
-    """`_add_corrections` (one look-up for A0, A1, one for p, q) adds exactly A0 p(s) + A1 q(s) as before."""
+    """`_add_corrections` (one look-up for A0, A1, one for p, q; pieces by `_pieces`) adds A0 p(s) + A1 q(s) exactly."""
     evaluator = PlanEvaluator(plan, 1.0)
     n = 20_000
     index = np.sort(RNG.integers(0, plan.grid_mps.size - 1, n))
@@ -76,9 +76,10 @@ def test_the_fused_corrections_add_the_separate_look_ups_bit_for_bit(plan):
     position = RNG.uniform(0.0, 50.0, n)
     amplitude = RNG.uniform(0.0, 1.0, n)
     start = RNG.normal(0.0, 20.0, n)
-    target = start.copy()
-    evaluator._add_corrections(evaluator._corrections_for("knee", "walk", index), flat, weight, position.copy(),
-                               amplitude, target)
+    target = np.empty(n)
+    _, piece, tau = evaluator._pieces(position[None, :].copy())    # one target: a (1, n) stack
+    evaluator._add_corrections(evaluator._corrections_for("knee", "walk", index), flat[None, :], weight,
+                               (piece, tau), amplitude, start[None, :].copy(), [target])
     expected = start.copy()
     piece = np.clip(position.astype(np.int64), 0, 49)
     tau = position - piece
