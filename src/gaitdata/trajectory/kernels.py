@@ -82,6 +82,7 @@ class PlanEvaluator:
         self.shoulder_factor = shoulder_factor
         self.shoulder_rule = "data" if check_shoulder(shoulder) == "data" and plan.arm else "paper"
         self._workspace = Workspace()
+        self._sample_numbers = np.arange(0)   # 0, 1, ..., grown to the largest run (`_correction_amplitudes`)
         self._joints: dict | None = None
         self._gait_joints: dict | None = None
         self._lookup: dict | None = None
@@ -344,7 +345,7 @@ class PlanEvaluator:
             level += stand
         piece = None
         if corrections is not None:  # before `_shape`, which reuses ``segment`` and ``rel``
-            flat = np.add(node, segment, out=work.ints("correction_flat", rel.shape))
+            amplitudes = self._correction_amplitudes(corrections, node, segment, weight, two=two is not None)
             piece, correction_piece, correction_tau = self._pieces(rel)
         u = self._shape(joint, segment, rel, chunk, self._template_bases(joint, chunk), piece)
         u *= rise
@@ -353,7 +354,7 @@ class PlanEvaluator:
                 np.add(values, levels, out=target)
             return
         u += level
-        self._add_corrections(corrections, flat, weight, (correction_piece, correction_tau), chunk.amplitude, u,
+        self._add_corrections(amplitudes, (correction_piece, correction_tau), chunk.amplitude, u,
                               [target for target, _ in targets])
 
     def _relative_phases(self, phase, first, targets: list) -> np.ndarray:
@@ -385,16 +386,40 @@ class PlanEvaluator:
         tau = np.subtract(x, correction_piece, out=work.floats("correction_tau", shape))
         return piece, correction_piece, tau
 
-    def _add_corrections(self, corrections, flat, weight, pieces: tuple, amplitude, values, targets: list) -> None:
+    def _correction_amplitudes(self, corrections, node, segment, weight, *, two: bool) -> np.ndarray:
+        """(2, T, n): A0 and A1 (deg) of each target's segment (flat index ``node + segment``), before the amplitude.
+
+        ``corrections``: (A0, A1) fused (`CorrectionBlocks`): one look-up gives both. With two
+        segments (the hip, four targets) both segments' are interpolated once per sample and each
+        target's taken from them: the same numbers, in half the interpolations.
+        """
+        work, shape = self._workspace, segment.shape
+        if not two:
+            flat = np.add(node, segment, out=work.ints("correction_flat", shape))
+            return corrections.at(flat, weight, work, "correction_amplitudes")
+        n = node.size
+        pair = work.ints("correction_pair", (2, n))
+        np.copyto(pair[0], node)
+        np.add(node, 1, out=pair[1])
+        both = corrections.at(pair, weight, work, "correction_both")     # (2 values, 2 segments, n)
+        if self._sample_numbers.size < n:
+            self._sample_numbers = np.arange(n)
+        pick = np.multiply(segment, n, out=work.ints("correction_pick", shape))   # segment 1: the second half
+        pick += self._sample_numbers[:n]
+        out = work.block("correction_amplitudes", (2,) + shape)
+        both.reshape(2, 2 * n).take(pick, axis=1, out=out, mode="clip")   # every index lies in the pair
+        return out
+
+    def _add_corrections(self, amplitudes, pieces: tuple, amplitude, values, targets: list) -> None:
         """``targets`` = ``values + A0 p(s) + A1 q(s)`` (`shapes.correction_basis`), the sums in that order.
 
-        ``pieces``: each sample's piece and position in it (`_pieces`). ``corrections``: (A0, A1)
-        fused (`CorrectionBlocks`): one look-up gives both amplitudes, one more the eight coefficients
-        of p and q in the sample's piece. ``values`` (T, n) is overwritten.
+        ``amplitudes``: (2, T, n) A0, A1 (`_correction_amplitudes`; scaled here by the standing
+        ``amplitude``, (n,) or None); ``pieces``: each sample's piece and position in it (`_pieces`):
+        one look-up gives the eight coefficients of p and q in the sample's piece. ``values`` (T, n)
+        is overwritten.
         """
         work = self._workspace
         piece, tau = pieces
-        amplitudes = corrections.at(flat, weight, work, "correction_amplitudes")    # (2, T, n) deg
         if amplitude is not None:
             amplitudes *= amplitude
         basis = work.block("correction_basis", (8,) + piece.shape)

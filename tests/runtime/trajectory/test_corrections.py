@@ -78,8 +78,9 @@ def test_the_fused_corrections_add_the_separate_look_ups_bit_for_bit(plan):
     start = RNG.normal(0.0, 20.0, n)
     target = np.empty(n)
     _, piece, tau = evaluator._pieces(position[None, :].copy())    # one target: a (1, n) stack
-    evaluator._add_corrections(evaluator._corrections_for("knee", "walk", index), flat[None, :], weight,
-                               (piece, tau), amplitude, start[None, :].copy(), [target])
+    amplitudes = evaluator._correction_amplitudes(evaluator._corrections_for("knee", "walk", index), index * 4,
+                                                  segment[None, :], weight, two=False)
+    evaluator._add_corrections(amplitudes, (piece, tau), amplitude, start[None, :].copy(), [target])
     expected = start.copy()
     piece = np.clip(position.astype(np.int64), 0, 49)
     tau = position - piece
@@ -89,6 +90,21 @@ def test_the_fused_corrections_add_the_separate_look_ups_bit_for_bit(plan):
         a, b, c, d = (np.take(row, piece) for row in basis)
         expected += cubic_in_place(a, b, c, d, tau) * amplitude_deg
     assert np.array_equal(target, expected)
+
+
+@pytest.mark.parametrize("gait", ["walk", "run"])
+def test_the_hip_s_amplitudes_taken_from_both_segments_are_each_target_s_own(plan, gait):
+    """The hip's A0, A1 interpolated for both segments once and taken per target are those at each target's segment."""
+    evaluator = PlanEvaluator(plan, 1.0)
+    n = 5_000
+    index = np.sort(RNG.integers(0, plan.grid_mps.size - 1, n))
+    weight, segment = RNG.uniform(0.0, 1.0, n), RNG.integers(0, 2, (4, n))    # four targets
+    corrections = evaluator._corrections_for("hip", gait, index)
+    expected = evaluator._correction_amplitudes(corrections, index * 2, segment, weight, two=False).copy()
+    taken = evaluator._correction_amplitudes(corrections, index * 2, segment, weight, two=True).copy()
+    assert taken.shape == (2, 4, n) and np.array_equal(taken, expected)
+    other = evaluator._correction_amplitudes(corrections, index * 2, 1 - segment, weight, two=True)
+    assert not np.array_equal(taken, other)   # the segment decides
 
 
 @pytest.mark.parametrize("gait", ["walk", "run"])
