@@ -16,16 +16,19 @@ from __future__ import annotations
 import numpy as np
 
 from .control_points import segment_bounds_pct
-from .layout import FusedInterpolant, Interpolant
-from .shapes import curvature_corrections
+from .layout import PIECES, FusedInterpolant, Interpolant, Workspace
+from .shapes import correction_basis, cubic_in_place, curvature_corrections
 
-__all__ = ["BLOCK_NODES", "CorrectionBlocks", "ChainSteps"]
+__all__ = ["BLOCK_NODES", "CORRECTION_BASIS_ROWS", "CorrectionBlocks", "ChainSteps", "correction_amplitudes",
+           "add_corrections"]
 
 #: Grid nodes computed at once (the memory of one block's pieces: 4 x 512 x K x 50 floats).
 BLOCK_NODES = 512
 #: Nodes on each side of a block that its cubic in speed depends on (`centred_slopes`: the slope at a
 #: node takes two neighbours each side at a break, an interval the slopes at both its ends).
 _MARGIN = 3
+#: `correction_basis` as rows (p's four coefficients, then q's) of the pieces, for one look-up per sample.
+CORRECTION_BASIS_ROWS = np.ascontiguousarray(correction_basis().reshape(8, PIECES))
 
 
 class CorrectionBlocks:
@@ -113,3 +116,53 @@ class ChainSteps:
         out *= (coordinate - k)[None, :, None, None]
         out += np.take(self.table, k, axis=1)
         return out
+
+
+def correction_amplitudes(corrections: FusedInterpolant, node, segment, weight, work: Workspace, *,
+                          two: bool) -> np.ndarray:
+    """(2, T, n): A0 and A1 (deg) of each target's segment (flat index ``node + segment``), before the amplitude.
+
+    ``corrections``: (A0, A1) fused (`CorrectionBlocks.covering`): one look-up gives both, at the
+    samples' grid nodes ``node`` (n,) (interval x K), segments ``segment`` (T, n) and fractions
+    ``weight`` (n,). With two segments (the hip, four targets) both segments' are interpolated once
+    per sample and each target's taken from them: the same numbers, in half the interpolations.
+    """
+    shape = segment.shape
+    if not two:
+        flat = np.add(node, segment, out=work.ints("correction_flat", shape))
+        return corrections.at(flat, weight, work, "correction_amplitudes")
+    n = node.size
+    pair = work.ints("correction_pair", (2, n))
+    np.copyto(pair[0], node)
+    np.add(node, 1, out=pair[1])
+    both = corrections.at(pair, weight, work, "correction_both")     # (2 values, 2 segments, n)
+    pick = np.multiply(segment, n, out=work.ints("correction_pick", shape))   # segment 1: the second half
+    pick += work.counting(n)
+    out = work.block("correction_amplitudes", (2,) + shape)
+    both.reshape(2, 2 * n).take(pick, axis=1, out=out, mode="clip")   # every index lies in the pair
+    return out
+
+
+def add_corrections(amplitudes: np.ndarray, pieces: tuple, amplitude, values: np.ndarray, targets: list,
+                    work: Workspace) -> None:
+    """``targets`` = ``values + A0 p(s) + A1 q(s)`` (`shapes.correction_basis`), the sums in that order.
+
+    ``amplitudes``: (2, T, n) A0, A1 (`correction_amplitudes`; scaled here by the standing
+    ``amplitude``, (n,) or None); ``pieces``: each sample's piece and position in it
+    (`PlanEvaluator._pieces`): one look-up gives the eight coefficients of p and q in the sample's
+    piece. ``values`` (T, n) is overwritten; ``targets``: T rows of n.
+    """
+    piece, tau = pieces
+    if amplitude is not None:
+        amplitudes *= amplitude
+    basis = work.block("correction_basis", (8,) + piece.shape)
+    CORRECTION_BASIS_ROWS.take(piece, axis=1, out=basis, mode="clip")   # every piece lies in the basis
+    for k in range(2):
+        a, b, c, d = basis[4 * k:4 * k + 4]
+        value = cubic_in_place(a, b, c, d, tau)
+        value *= amplitudes[k]
+        if k == 0:
+            values += value
+        else:
+            for target, total, last in zip(targets, values, value):
+                np.add(total, last, out=target)

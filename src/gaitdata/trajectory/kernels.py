@@ -22,7 +22,7 @@ import numpy as np
 from ..scaling import G_MPS2
 from .arm import ArmSwing, check_shoulder
 from .control_points import STANDING_POSE_DEG
-from .corrections import CorrectionBlocks
+from .corrections import CorrectionBlocks, add_corrections, correction_amplitudes
 from .layout import (
     PIECES,
     Chunk,
@@ -40,7 +40,6 @@ from .output import COLUMNS
 from .planner import SpeedPlan, lerp
 from .shapes import (
     blend_weight,
-    correction_basis,
     cubic_in_place,
     smootherstep,
 )
@@ -53,8 +52,6 @@ JOINT_ROWS = {"hip": (COLUMNS.index("hip_left_deg"), COLUMNS.index("hip_right_de
 _SHOULDER_ROWS = (COLUMNS.index("shoulder_left_deg"), COLUMNS.index("shoulder_right_deg"))
 #: Most gait runs (walk / band / run) a chunk is cut into before both gaits are evaluated throughout.
 _MAX_GAIT_RUNS = 32
-#: `correction_basis` as rows (p's four coefficients, then q's) of the pieces, for one look-up per sample.
-_CORRECTION_BASIS = np.ascontiguousarray(correction_basis().reshape(8, PIECES))
 #: Where a plan keeps its `CorrectionBlocks` (gait, joint -> blocks), shared by its evaluators.
 _CORRECTIONS_ATTRIBUTE = "_correction_blocks"
 
@@ -82,7 +79,6 @@ class PlanEvaluator:
         self.shoulder_factor = shoulder_factor
         self.shoulder_rule = "data" if check_shoulder(shoulder) == "data" and plan.arm else "paper"
         self._workspace = Workspace()
-        self._sample_numbers = np.arange(0)   # 0, 1, ..., grown to the largest run (`_correction_amplitudes`)
         self._joints: dict | None = None
         self._gait_joints: dict | None = None
         self._lookup: dict | None = None
@@ -345,7 +341,7 @@ class PlanEvaluator:
             level += stand
         piece = None
         if corrections is not None:  # before `_shape`, which reuses ``segment`` and ``rel``
-            amplitudes = self._correction_amplitudes(corrections, node, segment, weight, two=two is not None)
+            amplitudes = correction_amplitudes(corrections, node, segment, weight, work, two=two is not None)
             piece, correction_piece, correction_tau = self._pieces(rel)
         u = self._shape(joint, segment, rel, chunk, self._template_bases(joint, chunk), piece)
         u *= rise
@@ -354,8 +350,8 @@ class PlanEvaluator:
                 np.add(values, levels, out=target)
             return
         u += level
-        self._add_corrections(amplitudes, (correction_piece, correction_tau), chunk.amplitude, u,
-                              [target for target, _ in targets])
+        add_corrections(amplitudes, (correction_piece, correction_tau), chunk.amplitude, u,
+                        [target for target, _ in targets], work)
 
     def _relative_phases(self, phase, first, targets: list) -> np.ndarray:
         """(T, n): each target's phase after the first control point, in [0, 1) cycles (phase + shift - first)."""
@@ -385,54 +381,6 @@ class PlanEvaluator:
         correction_piece = np.minimum(piece, PIECES - 1, out=work.ints("correction_piece", shape))
         tau = np.subtract(x, correction_piece, out=work.floats("correction_tau", shape))
         return piece, correction_piece, tau
-
-    def _correction_amplitudes(self, corrections, node, segment, weight, *, two: bool) -> np.ndarray:
-        """(2, T, n): A0 and A1 (deg) of each target's segment (flat index ``node + segment``), before the amplitude.
-
-        ``corrections``: (A0, A1) fused (`CorrectionBlocks`): one look-up gives both. With two
-        segments (the hip, four targets) both segments' are interpolated once per sample and each
-        target's taken from them: the same numbers, in half the interpolations.
-        """
-        work, shape = self._workspace, segment.shape
-        if not two:
-            flat = np.add(node, segment, out=work.ints("correction_flat", shape))
-            return corrections.at(flat, weight, work, "correction_amplitudes")
-        n = node.size
-        pair = work.ints("correction_pair", (2, n))
-        np.copyto(pair[0], node)
-        np.add(node, 1, out=pair[1])
-        both = corrections.at(pair, weight, work, "correction_both")     # (2 values, 2 segments, n)
-        if self._sample_numbers.size < n:
-            self._sample_numbers = np.arange(n)
-        pick = np.multiply(segment, n, out=work.ints("correction_pick", shape))   # segment 1: the second half
-        pick += self._sample_numbers[:n]
-        out = work.block("correction_amplitudes", (2,) + shape)
-        both.reshape(2, 2 * n).take(pick, axis=1, out=out, mode="clip")   # every index lies in the pair
-        return out
-
-    def _add_corrections(self, amplitudes, pieces: tuple, amplitude, values, targets: list) -> None:
-        """``targets`` = ``values + A0 p(s) + A1 q(s)`` (`shapes.correction_basis`), the sums in that order.
-
-        ``amplitudes``: (2, T, n) A0, A1 (`_correction_amplitudes`; scaled here by the standing
-        ``amplitude``, (n,) or None); ``pieces``: each sample's piece and position in it (`_pieces`):
-        one look-up gives the eight coefficients of p and q in the sample's piece. ``values`` (T, n)
-        is overwritten.
-        """
-        work = self._workspace
-        piece, tau = pieces
-        if amplitude is not None:
-            amplitudes *= amplitude
-        basis = work.block("correction_basis", (8,) + piece.shape)
-        _CORRECTION_BASIS.take(piece, axis=1, out=basis, mode="clip")   # every piece lies in the basis
-        for k in range(2):
-            a, b, c, d = basis[4 * k:4 * k + 4]
-            value = cubic_in_place(a, b, c, d, tau)
-            value *= amplitudes[k]
-            if k == 0:
-                values += value
-            else:
-                for target, total, last in zip(targets, values, value):
-                    np.add(total, last, out=target)
 
     def _corrections_for(self, joint: str, gait, index):
         """The joint's (A0, A1) corrections at the grid intervals ``index`` of a run of samples, or None.

@@ -341,7 +341,8 @@ class Workspace:
 
     def __init__(self) -> None:
         self._arrays: dict[tuple[str, str], np.ndarray] = {}
-        self._views: dict[tuple[str, str, int], np.ndarray] = {}  # the first n of each, as asked for
+        self._views: dict[tuple[str, str, int | tuple], np.ndarray] = {}  # the first n of each, as asked for
+        self._counting = np.arange(0)
 
     def _array(self, name: str, kind: str, shape: int | tuple) -> np.ndarray:
         view = self._views.get((name, kind, shape))
@@ -374,6 +375,12 @@ class Workspace:
     def flags(self, name: str, n: int | tuple) -> np.ndarray:
         """A bool array of length (or shape) ``n`` (contents undefined)."""
         return self._array(name, "bool", n)
+
+    def counting(self, n: int) -> np.ndarray:
+        """``0, 1, ..., n - 1`` (int64; do not write to it)."""
+        if self._counting.size < n:
+            self._counting = np.arange(n)
+        return self._counting[:n]
 
 
 class TwoSegments:

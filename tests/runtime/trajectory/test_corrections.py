@@ -8,9 +8,15 @@ import numpy as np
 import pytest
 
 from gaitdata import trajectory as tr
-from gaitdata.trajectory.corrections import BLOCK_NODES, ChainSteps, CorrectionBlocks
+from gaitdata.trajectory.corrections import (
+    BLOCK_NODES,
+    ChainSteps,
+    CorrectionBlocks,
+    add_corrections,
+    correction_amplitudes,
+)
 from gaitdata.trajectory.kernels import PlanEvaluator
-from gaitdata.trajectory.layout import Interpolant
+from gaitdata.trajectory.layout import Interpolant, Workspace
 from gaitdata.trajectory.shapes import chain_pieces, correction_basis, cubic_in_place, curvature_corrections
 
 RNG = np.random.default_rng(21)
@@ -67,7 +73,7 @@ def test_only_the_blocks_reached_are_computed(plan):
 
 
 def test_the_fused_corrections_add_the_separate_look_ups_bit_for_bit(plan):
-    """`_add_corrections` (one look-up for A0, A1, one for p, q; pieces by `_pieces`) adds A0 p(s) + A1 q(s) exactly."""
+    """`add_corrections` (one look-up for A0, A1, one for p, q; pieces by `_pieces`) adds A0 p(s) + A1 q(s) exactly."""
     evaluator = PlanEvaluator(plan, 1.0)
     n = 20_000
     index = np.sort(RNG.integers(0, plan.grid_mps.size - 1, n))
@@ -78,9 +84,10 @@ def test_the_fused_corrections_add_the_separate_look_ups_bit_for_bit(plan):
     start = RNG.normal(0.0, 20.0, n)
     target = np.empty(n)
     _, piece, tau = evaluator._pieces(position[None, :].copy())    # one target: a (1, n) stack
-    amplitudes = evaluator._correction_amplitudes(evaluator._corrections_for("knee", "walk", index), index * 4,
-                                                  segment[None, :], weight, two=False)
-    evaluator._add_corrections(amplitudes, (piece, tau), amplitude, start[None, :].copy(), [target])
+    work = Workspace()
+    amplitudes = correction_amplitudes(evaluator._corrections_for("knee", "walk", index), index * 4,
+                                       segment[None, :], weight, work, two=False)
+    add_corrections(amplitudes, (piece, tau), amplitude, start[None, :].copy(), [target], work)
     expected = start.copy()
     piece = np.clip(position.astype(np.int64), 0, 49)
     tau = position - piece
@@ -100,10 +107,11 @@ def test_the_hip_s_amplitudes_taken_from_both_segments_are_each_target_s_own(pla
     index = np.sort(RNG.integers(0, plan.grid_mps.size - 1, n))
     weight, segment = RNG.uniform(0.0, 1.0, n), RNG.integers(0, 2, (4, n))    # four targets
     corrections = evaluator._corrections_for("hip", gait, index)
-    expected = evaluator._correction_amplitudes(corrections, index * 2, segment, weight, two=False).copy()
-    taken = evaluator._correction_amplitudes(corrections, index * 2, segment, weight, two=True).copy()
+    work = Workspace()
+    expected = correction_amplitudes(corrections, index * 2, segment, weight, work, two=False).copy()
+    taken = correction_amplitudes(corrections, index * 2, segment, weight, work, two=True).copy()
     assert taken.shape == (2, 4, n) and np.array_equal(taken, expected)
-    other = evaluator._correction_amplitudes(corrections, index * 2, 1 - segment, weight, two=True)
+    other = correction_amplitudes(corrections, index * 2, 1 - segment, weight, work, two=True)
     assert not np.array_equal(taken, other)   # the segment decides
 
 
