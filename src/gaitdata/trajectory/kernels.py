@@ -354,17 +354,16 @@ class PlanEvaluator:
                         [target for target, _ in targets], work)
 
     def _relative_phases(self, phase, first, targets: list) -> np.ndarray:
-        """(T, n): each target's phase after the first control point, in [0, 1) cycles (phase + shift - first)."""
+        """(T, n): each target's phase after the first control point, in [0, 1) cycles (phase + shift - first).
+
+        The first target is the right leg's, unshifted (`_targets`); the others' shifts are added to
+        ``phase - first``, as one target at a time added them.
+        """
         work, n = self._workspace, phase.size
         rel = work.floats("rel_stack", (len(targets), n))
         base = np.subtract(phase, first, out=rel[0])
         for row, (_, shift) in zip(rel[1:], targets[1:]):
-            if np.ndim(shift) or shift:
-                np.add(base, shift, out=row)
-            else:
-                np.copyto(row, base)
-        if np.ndim(targets[0][1]) or targets[0][1]:
-            base += targets[0][1]
+            np.add(base, shift, out=row)
         rel -= np.floor(rel, out=work.floats("floor_stack", rel.shape))
         return rel
 

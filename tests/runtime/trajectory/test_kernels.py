@@ -1,4 +1,6 @@
-"""The evaluator's per-node hip cycle means (the measured arm's centres): every grid node at once, in blocks."""
+"""The evaluator (`gaitdata.trajectory.kernels`): its per-node hip cycle means (the measured arm's centres), every
+grid node at once, in blocks; a joint's targets evaluated as one stack.
+"""
 
 from __future__ import annotations
 
@@ -8,7 +10,7 @@ import numpy as np
 import pytest
 
 from gaitdata import trajectory as tr
-from gaitdata.trajectory import node_cycles
+from gaitdata.trajectory import kernels, node_cycles
 from gaitdata.trajectory.layout import SpeedIndex
 
 #: Phases a cycle mean is checked by, and the rectangle rule's error there (deg): about 1e-13 on the template
@@ -56,3 +58,33 @@ def test_node_means_are_each_nodes_own_cycle_mean(model, method, monkeypatch):
     if method == "template":   # inside the band the two gaits' own means differ (both are evaluated)
         inside = (plan.run_weight > 0) & (plan.run_weight < 1)
         assert inside.any() and not np.allclose(whole["walk"][inside], whole["run"][inside], atol=1e-3)
+
+
+def test_a_joint_s_targets_stacked_give_each_target_beside_the_right_leg_alone_bit_for_bit(model, monkeypatch):
+    """A joint's targets in one (T, n) stack (both legs; for the hip also the lagged hips of the measured arm) give
+    the values each target gets in a stack of two (the right leg and it), bit for bit: from below the lowest
+    walking speed (the standing amplitude) through walking, the walk -> run band and running.
+    """
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")   # the arm parameters are extrapolated at some of these speeds
+        plan = tr.plan_speed_grid(model, [0.2, 2.6], intervals=[(0.2, 2.6)])
+    evaluator = tr.PlanEvaluator(plan, 0.7)
+    rng = np.random.default_rng(3)
+    n = 3000
+    speeds, phase = np.sort(rng.uniform(0.2, 2.6, n)), rng.uniform(-2.0, 2.0, n)
+    located = evaluator.locate(speeds)
+    assert speeds.min() < plan.lowest_speed_mps and ((located.run_weight > 0) & (located.run_weight < 1)).any()
+    stacked = np.zeros((9, n))
+    evaluator.fill(located, phase, stacked)
+    fill_varying, sizes = kernels.PlanEvaluator._fill_varying, []
+
+    def in_pairs(self, joint, chunk, phase, targets, *args):
+        sizes.append(len(targets))
+        for target in targets[1:]:
+            fill_varying(self, joint, chunk, phase, [targets[0], target], *args)
+
+    monkeypatch.setattr(kernels.PlanEvaluator, "_fill_varying", in_pairs)
+    pairs = np.zeros((9, n))
+    evaluator.fill(located, phase, pairs)
+    assert 4 in sizes and 2 in sizes and evaluator.shoulder_rule == "data"
+    assert np.isfinite(stacked[3:]).all() and np.array_equal(pairs, stacked)
