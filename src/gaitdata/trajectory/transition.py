@@ -54,6 +54,7 @@ class RunWeightSchedule:
     def __init__(self, plan, profile, end_s: float):
         self.windows: list = []
         self.half_width_s = 0.0
+        self._starts = self._ends = np.empty(0)
         band = plan.transition_mps
         if band is None or not plan.gait_pct or len(profile) < 2:
             return
@@ -64,6 +65,9 @@ class RunWeightSchedule:
         fast = [(lo, hi) for lo, hi in self._crossings(profile, end_s) if hi - lo < slow]
         for lo, hi in _merge(fast, self.half_width_s):
             self.windows.append(self._window(profile, lo, hi))
+        # the windows' first and last times (in order, apart): a chunk of samples visits only those it overlaps
+        self._starts = np.array([times[0] for times, _, _ in self.windows])
+        self._ends = np.array([times[-1] for times, _, _ in self.windows])
 
     def static(self, speeds) -> np.ndarray:
         """``w(v)``, the weight of running at a constant speed (m/s)."""
@@ -75,7 +79,11 @@ class RunWeightSchedule:
         if not self.windows or time_s[-1] < self.windows[0][0][0] or time_s[0] > self.windows[-1][0][-1]:
             return None
         out = None
-        for times, weights, slopes in self.windows:
+        # the windows that end at or after the first sample and start at or before the last (a profile of an
+        # hour crossing the band every 22 s has some 160 windows; a chunk of 65 s overlaps a few)
+        reach = slice(int(np.searchsorted(self._ends, time_s[0])),
+                      int(np.searchsorted(self._starts, time_s[-1], side="right")))
+        for times, weights, slopes in self.windows[reach]:
             first, last = np.searchsorted(time_s, (times[0], times[-1]))
             if last <= first:
                 continue

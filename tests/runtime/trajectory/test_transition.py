@@ -79,3 +79,24 @@ def test_walk_run_windows_that_overlap_within_the_margin_are_merged():
 
     assert _merge([(5.0, 6.0), (1.5, 3.0), (0.0, 1.0), (2.0, 2.5)], 0.3) == [(0.0, 3.0), (5.0, 6.0)]
     assert _merge([(0.0, 1.0), (1.7, 2.0)], 0.3) == [(0.0, 1.0), (1.7, 2.0)]     # 0.7 apart > 2 x 0.3
+
+
+def test_chunks_of_samples_get_the_run_weight_of_all_samples_at_once(model):
+    """Samples asked for in chunks (which visit only the windows they overlap) get the weights of one call over all
+    of them, bit for bit: chunks inside a window, across its ends, between windows, and past the last one.
+    """
+    t = np.linspace(0.0, 60.0, 61)
+    profile = tr.as_speed_profile((t, 2.1 + 0.4 * np.sin(t)))   # in and out of the band every few seconds
+    plan = tr.plan_speed_grid(model, [1.7, 2.5], intervals=[(1.7, 2.5)])
+    schedule = RunWeightSchedule(plan, profile, 60.0)
+    assert len(schedule.windows) > 5
+    time_s = np.linspace(0.0, 60.0, 60001)
+    speeds = profile.speed_at(time_s)
+    whole = schedule.run_weight_at(time_s, speeds)
+    cuts = np.unique(np.concatenate([[0, time_s.size], np.random.default_rng(5).integers(1, time_s.size, 40),
+                                     np.searchsorted(time_s, schedule.windows[2][0][[0, -1]])]))
+    parts = [schedule.run_weight_at(time_s[a:b], speeds[a:b]) for a, b in zip(cuts[:-1], cuts[1:])]
+    chunked = np.concatenate([schedule.static(speeds[a:b]) if part is None else part
+                              for part, a, b in zip(parts, cuts[:-1], cuts[1:])])
+    assert any(part is None for part in parts) and np.array_equal(chunked, whole)
+    assert not np.array_equal(whole, schedule.static(speeds))
