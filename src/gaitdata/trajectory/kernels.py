@@ -294,12 +294,12 @@ class PlanEvaluator:
         return Chunk(index, weight, coords, runs, amplitude)
 
     def _coordinates_by_run(self, speeds: np.ndarray, runs: list) -> dict:
-        """`_coordinates` of each gait, computed only on the runs that use it (zeros elsewhere)."""
+        """`_coordinates` of each gait, computed only on the runs that use it (zeros elsewhere), in place."""
         n = speeds.size
         out = {g: (np.zeros(n, dtype=np.int64), np.zeros(n)) for g in self.plan.gaits}
         for part, gait, _ in runs:
-            for g, (template, weight) in self._coordinates(speeds[part], (gait,) if gait else None).items():
-                out[g][0][part], out[g][1][part] = template, weight
+            for g in (gait,) if gait else self.plan.gaits:
+                self._coordinates(speeds[part], (g,), out={g: (out[g][0][part], out[g][1][part])})
         return out
 
     def _tables_for(self, joint: str, gait, run_weight) -> JointLookup:
@@ -498,26 +498,32 @@ class PlanEvaluator:
         a, b, c, d = coefficients
         return cubic_in_place(a, b, c, d, tau, out=out)
 
-    def _coordinates(self, speeds: np.ndarray, gaits=None) -> dict:
+    def _coordinates(self, speeds: np.ndarray, gaits=None, out: dict | None = None) -> dict:
         """Gait -> (template k, weight to template k + 1) of each sample on the gait's chain.
 
         Exactly `ShapeChain.coordinate` at the speed the gait's values are taken at (held below its
         floor and, without extrapolation, above its domain), as the grid's coordinates are:
         ``k + blend_weight(x)`` with ``x`` the fraction of the way from template k to k + 1.
+        ``out``: gait -> (int, float) arrays of the speeds' shape to write into (the same numbers).
         """
-        out = {}
+        out = {} if out is None else out
         for g, tables in self.plan.gaits.items():
             if gaits is not None and g not in gaits:
                 continue
-            held = np.clip(speeds, tables.floor_mps, tables.ceiling_mps)
+            template, weight = out.get(g) or (np.empty(speeds.shape, dtype=np.int64), np.empty(speeds.shape))
+            out[g] = (template, weight)
             template_mps = tables.chain.speed_hat * math.sqrt(G_MPS2 * tables.leg_length_m)
             count = template_mps.size
             if count == 1:
-                out[g] = (np.zeros(speeds.shape, dtype=np.int64), np.zeros(speeds.shape))
+                template.fill(0)
+                weight.fill(0.0)
                 continue
+            held = np.clip(speeds, tables.floor_mps, tables.ceiling_mps, out=weight)
             position = np.interp(held, template_mps, np.arange(count, dtype=float))
-            template = np.minimum(position.astype(np.int64), count - 2)
-            out[g] = (template, blend_weight(position - template))
+            np.copyto(template, position, casting="unsafe")   # truncation: position >= 0
+            np.minimum(template, count - 2, out=template)
+            position -= template
+            _blend_weight_in_place(position, weight)
         return out
 
     def _joint_tables(self) -> dict:
@@ -556,3 +562,15 @@ class PlanEvaluator:
                             for g, tables in self.plan.gaits.items() if tables.chain is not None}
         return self._shapes
 
+
+def _blend_weight_in_place(x: np.ndarray, out: np.ndarray) -> np.ndarray:
+    """`shapes.blend_weight` of ``x`` into ``out``, the same operations in the same order (``x`` is overwritten)."""
+    np.clip(x, 0.0, 1.0, out=x)
+    np.multiply(x, x, out=out)
+    out *= x
+    polynomial = np.multiply(6.0, x)
+    polynomial -= 15.0
+    polynomial *= x
+    polynomial += 10.0
+    out *= polynomial
+    return out
