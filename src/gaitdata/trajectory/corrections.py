@@ -75,10 +75,16 @@ class CorrectionBlocks:
         nodes = self.widths.shape[0]
         lo, hi = max(0, start - _MARGIN), min(nodes, stop + _MARGIN)
         window = slice(lo, hi)
-        pieces = 0.0
+        pieces = None
         for g, weight in self.weights.items():
-            w = weight if np.ndim(weight) == 0 else np.asarray(weight)[window][None, :, None, None]
-            pieces = pieces + w * self._chains[g].pieces(self.plan.gaits[g].coordinate[window])
+            # 0.0 + w P_walk (+ w P_run): the same products and sums, in place in each gait's fresh pieces
+            part = self._chains[g].pieces(self.plan.gaits[g].coordinate[window])
+            part *= weight if np.ndim(weight) == 0 else np.asarray(weight)[window][None, :, None, None]
+            if pieces is None:
+                part += 0.0
+                pieces = part
+            else:
+                pieces += part
         a0, a1 = curvature_corrections(pieces, self.widths[window], self.rises[window])
         breaks = [i - lo for i in self.plan.break_nodes if lo <= i < hi]
         for value, corrections in enumerate((a0, a1)):
