@@ -340,7 +340,7 @@ class PlanEvaluator:
             level *= chunk.amplitude
             level += stand
         piece = None
-        if corrections is not None:  # before `_shape`, which reuses ``segment`` and ``rel``
+        if corrections is not None:  # the template method's; before `_shape`, which reuses ``segment`` and ``rel``
             amplitudes = correction_amplitudes(corrections, node, segment, weight, work, two=two is not None)
             piece, correction_piece, correction_tau = self._pieces(rel)
         u = self._shape(joint, segment, rel, chunk, self._template_bases(joint, chunk), piece)
@@ -450,8 +450,8 @@ class PlanEvaluator:
                bases: dict, piece=None) -> np.ndarray:
         """Normalised shape ``u`` (0 -> 1) of each sample's segment at ``x = s * m`` pieces, over the gaits.
 
-        ``x`` (T, n) is overwritten; the result may be ``x`` itself. ``piece``: ``x`` truncated, if
-        already made (`_pieces`).
+        ``x`` (T, n) is overwritten; the result may be ``x`` itself. ``piece``: ``x`` truncated
+        (`_pieces`; the template method's, which always has its corrections, made with them).
         """
         if self.plan.method == "linear":
             x *= 1.0 / PIECES
@@ -459,9 +459,6 @@ class PlanEvaluator:
         if self.plan.method == "smootherstep":
             return smootherstep(x * (1.0 / PIECES))
         work, shape = self._workspace, x.shape
-        if piece is None:
-            piece = work.ints("piece", shape)
-            np.copyto(piece, x, casting="unsafe")  # truncation: x >= 0
         x -= piece
         segment *= PIECES + 1
         piece += segment
