@@ -52,6 +52,9 @@ JOINT_ROWS = {"hip": (COLUMNS.index("hip_left_deg"), COLUMNS.index("hip_right_de
 _SHOULDER_ROWS = (COLUMNS.index("shoulder_left_deg"), COLUMNS.index("shoulder_right_deg"))
 #: Most gait runs (walk / band / run) a chunk is cut into before both gaits are evaluated throughout.
 _MAX_GAIT_RUNS = 32
+#: Most samples of a run evaluated as one stack of a joint's targets (`PlanEvaluator._stack_parts`): the
+#: hip's (8, 4, n) look-ups then take 4 MB.
+_STACK_SAMPLES = 1 << 14
 #: Where a plan keeps its `CorrectionBlocks` (gait, joint -> blocks), shared by its evaluators.
 _CORRECTIONS_ATTRIBUTE = "_correction_blocks"
 
@@ -182,8 +185,7 @@ class PlanEvaluator:
                                         self._workspace)
                 arm["shift_right"] = np.subtract(0.5, arm["lag"], out=self._workspace.floats("arm_shift", phase.size))
                 arm["lag"] = np.negative(arm["lag"], out=arm["lag"])
-            for part, gait, run_weight in chunk.runs:
-                sub = chunk.part(part, gait, run_weight) if len(chunk.runs) > 1 else chunk
+            for part, gait, run_weight, sub in self._stack_parts(chunk):
                 for joint in JOINT_ROWS:
                     self._fill_varying(joint, sub, phase[part], self._targets(joint, block, arm, part),
                                        self._tables_for(joint, gait, run_weight),
@@ -195,6 +197,20 @@ class PlanEvaluator:
         hip_left, hip_right = JOINT_ROWS["hip"]
         np.multiply(block[hip_right], self.shoulder_factor, out=block[left])   # opposite hip
         np.multiply(block[hip_left], self.shoulder_factor, out=block[right])
+
+    @staticmethod
+    def _stack_parts(chunk: Chunk):
+        """(slice, gait, run weight, sub-chunk) of each run of a chunk, cut into parts of at most `_STACK_SAMPLES`.
+
+        Each part is evaluated as one stack of targets (`_fill_varying`); a part of a run is evaluated as
+        the run is (every operation is per sample), in a workspace that stays a few MB.
+        """
+        whole = len(chunk.runs) == 1 and chunk.index.size <= _STACK_SAMPLES
+        for part, gait, run_weight in chunk.runs:
+            for begin in range(part.start, part.stop, _STACK_SAMPLES):
+                piece = slice(begin, min(begin + _STACK_SAMPLES, part.stop))
+                weight = None if run_weight is None else run_weight[begin - part.start:piece.stop - part.start]
+                yield piece, gait, weight, chunk if whole else chunk.part(piece, gait, weight)
 
     @staticmethod
     def _targets(joint: str, block: np.ndarray, arm, part: slice) -> list:

@@ -88,3 +88,22 @@ def test_a_joint_s_targets_stacked_give_each_target_beside_the_right_leg_alone_b
     evaluator.fill(located, phase, pairs)
     assert 4 in sizes and 2 in sizes and evaluator.shoulder_rule == "data"
     assert np.isfinite(stacked[3:]).all() and np.array_equal(pairs, stacked)
+
+
+def test_runs_cut_into_stacks_of_a_few_samples_give_the_whole_run_s_values_bit_for_bit(model, monkeypatch):
+    """A chunk's runs evaluated in parts of at most `_STACK_SAMPLES` (here 257) give the values of whole runs."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")   # the arm parameters are extrapolated at some of these speeds
+        plan = tr.plan_speed_grid(model, [1.6, 2.6], intervals=[(1.6, 2.6)])
+    rng = np.random.default_rng(4)
+    n = 4000
+    speeds, phase = np.sort(rng.uniform(1.6, 2.6, n)), rng.uniform(-2.0, 2.0, n)
+    whole, parts = np.zeros((9, n)), np.zeros((9, n))
+    evaluator = tr.PlanEvaluator(plan, 1.0)
+    located = evaluator.locate(speeds)
+    evaluator.fill(located, phase, whole)
+    runs = evaluator._chunk(located, n).runs
+    assert any(run[0].stop - run[0].start > 257 for run in runs) and any(run[1] is None for run in runs)
+    monkeypatch.setattr(kernels, "_STACK_SAMPLES", 257)
+    evaluator.fill(located, phase, parts)
+    assert np.isfinite(whole[3:]).all() and np.array_equal(parts, whole)
