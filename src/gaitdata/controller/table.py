@@ -325,6 +325,7 @@ class TableReader:
         self._nodes = [float(v) for v in table.speeds_mps]
         self._inverse = [1.0 / (b - a) for a, b in zip(self._nodes[:-1], self._nodes[1:])]
         self._last_node = len(self._nodes) - 2
+        self._neighbours = _neighbours(self._nodes, self._inverse)
         width = 1.0 / points
         coefficients = []
         for i in range(len(self._nodes)):
@@ -337,8 +338,10 @@ class TableReader:
                     dy = y[k] - y[j]
                     coefficients += (y[j], m[j], 3 * dy - 2 * m[j] - m[k], m[j] + m[k] - 2 * dy)
         self._coefficients = coefficients
-        # the same cubics as 4-tuples (one index each), for `motion`: (node, joint, phase interval)
-        self._cubics = [tuple(coefficients[k:k + 4]) for k in range(0, len(coefficients), 4)]
+        # the same cubics as tuples (one index each), for `motion`: (node, joint, phase interval) -> c0, c1, c2,
+        # c3 and the derivatives' 2 c2 and 3 c3 (the very products `motion` would form each tick: the same bits)
+        self._cubics = [(c0, c1, c2, c3, 2.0 * c2, 3.0 * c3) for c0, c1, c2, c3 in
+                        (coefficients[k:k + 4] for k in range(0, len(coefficients), 4))]
         self._node_stride = 4 * points * len(TABLE_JOINTS)
         self._half_cycle = 0.5 * points
         self._knee_offset = 4 * points   # the knee's coefficients follow the hip's at each speed node
@@ -426,42 +429,71 @@ class TableReader:
         in speed, the table's curvature in speed is the step of the speed slope to the nearer
         neighbouring interval over the distance between the intervals' middles.
         """
+        return self._read(speed_mps, phase, None)
+
+    def motion_rates(self, speed_mps: float, phase: float, phase_rate: float, shape_rate: float,
+                     phase_accel: float, shape_accel: float) -> tuple[list, list, list]:
+        """The setpoints (deg), their velocities (deg/s) and accelerations (deg/s^2) at a speed and phase.
+
+        Bit for bit ``target_motion(motion(speed_mps, phase), phase_rate, shape_rate, phase_accel,
+        shape_accel)`` with the angles first (`gaitdata.controller.feedforward`: the rates in cycles/s,
+        m/s^2, cycles/s^2 and m/s^3), without building the six lists of partials: what a tick reads.
+        """
+        return self._read(speed_mps, phase, (phase_rate, shape_rate, phase_accel, shape_accel))
+
+    def _read(self, speed_mps: float, phase: float, rates: tuple | None) -> tuple:
+        """`motion` (``rates`` None: the six partials) or `motion_rates` (the angles and the chain rule's rates).
+
+        One pass over the six joints for both, so that the arithmetic is written once: per joint the
+        cubic at speed nodes i and i + 1 (and the neighbour's, for d^2/d speed^2), then either form.
+        """
         i, w = self._interval(speed_mps)
         inverse = self._inverse[i]
         points = self._points
         j, t, jl, tl = self._cells(phase)
         square = 2.0 * points * points    # d^2/dt^2 of the cubic is 2 (c2 + 3 c3 t)
-        extra, sign, curvature_scale, other_inverse = self._neighbour(i, w)
+        extra, sign, curvature_scale, other_inverse = self._neighbours[w >= 0.5][i]
         cubics, up = self._cubics, self._node_stride // 4
         cells = ((jl, tl, tl * tl), (j, t, t * t))     # JOINTS order: the left side first
         base, shift = i * up, (extra - i) * up
-        angle, slope, curvature, by_speed, slope_by_speed, by_speed2 = [], [], [], [], [], []
+        if rates is None:
+            out: tuple = ([], [], [], [], [], [])
+        else:       # the chain rule of `target_motion`, its products in its order
+            phase_rate, shape_rate, phase_accel, shape_accel = rates
+            p2, pv, v2 = phase_rate * phase_rate, 2.0 * phase_rate * shape_rate, shape_rate * shape_rate
+            out = ([], [], [])
         for offset in (0, points, 2 * points):
             for cell, x, xx in cells:
                 o = base + offset + cell
-                c0, c1, c2, c3 = cubics[o]
+                c0, c1, c2, c3, d2, d3 = cubics[o]
                 a = c0 + x * (c1 + x * (c2 + x * c3))      # as `angles` (the same rounding)
-                da = c1 + 2.0 * c2 * x + 3.0 * c3 * xx
-                dda = c2 + 3.0 * c3 * x
-                c0, c1, c2, c3 = cubics[o + up]
+                da = c1 + d2 * x + d3 * xx
+                dda = c2 + d3 * x
+                c0, c1, c2, c3, d2, d3 = cubics[o + up]
                 b = c0 + x * (c1 + x * (c2 + x * c3))
-                db = c1 + 2.0 * c2 * x + 3.0 * c3 * xx
-                ddb = c2 + 3.0 * c3 * x
-                angle.append(a + w * (b - a))
-                slope.append((da + w * (db - da)) * points)
-                curvature.append((dda + w * (ddb - dda)) * square)
-                here = (b - a) * inverse
-                by_speed.append(here)
-                slope_by_speed.append((db - da) * points * inverse)
+                db = c1 + d2 * x + d3 * xx
+                ddb = c2 + d3 * x
+                step, slope_step = b - a, db - da
+                slope = (da + w * slope_step) * points
+                curvature = (dda + w * (ddb - dda)) * square
+                here = step * inverse
+                slope_by_speed = slope_step * points * inverse
                 if sign:
-                    c0, c1, c2, c3 = cubics[o + shift]
+                    c0, c1, c2, c3, _, _ = cubics[o + shift]
                     e = c0 + x * (c1 + x * (c2 + x * c3))
                     there = ((e - b) if sign > 0.0 else (a - e)) * other_inverse
-                    by_speed2.append((there - here) * curvature_scale)
+                    by_speed2 = (there - here) * curvature_scale
                 else:
-                    by_speed2.append(0.0)
-        return angle, slope, curvature, by_speed, slope_by_speed, by_speed2
-
+                    by_speed2 = 0.0
+                if rates is None:
+                    for column, value in zip(out, (a + w * step, slope, curvature, here, slope_by_speed, by_speed2)):
+                        column.append(value)
+                else:
+                    out[0].append(a + w * step)
+                    out[1].append(slope * phase_rate + here * shape_rate)
+                    out[2].append(curvature * p2 + slope_by_speed * pv + by_speed2 * v2 + slope * phase_accel
+                                  + here * shape_accel)
+        return out
 
     def _interval(self, speed_mps: float) -> tuple[int, float]:
         """The speed interval ``i`` holding a speed in [0, top] and the fraction ``w`` of the way through it."""
@@ -486,24 +518,27 @@ class TableReader:
         tl = left - jl
         return j, t, jl, tl
 
-    def _neighbour(self, i: int, w: float) -> tuple[int, float, float, float]:
-        """For `motion`'s d^2/d speed^2: the nearer neighbouring interval of interval i at fraction w.
 
-        Linear in speed, the table's curvature in speed sits in the slopes' steps at the nodes
-        (dense where it is large): the step to the neighbour over the distance between the two
-        intervals' middles. The neighbour shares a node with interval i; returns its other node
-        ``extra``, the side (+1 above, -1 below, 0 none), 1 / that distance (signed) and the
-        neighbour's 1 / width.
-        """
-        nodes = self._nodes
-        if w >= 0.5 and i < self._last_node:
-            extra, sign, other = i + 2, 1.0, i + 1
-        elif w < 0.5 and i > 0:
-            extra, sign, other = i - 1, -1.0, i - 1
-        else:
-            return i, 0.0, 0.0, 0.0
-        scale = sign / (0.5 * (nodes[max(i, other) + 1] - nodes[min(i, other)]))
-        return extra, sign, scale, self._inverse[other]
+def _neighbours(nodes: list, inverse: list) -> tuple[list, list]:
+    """For `TableReader.motion`'s d^2/d speed^2: per speed interval, its neighbour below and above.
+
+    Linear in speed, the table's curvature in speed sits in the slopes' steps at the nodes (dense
+    where it is large): the step to the nearer neighbour (below in the interval's lower half,
+    above in its upper half) over the distance between the two intervals' middles. The neighbour
+    shares a node with interval i; each entry is its other node ``extra``, the side (+1 above, -1
+    below, 0 none: the first interval has none below, the last none above), 1 / that distance
+    (signed) and the neighbour's 1 / width. Indexed ``[w >= 0.5][i]``.
+    """
+    last = len(nodes) - 2
+    below, above = [], []
+    for i in range(last + 1):
+        for side, other, extra, out in ((-1.0, i - 1, i - 1, below), (1.0, i + 1, i + 2, above)):
+            if 0 <= other <= last:
+                scale = side / (0.5 * (nodes[max(i, other) + 1] - nodes[min(i, other)]))
+                out.append((extra, side, scale, inverse[other]))
+            else:
+                out.append((i, 0.0, 0.0, 0.0))
+    return below, above
 
 
 def _node_extrema(cubics: np.ndarray) -> tuple[list, list]:
