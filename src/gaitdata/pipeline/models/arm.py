@@ -42,7 +42,7 @@ from ..measured import ADULT_LEG_RULE, RUNNING_THIN_BASE, WALKING_SUBJECTS_BASE,
 from .specs import parameter_spec
 
 __all__ = [
-    "ARM_SOURCES", "LAG_SEARCH_PCT", "arm_curves", "common_lag_pct", "offset_and_gain", "arm_table",
+    "ARM_SOURCES", "LAG_SEARCH_PCT", "arm_curves", "common_lag_pct", "offset_and_gain", "lag_rmses", "arm_table",
     "fit_arm", "arm_cycle", "compare_forms", "arm_parameter_specs", "as_child", "CHILD_ARM_LABEL",
 ]
 
@@ -84,22 +84,30 @@ def offset_and_gain(curve: SubjectCurves, lag_pct: float, *, thigh_deg=None) -> 
     return float(offset), float(gain), rmse
 
 
+def lag_rmses(curve: SubjectCurves, lags: np.ndarray) -> tuple[float, ...]:
+    """RMSE (deg) of one arm curve on its thigh at each of ``lags`` (% cycle), each with its own offset and gain."""
+    return tuple(offset_and_gain(curve, lag)[2] for lag in lags)
+
+
 def _best_lag(curves: list[SubjectCurves], *, rmse_memo: dict | None = None) -> float:
     """Grid search of the lag minimising the summed squared error, coarse then fine (`_LAG_STEPS_PCT`).
 
-    ``rmse_memo``: ``{(id(curve), lag): RMSE}`` shared by the searches of one table (`arm_table`):
+    ``rmse_memo``: ``{(id(curve), lags): RMSEs}`` shared by the searches of one table (`arm_table`):
     each curve's own search tries the coarse lags of the common one, the same numbers, computed once.
+    Each curve's RMSEs over a grid are one call of `lag_rmses`, which the validation's rebuilds
+    share across documents (`gaitdata.pipeline.validation.incremental.BY_CONTENT`).
     """
     memo = {} if rmse_memo is None else rmse_memo
 
-    def rmse(curve, lag):
-        key = (id(curve), lag)
+    def rmses(curve, lags):
+        key = (id(curve), lags.tobytes())
         if key not in memo:
-            memo[key] = offset_and_gain(curve, lag)[2]
+            memo[key] = lag_rmses(curve, lags)
         return memo[key]
 
     def best_of(lags):
-        return lags[int(np.argmin([sum(rmse(c, lag) ** 2 for c in curves) for lag in lags]))]
+        per_curve = [rmses(c, lags) for c in curves]
+        return lags[int(np.argmin([sum(r[k] ** 2 for r in per_curve) for k in range(lags.size)]))]
 
     coarse, fine = _LAG_STEPS_PCT
     best = best_of(np.arange(LAG_SEARCH_PCT[0], LAG_SEARCH_PCT[1] + coarse / 2, coarse))

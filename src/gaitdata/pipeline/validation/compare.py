@@ -100,7 +100,9 @@ def cycle_rmse(pred_pct, pred_deg, meas_pct, meas_deg, *, max_shift_pct: float =
     pp, pd_ = _open_cycle(pred_pct, pred_deg)
     mp, md = _open_cycle(meas_pct, meas_deg)
     shifts = np.round(np.arange(-max_shift_pct, max_shift_pct + 0.05, 0.1), 6)
-    errors = np.array([np.sqrt(np.mean((periodic_interp(pp, pd_, mp + s) - md) ** 2)) for s in shifts])
+    # Every shift at once, one row each: the same numbers as one shift at a time (elementwise
+    # interpolation; each row's mean is the same pairwise sum over its contiguous samples).
+    errors = np.sqrt(np.mean((periodic_interp(pp, pd_, mp[None, :] + shifts[:, None]) - md) ** 2, axis=1))
     best = int(np.argmin(errors))
     none = float(errors[int(np.argmin(np.abs(shifts)))])
     return none, float(errors[best]), float(shifts[best])

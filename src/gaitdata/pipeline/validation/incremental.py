@@ -12,27 +12,44 @@ a caller always gets its own copy. So the first document is built in full and ev
 recomputes the held-out study's fits alone, and the documents are the same, byte for byte, as
 those built from scratch (a test compares them).
 
-Calls whose arguments cannot be keys (a table, an array) are not memoised; what they call is.
-Study constants that the held-out patches change (`units.HELD_OUT_CONSTANTS`, e.g. Schwartz
-2008's speed groups) count as read by every function whose code names them.
+Calls whose arguments cannot be keys (a table, an array) are not memoised; what they call is, and
+so are the pure functions of `BY_CONTENT` (the fits, the arm's errors over a grid of lags), keyed
+by the content of their arguments (`content_key`): an unchanged study's points give the same fits
+in every document (the adult walking extrema while a walking group is held out, a curve's arm
+errors while another subject is), and a fit repeated within a document (a step form tried alone
+after it was tried among all) is computed once. Study constants that the held-out patches change
+(`units.HELD_OUT_CONSTANTS`, e.g. Schwartz 2008's speed groups) count as read by every function
+whose code names them.
 """
 
 from __future__ import annotations
 
 import contextlib
 import copy
+import dataclasses
 import functools
 import inspect
+import pickle
 import sys
 import types
 
+import numpy as np
+
 from . import units as data
 
-__all__ = ["IncrementalBuilds", "active", "holding_out"]
+__all__ = ["BY_CONTENT", "IncrementalBuilds", "active", "content_key", "holding_out"]
 
 #: Packages and modules whose functions are memoised (the loaders are those of `SOURCES`).
 SOURCES = "gaitdata.pipeline.sources"
 MEMOISED = (SOURCES, "gaitdata.pipeline.integrity", "gaitdata.pipeline.measured", "gaitdata.pipeline.models")
+#: Module -> functions memoised by the content of their arguments (`content_key`). Each is pure in
+#: them: its result depends on its arguments' values alone (and on the loaders it calls, tracked as
+#: for every memoised function), and it changes none of them.
+BY_CONTENT = {
+    "gaitdata.pipeline.fitting.selection": ("fit_by_cross_validation", "fit_pooled_or_population_term",
+                                            "population_offset_test", "_population_cv"),
+    "gaitdata.pipeline.models.arm": ("lag_rmses",),
+}
 
 _ACTIVE: list["IncrementalBuilds"] = []
 
@@ -55,6 +72,33 @@ def holding_out(unit: data.Unit | None):
         yield
     finally:
         builds.state = previous
+
+
+def content_key(value):
+    """A hashable key equal for arguments of equal content (type, dtype, shape and every bit).
+
+    Arrays by their bytes (object arrays, tables and series by their pickle, which rebuilds them
+    exactly), dataclasses, sequences and dicts item by item, floats by their exact bits (``-0.0``
+    is not ``0.0``, ``1.0`` is not ``1``). Two keys are equal only when the values are; values
+    that are equal but built differently may get two keys (a recomputation, never a wrong result).
+    """
+    if isinstance(value, np.ndarray):
+        if value.dtype.hasobject:
+            return ("object array", pickle.dumps(value, protocol=5))
+        return ("array", value.dtype.str, value.shape, value.tobytes())
+    if isinstance(value, float):
+        return (type(value), value.hex())
+    if isinstance(value, (str, int, bytes, type(None))):  # bool is an int: its type keeps it apart
+        return (type(value), value)
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        return (type(value), tuple(content_key(getattr(value, f.name)) for f in dataclasses.fields(value)))
+    if isinstance(value, (tuple, list)):
+        return (type(value), tuple(content_key(v) for v in value))
+    if isinstance(value, dict):
+        return (type(value), tuple((content_key(k), content_key(v)) for k, v in value.items()))
+    if isinstance(value, np.generic):
+        return (type(value), value.tobytes())
+    return (type(value), pickle.dumps(value, protocol=5))  # tables and series (attrs included)
 
 
 def _names_in(code: types.CodeType) -> set[str]:
@@ -84,6 +128,10 @@ class IncrementalBuilds:
             for function in vars(module).values():
                 if inspect.isfunction(function) and function.__module__ == module.__name__:
                     wrappers[id(function)] = self._memoised(function, self._reads(module, function))
+        for name, functions in BY_CONTENT.items():
+            module = sys.modules[name]
+            for function in (getattr(module, f) for f in functions):
+                wrappers[id(function)] = self._memoised(function, self._reads(module, function), by_content=True)
         for module in self._modules(("gaitdata.pipeline",)):
             for name, value in list(vars(module).items()):
                 if id(value) in wrappers and inspect.isfunction(value):
@@ -115,15 +163,18 @@ class IncrementalBuilds:
         if self._frames:
             self._frames[-1].update(studies)
 
-    def _memoised(self, function, reads: frozenset[str]):
+    def _memoised(self, function, reads: frozenset[str], *, by_content: bool = False):
         @functools.wraps(function)
         def call(*args, **kwargs):
             key = (function, args, tuple(sorted(kwargs.items())))
             try:
                 entries = self._entries.setdefault(key, [])
-            except TypeError:  # a table or an array among the arguments: call through
-                self._note(reads)
-                return function(*args, **kwargs)
+            except TypeError:  # a table or an array among the arguments: by content, or call through
+                if not by_content:
+                    self._note(reads)
+                    return function(*args, **kwargs)
+                entries = self._entries.setdefault(
+                    (function, content_key(args), content_key(tuple(sorted(kwargs.items())))), [])
             for studies, result in entries:
                 if all(self.state.get(study) == held for study, held in studies):
                     self.hits += 1
