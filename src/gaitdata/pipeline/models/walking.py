@@ -272,17 +272,24 @@ _CHILD_EXTREMA_DATA = (
 )
 
 
-def _adult_walk(arm_specs: dict, sensitivity: dict) -> dict:
+def _adult_walk(arm_specs: dict) -> tuple[dict, dict]:
+    """The adult walking block and the landmark sensitivity of its fits (`landmark_sensitivity`).
+
+    Both returned, the arguments left as they are: the validation's rebuilds reuse the pair while
+    no walking study has a unit held out (`gaitdata.pipeline.validation.incremental.BY_CONTENT`).
+    """
     reference = adult_reference_leg_length_m()
     leg = reference["leg_length_m"]
+    sensitivity: dict = {}
     parameters, (lo, hi) = adult_walk_parameters(arm_specs, sensitivity=sensitivity)
-    return {
+    block = {
         **speed_domains(lo, hi, leg),
         "reference_leg_length_m": leg,
         "reference_leg_length_source": reference["source"],
         "leg_length_to_height_ratio": leg_ratio_entry("adult"),
         "parameters": parameters,
     }
+    return block, sensitivity
 
 
 def landmark_block(sensitivity: dict) -> dict:
@@ -363,8 +370,7 @@ def model_set() -> dict:
     walk_arm = arm.arm_parameter_specs("walk")
     child_walk = _child_walk(walk_arm)
     ratio, provenance = anthropometry.leg_length_to_height_ratio()
-    sensitivity: dict = {}
-    adult_walk = _adult_walk(walk_arm, sensitivity)
+    adult_walk, sensitivity = _adult_walk(walk_arm)
     return {
         "description": (
             "Fits by gaitdata to the measured data in data/raw. Parameters are polynomials in "

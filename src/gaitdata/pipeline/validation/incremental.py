@@ -46,9 +46,11 @@ MEMOISED = (SOURCES, "gaitdata.pipeline.integrity", "gaitdata.pipeline.measured"
 #: them: its result depends on its arguments' values alone (and on the loaders it calls, tracked as
 #: for every memoised function), and it changes none of them.
 BY_CONTENT = {
+    "gaitdata.pipeline.fitting.polynomial": ("fit_polynomial", "t_quantile"),
     "gaitdata.pipeline.fitting.selection": ("fit_by_cross_validation", "fit_pooled_or_population_term",
-                                            "population_offset_test", "_population_cv"),
+                                            "population_offset_test", "_population_cv", "_solve"),
     "gaitdata.pipeline.models.arm": ("lag_rmses",),
+    "gaitdata.pipeline.models.walking": ("_adult_walk", "_child_walk"),
 }
 
 _ACTIVE: list["IncrementalBuilds"] = []
@@ -77,15 +79,16 @@ def holding_out(unit: data.Unit | None):
 def content_key(value):
     """A hashable key equal for arguments of equal content (type, dtype, shape and every bit).
 
-    Arrays by their bytes (object arrays, tables and series by their pickle, which rebuilds them
-    exactly), dataclasses, sequences and dicts item by item, floats by their exact bits (``-0.0``
+    Arrays by their bytes and layout (object arrays, tables and series by their pickle, which
+    rebuilds them exactly), dataclasses, sequences and dicts item by item, floats by their exact bits (``-0.0``
     is not ``0.0``, ``1.0`` is not ``1``). Two keys are equal only when the values are; values
     that are equal but built differently may get two keys (a recomputation, never a wrong result).
     """
     if isinstance(value, np.ndarray):
         if value.dtype.hasobject:
-            return ("object array", pickle.dumps(value, protocol=5))
-        return ("array", value.dtype.str, value.shape, value.tobytes())
+            return (type(value), "object", pickle.dumps(value, protocol=5))
+        # The layout too: the same numbers in another memory order may round differently downstream.
+        return (type(value), value.dtype.str, value.shape, value.strides, value.tobytes())
     if isinstance(value, float):
         return (type(value), value.hex())
     if isinstance(value, (str, int, bytes, type(None))):  # bool is an int: its type keeps it apart
@@ -99,6 +102,23 @@ def content_key(value):
     if isinstance(value, np.generic):
         return (type(value), value.tobytes())
     return (type(value), pickle.dumps(value, protocol=5))  # tables and series (attrs included)
+
+
+_ATOMS = (float, int, str, bytes, bool, type(None))
+
+
+def _copy(value):
+    """A copy of a memoised result the caller may change: `copy.deepcopy`, quicker for flat tuples.
+
+    A tuple of numbers, strings and numeric arrays (the fits' least squares, a curve's errors over
+    its lags) is copied item by item; anything else, or a tuple holding one array twice, deep-copied.
+    """
+    if type(value) is tuple:
+        arrays = [v for v in value if type(v) is np.ndarray and not v.dtype.hasobject]
+        if len(arrays) + sum(type(v) in _ATOMS for v in value) == len(value) \
+                and len({id(a) for a in arrays}) == len(arrays):
+            return value if not arrays else tuple(v.copy(order="K") if type(v) is np.ndarray else v for v in value)
+    return copy.deepcopy(value)
 
 
 def _names_in(code: types.CodeType) -> set[str]:
@@ -179,7 +199,7 @@ class IncrementalBuilds:
                 if all(self.state.get(study) == held for study, held in studies):
                     self.hits += 1
                     self._note(study for study, _ in studies)
-                    return copy.deepcopy(result)
+                    return _copy(result)
             self.misses += 1
             self._frames.append(set(reads))
             try:
@@ -188,7 +208,7 @@ class IncrementalBuilds:
                 studies = self._frames.pop()
             self._note(studies)
             try:
-                kept = copy.deepcopy(result)
+                kept = _copy(result)
             except (TypeError, copy.Error):  # a result that cannot be copied is not kept
                 return result
             entries.append((tuple((study, self.state.get(study)) for study in sorted(studies)), kept))
