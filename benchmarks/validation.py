@@ -79,14 +79,15 @@ def main(argv=None) -> int:
     parser.add_argument("--datasets", nargs="*", choices=list(validation.DATASETS), default=None)
     parser.add_argument("--details", type=Path, help="write every per-unit comparison to this CSV")
     args = parser.parse_args(argv)
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     rows = validation.validation_rows(args.datasets, progress=lambda text: print(f"  {text}", file=sys.stderr))
+    cpu = time.process_time() - cpu  # the held-out rebuilds and comparisons (CPU: the machine may be shared)
     if args.details:
         rows.to_csv(args.details, index=False)
     summary = validation.summary_table(rows)
     body = validation.body_checks()
     print(f"# gaitdata validation, {platform.python_version()} on {platform.machine()}, "
-          f"{time.perf_counter() - start:.0f} s")
+          f"{time.perf_counter() - start:.0f} s ({cpu:.1f} CPU-s for the held-out rows)")
     print("\n## Leave one subject (group) out: RMS error of the held-out units vs 1 between-subject SD\n")
     _print_table(summary.drop(columns=["kind"]).assign(quantity=summary["quantity"] + np.where(
         summary["kind"] == "cycle_rmse_best_shift", " (best shift)", "")))
