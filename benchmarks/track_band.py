@@ -99,17 +99,9 @@ def _span(values) -> str:
 
 
 def main(argv=None) -> int:
-    from dataclasses import dataclass
+    from track import Row  # track.py imports this module only inside its band rows: no circle at load
 
     from gaitdata import GaitModel
-
-    @dataclass
-    class Row:
-        name: str
-        case: str
-        value: str
-        target: str
-        met: bool
 
     class Context:
         quick = "--quick" in (sys.argv[1:] if argv is None else argv)
