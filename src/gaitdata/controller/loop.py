@@ -83,8 +83,8 @@ import math
 from .._checks import check_positive
 from ..errors import InputValueError
 from ..trajectory.output import JOINTS
-from ..trajectory.profiles import MAX_ACCEL_MPS2
 from ..trajectory.request import PlanRequest
+from ..trajectory.scurves import cubic_lasts, falling_easing_fits
 from ..trajectory.stop import shortest_stop_s, stop_profile
 from .band import BandSlew
 from .drive import MotorSetpoints, joint_map_of, motor_setpoints
@@ -277,7 +277,7 @@ class GaitController(ControllerStatus, CarrierInput, EmergencyStop, TableQueries
         self._last = self._setpoints(speed, False, False)
         return self._last
 
-    def stop(self, *, stop_time_s=None) -> float:
+    def stop(self, *, stop_time_s=None, eased: bool | None = None) -> float:
         """Bring the legs to standing along the safe stop's speed profile, never faster than the carrier.
 
         Parameters
@@ -287,6 +287,13 @@ class GaitController(ControllerStatus, CarrierInput, EmergencyStop, TableQueries
             shorter than the planner allows (`gaitdata.trajectory.stop.shortest_stop_s`: the
             cubic's deceleration within `MAX_ACCEL_MPS2`, at least 0.2 s) is **clamped** to it:
             a stop command in a control loop must not fail.
+        eased : bool, optional
+            The stop's shape from a slowing state (`gaitdata.trajectory.stop.stop_profile`'s
+            ``eased``): None (default) the cubic where it lasts (``T <= 3 v0 / -a0``), beyond that
+            the deceleration eased off first where that fits (`falling_easing_fits`), else the
+            cubic from the steepest deceleration that lasts (``a0 = -3 v0 / T``); True or False
+            the shape `plan_safe_stop` chose (`SafeStop.eased`), where it can be followed (else
+            the default). Ignored unless the speed is falling.
 
         Returns
         -------
@@ -301,11 +308,11 @@ class GaitController(ControllerStatus, CarrierInput, EmergencyStop, TableQueries
         legs stop with it; when the profile ends first, the legs stand while the carrier goes on.
         Without an input (``update(dt)``), the carrier is taken to follow the profile. Give
         `plan_safe_stop`'s ``stop_time_s`` to stop as it planned (the carrier following it, the
-        angles are the planned ones).
+        angles are the planned ones; from a slowing state give its ``eased`` too).
         """
-        v0 = self._shape
-        a0 = self._tracker.accel_mps2 if self._tracker is not None else 0.0
-        a0 = min(max(a0, -MAX_ACCEL_MPS2), MAX_ACCEL_MPS2) if v0 > 0.0 else 0.0
+        if eased is not None and not isinstance(eased, bool):
+            raise InputValueError(f"eased {eased!r} is not a bool; give True, False or None (the default shape)")
+        v0, a0 = self._shape, self.acceleration_mps2
         frequency = self._reader.stride_frequency_hz(v0)
         shortest = shortest_stop_s(v0, a0)
         if stop_time_s is None:
@@ -313,9 +320,7 @@ class GaitController(ControllerStatus, CarrierInput, EmergencyStop, TableQueries
         else:
             length = check_positive(stop_time_s, "stop time", "s")
         length = max(length, shortest)
-        if a0 < 0.0 and 3.0 * v0 / -a0 < length:
-            a0 = -3.0 * v0 / length    # a longer cubic from a steeper (v0, a0) would dip below 0
-        profile = stop_profile(v0, a0, length) if v0 > 0.0 else None
+        profile = _slowing_stop_profile(v0, a0, length, eased) if v0 > 0.0 else None
         self._stop = None if profile is None else (profile.time_s.tolist(), profile.speed_mps.tolist(),
                                                    profile.acceleration_mps2.tolist())
         self._stop_elapsed = 0.0
@@ -540,6 +545,26 @@ def _band_slew(table, reader, band_slew) -> BandSlew | None:
     if not band:
         return None
     return BandSlew(band, 1.0 / reader.stride_frequency_hz(float(band[1])))
+
+
+def _slowing_stop_profile(v0: float, a0: float, length: float, eased: bool | None):
+    """The stop profile from (v0 > 0 m/s, a0 m/s^2) over ``length`` s, its shape as `GaitController.stop` says.
+
+    The cubic from (v0, a0) lasts while ``length <= 3 v0 / -a0``; beyond, the deceleration eases
+    off first where it fits (the first piece begins at ``a0``, so the shape speed's slope is
+    continuous at the command), else the cubic from ``a0 = -3 v0 / length`` (a longer cubic from
+    a steeper (v0, a0) would dip below 0).
+    """
+    if a0 >= 0.0:
+        return stop_profile(v0, a0, length)
+    fits = falling_easing_fits(v0, a0, length)
+    if eased is None:
+        eased = not cubic_lasts(v0, a0, length) and fits
+    if eased and fits:
+        return stop_profile(v0, a0, length, eased=True)
+    if not cubic_lasts(v0, a0, length):
+        a0 = -3.0 * v0 / length
+    return stop_profile(v0, a0, length, eased=False)
 
 
 def _controller_request(request, options: dict) -> PlanRequest:

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+from ..trajectory.profiles import MAX_ACCEL_MPS2
 from .band import BandSlew
+from .tracker import CarrierTracker
 
 __all__ = ["ControllerStatus"]
 
@@ -13,6 +15,8 @@ class ControllerStatus:
     _omega: float | None
     _top: float
     _band: BandSlew | None
+    _tracker: CarrierTracker | None
+    _shape: float
     _stopping: bool
     _standing: bool
     _fault: bool
@@ -89,6 +93,16 @@ class ControllerStatus:
     def limits_delay_s(self) -> float:
         """By how much the motor limits delayed standing at the last stop, s (0 without limits)."""
         return self._limit_delay
+
+    @property
+    def acceleration_mps2(self) -> float:
+        """The tracked acceleration a `stop` now starts from, m/s^2 (give it to `plan_safe_stop` with the speed).
+
+        The tracker's estimate within +-`MAX_ACCEL_MPS2`; 0 without the filter (``speed_filter_hz=None``)
+        or at speed 0.
+        """
+        a0 = self._tracker.accel_mps2 if self._tracker is not None else 0.0
+        return min(max(a0, -MAX_ACCEL_MPS2), MAX_ACCEL_MPS2) if self._shape > 0.0 else 0.0
 
     @property
     def plan(self) -> dict:

@@ -77,6 +77,7 @@ int gd_update_speed(gd_controller *c, gd_real dt_s, gd_real speed_mps, gd_setpoi
 int gd_update_distance(gd_controller *c, gd_real dt_s, gd_real distance_m, gd_setpoints *out);
 int gd_update(gd_controller *c, gd_real dt_s, gd_setpoints *out);   /* no input: stopping or emergency */
 gd_real gd_stop(gd_controller *c, gd_real stop_time_s);   /* s; <= 0 or NaN: one stride; returns the time used */
+gd_real gd_stop_shaped(gd_controller *c, gd_real stop_time_s, int eased);   /* slowing: -1 gd_stop, 0 cubic, 1 eased */
 void gd_resume(gd_controller *c);                          /* after gd_stop: the gait eased in as a start */
 gd_real gd_emergency_stop(gd_controller *c, int mode, gd_real stand_time_s);   /* returns the time it takes, s */
 void gd_setpoints_now(const gd_controller *c, gd_setpoints *out);
@@ -184,6 +185,15 @@ static int gd_follow(gd_real *y, gd_real *u, gd_real target, gd_real target_velo
 static gd_real gd_easing_s(gd_real a0) {
     gd_real jerk_limited = a0 / GD_EASING_JERK_MPS3;
     return gd_max(jerk_limited, GD_SQRT(jerk_limited * GD_EASING_S));
+}
+
+/* stop.falling_easing_fits: a slowing state's easing ends above standing and leaves the S-curve its time */
+static int gd_falling_easing_fits(gd_real v0, gd_real a0, gd_real length) {
+    gd_real tau, level;
+    if (a0 >= GD_R(0.0)) return 0;
+    tau = gd_easing_s(-a0);
+    level = v0 + GD_R(0.5) * a0 * tau;
+    return level > GD_R(0.0) && length - tau >= GD_R(1.5) * level / GD_MAX_ACCEL_MPS2;
 }
 
 static gd_real gd_shortest_stop_s(gd_real v0, gd_real a0) {

@@ -109,6 +109,10 @@ class SafeStop:
         the command already exceeds given limits: the stop is then fitted to the steady gait's peaks).
     note : str
         One line for the user.
+    eased : bool or None
+        The shape from a slowing state (`stop_profile`'s ``eased``): True if the deceleration eases
+        off first, False for the single cubic, None if the speed was not falling. Give it to
+        `GaitController.stop` with ``stop_time_s`` to stop as planned.
     """
 
     trajectory: object
@@ -120,6 +124,7 @@ class SafeStop:
     limits: dict
     ok: bool
     note: str
+    eased: bool | None = None
 
 
 def plan_safe_stop(model, *, speed_mps, phase=0.0, acceleration_mps2=0.0, rate_hz=1000.0, max_velocity_dps=None,
@@ -172,7 +177,7 @@ def plan_safe_stop(model, *, speed_mps, phase=0.0, acceleration_mps2=0.0, rate_h
                                  speed_plan=plan)
     distance = float(profile.distance_at(found.length_s))
     return SafeStop(trajectory, profile, 0.0, found.length_s, distance, found.swing, dict(limits, source=source), ok,
-                    _note(0.0, distance, source, ok, found, a0))
+                    _note(0.0, distance, source, ok, found, a0), found.eased)
 
 
 def safe_stop_at(model, speed_profile, stop_at_s, rate_hz, *, max_velocity_dps=None, max_accel_dps2=None,
@@ -237,7 +242,7 @@ def safe_stop_at(model, speed_profile, stop_at_s, rate_hz, *, max_velocity_dps=N
     trajectory = plan_trajectory(model, whole, rate_hz, request=request)
     distance = float(whole.distance_at(t_s + found.length_s) - whole.distance_at(t_s))
     return SafeStop(trajectory, whole, t_s, found.length_s, distance, found.swing, dict(limits, source=source), ok,
-                    _note(t_s, distance, source, ok, found, a0))
+                    _note(t_s, distance, source, ok, found, a0), found.eased)
 
 
 def _finite(value, name: str, unit: str) -> float:

@@ -156,6 +156,14 @@ def _histories() -> list:
                  *[("n", DT)] * 900]))
     out.append(("band: braking from 8 km/h, config.band_slew 0", "child",
                 [("noband",), ("init", 0.3), ("reset", 8 / 3.6, 0.3), *_speed_ticks(braking)]))
+    # a stop from a slowing state (GaitController.stop's shape): beyond the cubic's bound the deceleration eased off
+    # first; forced eased within it (plan_safe_stop's choice); forced cubic beyond it (its deceleration clamped)
+    slowing = np.concatenate([np.full(600, 1.4), 1.4 - 0.5 * DT * np.arange(1, 1001)])
+    for label, command in (("beyond the cubic's bound: eased", ("stop", 6.0)),
+                           ("eased as planned", ("shaped", 2.0, 1.0)),
+                           ("cubic as planned, beyond its bound", ("shaped", 6.0, 0.0))):
+        out.append((f"stop() slowing at 0.5 m/s^2, {label}", "adult",
+                    [("init", 0.0), ("reset", 1.4, 0.0), *_speed_ticks(slowing), command, *[("n", DT)] * 2500]))
     return out
 
 

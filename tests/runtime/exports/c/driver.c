@@ -86,6 +86,7 @@ int main(int argc, char **argv) {
         else if (!strcmp(word, "d")) { k = gd_update_distance(&c, number(a), number(b), &s); row(k, &s); }
         else if (!strcmp(word, "n")) { k = gd_update(&c, number(a), &s); row(k, &s); }
         else if (!strcmp(word, "stop")) printf("stop %.17g\n", (double)gd_stop(&c, number(a)));
+        else if (!strcmp(word, "shaped")) printf("stop %.17g\n", (double)gd_stop_shaped(&c, number(a), (int)number(b)));
         else if (!strcmp(word, "resume")) gd_resume(&c);
         else if (!strcmp(word, "hold")) printf("hold %.17g\n", (double)gd_emergency_stop(&c, GD_HOLD, (gd_real)0.3));
         else if (!strcmp(word, "stand")) printf("stand %.17g\n", (double)gd_emergency_stop(&c, GD_STAND, number(a)));
