@@ -26,7 +26,7 @@ from ..scaling import G_MPS2
 from ..trajectory import PlanEvaluator, check_shoulder_factor, plan_speed_grid
 from ..trajectory.arm import SHOULDER_RULE_TEXT, fallback_note
 from ..trajectory.control_points import STANDING_POSE_DEG
-from ..trajectory.evaluate import ANGLE_COLUMNS, CHUNK_SAMPLES, COLUMNS
+from ..trajectory.evaluate import ANGLE_COLUMNS, COLUMNS, fill_in_chunks
 from ..trajectory.output import JOINTS
 from ..trajectory.request import PlanRequest
 from ..trajectory.writer import coefficients_record
@@ -63,8 +63,8 @@ class _PlanSampler:
     """The planner's six angles on speed x phase grids, every grid through one `PlanEvaluator`.
 
     ``angles(speeds, phases)`` is ``plan_angles(plan, phases, speeds[:, None], **sampling)`` to the
-    bit: the same samples (speed-major), cut into the same chunks of `CHUNK_SAMPLES`, each clipped to
-    the plan's grid, located and filled as `plan_angles` does; only the evaluator (its look-ups and
+    bit: the same samples (speed-major), cut into the same chunks (`fill_in_chunks`, which
+    `plan_angles` fills with); only the evaluator (its look-ups and
     work arrays) is made once for the build instead of once per call.
     """
 
@@ -74,14 +74,10 @@ class _PlanSampler:
 
     def angles(self, speeds: np.ndarray, phases: np.ndarray) -> dict:
         """``"<joint>_<side>_deg"`` -> (speeds, phases) angles, deg, at every speed (m/s) and phase (cycles)."""
-        grid = self.plan.grid_mps
         flat_speeds = np.repeat(np.asarray(speeds, dtype=float), phases.size)
         flat_phases = np.tile(np.asarray(phases, dtype=float), speeds.size)
         out = np.empty((len(COLUMNS), flat_phases.size))
-        for begin in range(0, flat_phases.size, CHUNK_SAMPLES):
-            rows = slice(begin, min(begin + CHUNK_SAMPLES, flat_phases.size))
-            located = self.evaluator.locate(np.clip(flat_speeds[rows], grid[0], grid[-1]))
-            self.evaluator.fill(located, flat_phases[rows], out[:, rows])
+        fill_in_chunks(self.evaluator, flat_speeds, flat_phases, out)
         return {name: out[COLUMNS.index(name)].reshape(speeds.size, phases.size) for name in ANGLE_COLUMNS}
 
 

@@ -26,8 +26,8 @@ from .transition import RunWeightSchedule
 from .writer import Writable, coefficients_record
 
 __all__ = ["MAX_SAMPLES", "CHUNK_SAMPLES", "MAX_SHOULDER_FACTOR", "LEADS", "check_shoulder_factor",
-           "check_setpoints", "plan_angles", "plan_trajectory", "SetpointStream", "stride_frequency_hz",
-           "plan_cycle", "speed_plan_for", "PlanRequest"]
+           "check_setpoints", "plan_angles", "fill_in_chunks", "plan_trajectory", "SetpointStream",
+           "stride_frequency_hz", "plan_cycle", "speed_plan_for", "PlanRequest"]
 
 #: Largest number of samples `plan_trajectory` will produce (about 14 h at 1 kHz).
 MAX_SAMPLES = 50_000_000
@@ -176,12 +176,21 @@ def plan_angles(plan: SpeedPlan, phase_cycles, speed_mps, *, shoulder_factor: fl
             f"{plan.grid_mps[0]:g}-{plan.grid_mps[-1]:g} m/s"
         )
     out = np.empty((len(COLUMNS), flat_phase.size))
-    evaluator = PlanEvaluator(plan, factor, shoulder)
-    for begin in range(0, flat_phase.size, CHUNK_SAMPLES):
-        rows = slice(begin, min(begin + CHUNK_SAMPLES, flat_phase.size))
-        chunk_speeds = np.clip(speeds[rows], plan.grid_mps[0], plan.grid_mps[-1])
-        evaluator.fill(evaluator.locate(chunk_speeds), np.ascontiguousarray(flat_phase[rows]), out[:, rows])
+    fill_in_chunks(PlanEvaluator(plan, factor, shoulder), speeds, flat_phase, out)
     return {name: out[COLUMNS.index(name)].reshape(phase.shape) for name in ANGLE_COLUMNS}
+
+
+def fill_in_chunks(evaluator: PlanEvaluator, speeds: np.ndarray, phases: np.ndarray, out: np.ndarray) -> None:
+    """``out[:, k]``: the planner's columns at speed ``speeds[k]`` (m/s) and phase ``phases[k]`` (cycles), flat arrays.
+
+    In chunks of `CHUNK_SAMPLES`, each clipped to the plan's grid, located and filled: the planner's bits
+    depend on the chunking, so whatever must equal `plan_angles` (the compact build's sampler) fills here.
+    """
+    grid = evaluator.plan.grid_mps
+    for begin in range(0, phases.size, CHUNK_SAMPLES):
+        rows = slice(begin, min(begin + CHUNK_SAMPLES, phases.size))
+        chunk_speeds = np.clip(speeds[rows], grid[0], grid[-1])
+        evaluator.fill(evaluator.locate(chunk_speeds), np.ascontiguousarray(phases[rows]), out[:, rows])
 
 
 def plan_trajectory(model, speed_profile, rate_hz, *, duration_s=None, stream=False,
