@@ -181,13 +181,13 @@ static int gd_follow(gd_real *y, gd_real *u, gd_real target, gd_real target_velo
 }
 
 /* ---- the stop profile (gaitdata.trajectory.stop.stop_profile) ---------------------------- */
-/* stop._easing_s: jerk-limited, or the geometric mean of that and GD_EASING_S below; 0 as a0 goes to 0 */
+/* scurves.easing_s: jerk-limited, or the geometric mean of that and GD_EASING_S below; 0 as a0 goes to 0 */
 static gd_real gd_easing_s(gd_real a0) {
     gd_real jerk_limited = a0 / GD_EASING_JERK_MPS3;
     return gd_max(jerk_limited, GD_SQRT(jerk_limited * GD_EASING_S));
 }
 
-/* stop.falling_easing_fits: a slowing state's easing ends above standing and leaves the S-curve its time */
+/* scurves.falling_easing_fits: a slowing state's easing ends above standing and leaves the S-curve its time */
 static int gd_falling_easing_fits(gd_real v0, gd_real a0, gd_real length) {
     gd_real tau, level;
     if (a0 >= GD_R(0.0)) return 0;
