@@ -5,7 +5,6 @@ from __future__ import annotations
 import json
 import math
 
-import jsonschema
 import numpy as np
 import pytest
 
@@ -143,6 +142,8 @@ def test_refit_specs_have_exactly_the_contract_keys(specs):
 
 
 def test_refit_specs_validate_against_the_coefficient_schema(specs):
+    import jsonschema  # here, not with the module: its import (~2.4 CPU-s, the IRI grammar) was each worker's collection's
+
     from gaitdata.pipeline import paths
 
     schema = json.loads((paths.fitted_dir() / paths.SCHEMA_FILENAME).read_text())
