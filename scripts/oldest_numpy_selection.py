@@ -7,12 +7,12 @@ there, under a test's assertions -- not every test: most tests run the same line
 
 This script measures, per test, the lines of the runtime package (``gaitdata`` without
 ``gaitdata.pipeline``) that each in-process runtime test executes (coverage.py's per-test contexts;
-the same tests as the wheel's run: tests/runtime and tests/test_layers.py, without the
+the same tests as the wheel's run: tests/runtime, without the
 ``spawns_process`` tests and `LEFT_OUT`) and what each costs in CPU seconds under coverage, as that
 run pays it (scripts/oldest_numpy_costs.py: a test's own seconds, and apart, once each, the shared
 fixtures it needs and its file's import). It chooses the cheapest set of runtime tests whose lines
 together are all of them: an exact weighted set cover (`choose`, scipy's MILP; the greedy cover it
-replaced is printed beside it; tests/test_layers.py, a static walk, runs there whole). It writes the
+replaced is printed beside it). It writes the
 chosen tests and, per
 module, the text of each executable line that no in-process runtime test executes (by text, so that
 the check survives edits elsewhere in the file). It keeps the file's ``lines_only_outside_the_wheel``:
@@ -49,7 +49,7 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[1]
 OUT = REPO / "tests" / "runtime" / "oldest_numpy.json"
 #: The tests the wheel's run on the oldest numpy chooses from (as tests/runtime/test_wheel.py runs them).
-SCOPE = ("tests/runtime", "tests/test_layers.py")
+SCOPE = ("tests/runtime",)
 #: Files of SCOPE the wheel's run never runs (tests/runtime/test_wheel.py reads this): the wheel's own tests,
 #: and MDF4 logs, which need asammdf and so pandas (the full suite runs that file).
 LEFT_OUT = ("tests/runtime/test_wheel.py", "tests/runtime/runcheck/test_mdf4.py")
@@ -375,7 +375,7 @@ def main(argv: list[str] | None = None) -> int:
             measure(directory)
         per_test, executed = lines_per_test(directory / "runtime.coverage")
         costs = read_costs(directory)
-    # the layer test runs whole there (a static walk of the package); the choice is among the runtime tests
+    # the choice is among the runtime tests (a test outside tests/runtime/ would not be run there)
     per_test = {t: lines for t, lines in per_test.items() if t.startswith("tests/runtime/")}
     per_test = with_imports(per_test, executed, REPO / "src" / "gaitdata")
     kept = _previous().get("lines_only_outside_the_wheel", {})

@@ -8,7 +8,7 @@
   no example database, so that workers write nothing) and ``fuzz`` (random, and
   ``GAITDATA_FUZZ_EXAMPLES`` examples; ``benchmarks/fuzz.py`` runs it). ``GAITDATA_HYPOTHESIS_PROFILE``
   picks one; setting ``GAITDATA_FUZZ_EXAMPLES`` alone picks ``fuzz``.
-- ``spawns_process`` marker (set here, never by hand): a runtime test that starts a process -- the
+- ``spawns_process`` marker (set here when a run selects by it, never by hand): a test that starts a process -- the
   C compiler or a program it built (the ``cc`` fixture), ``python -m gaitdata``, a shell -- directly,
   through a helper of its module or through a fixture (`spawns_process`). The wheel's run on the
   oldest numpy (tests/runtime/test_wheel.py) leaves these out: what they add to the in-process tests
@@ -175,13 +175,27 @@ def spawns_process(path: Path, test: str, fixturenames) -> bool:
     return any(fixtures & spawning_functions(c) for c in (path, *_conftests(path.parent)))
 
 
+def _selects_by_process(config) -> bool:
+    """Whether the run's ``-m`` or ``-k`` expression names ``spawns_process``: only then is the marker read.
+
+    Only a selection reads the marker (scripts/oldest_numpy_selection.py's ``-m "not spawns_process"``);
+    setting it parses the test files that may start a process, CPU that each xdist worker's collection
+    paid in every run.
+    """
+    return any("spawns_process" in (config.getoption(name, None) or "") for name in ("markexpr", "keyword"))
+
+
 def pytest_collection_modifyitems(config, items):
-    """One xdist group per file (the report build's users together), the longest first; tests that spawn marked."""
+    """One xdist group per file (the report build's users together), the longest first; tests that spawn marked.
+
+    The ``spawns_process`` marker is set when the run selects by it (`_selects_by_process`).
+    """
     rank = {name: position for position, name in enumerate(LONG_FIRST)}
+    mark = _selects_by_process(config)
     for item in items:
         if item.get_closest_marker("xdist_group") is None:
             item.add_marker(pytest.mark.xdist_group(_group(item)))
-        function = getattr(item, "function", None)
+        function = getattr(item, "function", None) if mark else None
         if function is not None and spawns_process(Path(item.path), function.__name__, item.fixturenames):
             item.add_marker(pytest.mark.spawns_process)
     # a stable sort: the order within a group, and of the other groups, is the collection's
@@ -231,7 +245,8 @@ def process_rule():
 def process_rule_parts():
     """`spawning_functions` (what marking reads) and `spawning_functions_of` (always parsed), for their comparison."""
     return SimpleNamespace(spawning_functions=spawning_functions, spawning_functions_of=spawning_functions_of,
-                           may_start_a_process=_may_start_a_process)
+                           may_start_a_process=_may_start_a_process, selects_by_process=_selects_by_process,
+                           modify_items=pytest_collection_modifyitems)
 
 
 @pytest.fixture

@@ -248,14 +248,18 @@ def unexplained_lines(missing: dict[str, collections.Counter], listed: dict[str,
 
 
 def oldest_numpy_run(python: Path, directory: Path, env: dict, tests=None) -> tuple[subprocess.CompletedProcess, Path]:
-    """The chosen runtime tests (or ``tests``) and the layer test on the venv's numpy, serially, under coverage."""
+    """The chosen runtime tests (or ``tests``) on the venv's numpy, serially, under coverage.
+
+    Not the layer test (tests/test_layers.py): a static walk of the checkout's sources that imports no
+    gaitdata and no numpy, it asserts the same there as in the outer run, which runs it.
+    """
     tests = json.loads(SELECTION.read_text(encoding="utf-8"))["tests"] if tests is None else tests
     rc, data = directory / "coveragerc", directory / "oldest-numpy.coverage"
     rc.write_text(COVERAGE_RC.format(data=data), encoding="utf-8")
     # -n 0: the outer run's workers use the cores already
     run = subprocess.run(
         [str(python), "-m", "coverage", "run", f"--rcfile={rc}", "-m", "pytest", "-q", "-p", "no:cacheprovider",
-         "-n", "0", *tests, "tests/test_layers.py"],
+         "-n", "0", *tests],
         cwd=REPO, capture_output=True, text=True, timeout=1800, env=env,
     )
     return run, data
@@ -276,7 +280,7 @@ def test_runtime_tests_pass_from_the_wheel_alone(run_once, wheel, tmp_path):
     The venv gets the wheel and its light extras with the oldest numpy pyproject.toml claims, and pytest,
     hypothesis, pytest-xdist, ruckig and coverage by `_overlay`, nothing else (so pandas, scipy and
     jsonschema are absent). There,
-    against the installed package, run the layer test and the runtime tests of tests/runtime/
+    against the installed package, run the runtime tests of tests/runtime/
     oldest_numpy.json: together they execute every runtime line that any in-process runtime test
     executes (the model, the planner, the motion services, the controller, the exports, the scenarios,
     OpenSCENARIO, the run checks), each under its test's assertions -- what numpy's version can
@@ -375,7 +379,7 @@ def test_the_selection_costs_count_a_shared_fixture_once_and_apart(tmp_path):
 
 
 def test_the_oldest_numpy_selection_is_of_in_process_runtime_tests():
-    """Every chosen test is a runtime test outside `OLDEST_NUMPY_LEAVES_OUT`, named once (the layer test runs whole)."""
+    """Every chosen test is a runtime test outside `OLDEST_NUMPY_LEAVES_OUT`, named once."""
     tests = json.loads(SELECTION.read_text(encoding="utf-8"))["tests"]
     assert tests and len(set(tests)) == len(tests)
     for test in tests:

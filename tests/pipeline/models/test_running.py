@@ -142,7 +142,7 @@ def test_refit_specs_have_exactly_the_contract_keys(specs):
 
 
 def test_refit_specs_validate_against_the_coefficient_schema(specs):
-    import jsonschema  # here, not with the module: its import (~2.4 CPU-s, the IRI grammar) was each worker's collection's
+    import jsonschema  # here, not at collection: its import (~2.4 CPU-s) was paid by every xdist worker
 
     from gaitdata.pipeline import paths
 
