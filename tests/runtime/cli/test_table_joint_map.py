@@ -2,8 +2,10 @@
 
 The C export's numbers against `GaitController.motor()` are tests/runtime/exports/test_c_joint_map.py's;
 here the command: what it writes with and without the option (in-process, `main`). The compact
-table the C commands write is the 1.80 m adult's session fixture (``build_compact_table`` replaced:
-what is checked is what the command writes, not the table's build, which test_compact_table.py checks).
+table the C commands write is the default adult's session fixture, the table ``gaitdata table --out
+NAME.c`` builds by default (``build_compact_table`` replaced: what is checked is what the command
+writes, not the table's build, which test_compact_table.py checks; the fixture is one the controller's
+band tests build too, so the wheel's oldest-numpy run pays no table of its own for these lines).
 """
 
 from __future__ import annotations
@@ -35,9 +37,9 @@ def drives(tmp_path):
 
 
 @pytest.fixture
-def compact_command(monkeypatch, compact_adult_180cm):
-    """`main(["table", ...])` whose compact table is the session's 1.80 m adult (no build per test)."""
-    monkeypatch.setattr("gaitdata.cli.table.build_compact_table", lambda model, **options: compact_adult_180cm)
+def compact_command(monkeypatch, compact_adult):
+    """`main(["table", ...])` whose compact table is the session's default adult (no build per test)."""
+    monkeypatch.setattr("gaitdata.cli.table.build_compact_table", lambda model, **options: compact_adult)
     return lambda *args: main(["table", *map(str, args)])
 
 
