@@ -130,6 +130,22 @@ def test_a_lookup_table_with_extrapolate_is_built(model):
     np.testing.assert_array_equal(table.angles_deg["knee"], plain.angles_deg["knee"])
 
 
+def test_an_extrapolating_speed_plan_over_both_gaits_within_their_domains_is_the_plain_one(model):
+    """`extrapolate` (gait auto, walking and running): walking keeps its domain, running reaches down to the band.
+
+    Within the domains nothing changes: the grid, the stride frequencies, the band and every gait's angles are
+    the plain plan's, bit for bit (the speed plan of the lookup table's test above, without its table).
+    """
+    plan = tr.plan_speed_grid(model, [1.2, 3.0], extrapolate=True)
+    plain = tr.plan_speed_grid(model, [1.2, 3.0])
+    assert plan.transition_mps == plain.transition_mps and set(plan.gait_deg) == {"walk", "run"}
+    np.testing.assert_array_equal(plan.grid_mps, plain.grid_mps)
+    np.testing.assert_array_equal(plan.stride_frequency_hz, plain.stride_frequency_hz)
+    for gait in plan.gait_deg:
+        for joint in plan.gait_deg[gait]:
+            np.testing.assert_array_equal(plan.gait_deg[gait][joint], plain.gait_deg[gait][joint])
+
+
 def test_the_plan_says_its_templates_and_its_walk_run_band(model):
     """A template plan names its templates' origin (linear: none); an explicit run's walk band: 0.05 sqrt(g L)."""
     from gaitdata.scaling import G_MPS2

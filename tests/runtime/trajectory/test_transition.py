@@ -81,6 +81,14 @@ def test_walk_run_windows_that_overlap_within_the_margin_are_merged():
     assert _merge([(0.0, 1.0), (1.7, 2.0)], 0.3) == [(0.0, 1.0), (1.7, 2.0)]     # 0.7 apart > 2 x 0.3
 
 
+def test_a_band_crossing_after_the_run_ends_gets_no_window(model):
+    """The speed enters the band only after the last sample (and half a window): no window; to its end, one."""
+    profile = tr.as_speed_profile((np.array([0.0, 10.0, 20.0]), np.array([1.7, 1.7, 2.5])))
+    plan = tr.plan_speed_grid(model, [1.7, 2.5], intervals=[(1.7, 2.5)])
+    assert RunWeightSchedule(plan, profile, 5.0).windows == []
+    assert len(RunWeightSchedule(plan, profile, 20.0).windows) == 1
+
+
 def test_chunks_of_samples_get_the_run_weight_of_all_samples_at_once(model):
     """Samples asked for in chunks (which visit only the windows they overlap) get the weights of one call over all
     of them, bit for bit: chunks inside a window, across its ends, between windows, and past the last one.

@@ -195,6 +195,22 @@ def test_bad_options_are_refused(long_run):
         one.to_csv(io.StringIO(), derivatives=True)
 
 
+def test_a_sidecar_beside_a_stream_and_a_header_in_an_npz_are_refused_before_writing(tmp_path):
+    """metadata='sidecar' to a handle (nothing to write beside) and 'header' for .npz: one error each, no file.
+
+    On two samples of zeros: the refusals come before any setpoint is read (a cheap test of the lines
+    the long run's tests also reach, for the wheel's oldest-numpy run).
+    """
+    two = tr.Trajectory(np.zeros((9, 2)), {"rate_hz": 10.0})
+    handle = io.StringIO()
+    with pytest.raises(InputValueError, match="sidecar metadata needs a file to write beside"):
+        two.to_csv(handle, metadata="sidecar")
+    assert handle.getvalue() == ""
+    with pytest.raises(InputValueError, match="an .npz file always holds its metadata"):
+        two.to_npz(tmp_path / "x.npz", metadata="header")
+    assert list(tmp_path.iterdir()) == []
+
+
 class _FailsLate(writer.Writable):
     """Three blocks of setpoints; the third fails as `check_setpoints` would at the end of a long profile."""
 
