@@ -29,6 +29,7 @@ from __future__ import annotations
 import ast
 import fcntl
 import functools
+import importlib.util
 import os
 import pickle
 import re
@@ -50,6 +51,19 @@ REPO = Path(__file__).resolve().parents[1]
 # compiles every module again. __pycache__ is ignored by git and by the wheel build.
 os.environ.pop("PYTHONDONTWRITEBYTECODE", None)
 sys.dont_write_bytecode = False
+
+# -- jsonschema without its IRI grammar -----------------------------------------------------------------
+# Every worker imports jsonschema at collection (nbformat, which the notebook tests import, imports it),
+# and jsonschema's IRI format checks import rfc3987_syntax, which builds a Lark grammar: ~2.4 of the ~2.6
+# CPU-s of the import, in each worker. No test checks a format (the coefficient schema has no ``format``;
+# gaitdata validates without a format checker), so the tests' own processes import jsonschema as a gaitdata
+# command's own process does (gaitdata.pipeline._jsonschema); the processes they start import it as usual
+# (tests/pipeline/test_jsonschema_import.py looks at both). Where jsonschema is not installed (the oldest
+# numpy's venv), nothing is imported.
+if importlib.util.find_spec("jsonschema") is not None:
+    from gaitdata.pipeline._jsonschema import import_for_a_command
+
+    import_for_a_command()
 
 # -- Hypothesis ---------------------------------------------------------------------------------------
 settings.register_profile("ci", derandomize=True, deadline=None, database=None, print_blob=True,

@@ -23,7 +23,11 @@ def test_a_long_way_at_a_low_velocity_limit_accelerates_cruises_and_brakes():
 
 
 def test_a_stand_that_cannot_be_made_in_time_or_without_passing_takes_the_top_acceleration():
-    """Too far for the time (1.1 s > 0.3 s) or too fast to stop short (floor 2500 > 1000 deg/s^2): a_max, its time."""
+    """Too far for the time (1.1 s > 0.3 s), too fast to stop short (floor 2500 > 1000 deg/s^2): a_max and its time.
+
+    Standing already: a_max and no time.
+    """
+    assert emergency._stand_accel(0.0, 0.0, 100.0, 1000.0, 0.3, 0.001) == (1000.0, 0.0)  # standing already
     accel, seconds = emergency._stand_accel(100.0, 0.0, 100.0, 1000.0, 0.3, 0.001)
     assert accel == 1000.0 and seconds == pytest.approx(1.1, rel=1e-12)
     # 10 deg to go at 200 deg/s toward it, 10 ms ticks: stopping short needs 200^2 / (2 (10 - 2)) = 2500 deg/s^2
