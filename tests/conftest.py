@@ -59,11 +59,18 @@ sys.dont_write_bytecode = False
 # gaitdata validates without a format checker), so the tests' own processes import jsonschema as a gaitdata
 # command's own process does (gaitdata.pipeline._jsonschema); the processes they start import it as usual
 # (tests/pipeline/test_jsonschema_import.py looks at both). Where jsonschema is not installed (the oldest
-# numpy's venv), nothing is imported.
-if importlib.util.find_spec("jsonschema") is not None:
-    from gaitdata.pipeline._jsonschema import import_for_a_command
+# numpy's venv), nothing is imported; nor in the xdist controller, which collects nothing.
+@functools.cache
+def _import_jsonschema_without_the_iri_grammar() -> None:
+    if importlib.util.find_spec("jsonschema") is not None:
+        from gaitdata.pipeline._jsonschema import import_for_a_command
 
-    import_for_a_command()
+        import_for_a_command()
+
+
+def pytest_collectstart(collector):
+    """Before a process collects its first file: jsonschema imported without its IRI grammar (once)."""
+    _import_jsonschema_without_the_iri_grammar()
 
 # -- Hypothesis ---------------------------------------------------------------------------------------
 settings.register_profile("ci", derandomize=True, deadline=None, database=None, print_blob=True,
