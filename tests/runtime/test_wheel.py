@@ -361,7 +361,10 @@ def test_the_selection_costs_count_a_shared_fixture_once_and_apart(tmp_path):
         "def test_second(slow, tmp_path):\n    CLOCK[0] += 2.0\n\n"
         "def test_third(request):\n    request.getfixturevalue('slow')\n    CLOCK[0] += 0.5\n", encoding="utf-8")
     env = {**os.environ, "PYTHONPATH": str(REPO / "scripts"), "GAITDATA_SELECTION_COSTS": str(tmp_path)}
-    run = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-p", "no:xdist",
+    # the probe needs pytest and the plugin alone: no other installed plugin is loaded (anyio's imports trio)
+    others = [a for name in ("xdist", "anyio", "hypothesispytest", "pytest_cov", "platformdirs")
+              for a in ("-p", f"no:{name}")]
+    run = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", *others,
                           "-p", _SELECTION_SCRIPT.COSTS_PLUGIN, "test_probe.py"],
                          cwd=tmp_path, env=env, capture_output=True, text=True, timeout=120)
     assert run.returncode == 0, run.stdout + run.stderr
