@@ -15,7 +15,12 @@ So `BandSlew` keeps what the table is read at, the **read speed** ``u`` (the sha
    window), shortened while the carrier slows to a share of the time its deceleration ``-v'`` leaves
    until it stands (during `GaitController.stop`, also to `PROFILE_STOP_SHARE` of the stop profile's
    time left: its deceleration is still to come), so that the change of style is over well before
-   the legs must stand, and the lag it leaves is small.
+   the legs must stand, and the lag it leaves is small. While the carrier slows, that rate is divided
+   by the weight's slope ``W w'(u) = 30 x^2 (1 - x)^2`` (``x`` where ``u`` is across the band; its mean
+   over the band is 1; at least `BAND_EDGE_SLOPE`): the **style** then changes at an even rate, ``w'(u) u'``
+   about ``1 / T_c``, where a uniform ``u'`` changed it 1.875x faster at the band's middle than on average.
+   So braking from inside the band (the 1.80 m adult at 8 km/h) no longer spends its short crossing
+   mostly where the style changes fastest.
 2. **Approaching it** (within `BAND_APPROACH_MPS`, moving toward it) ``u``'s rate is at most
    ``sqrt((W / T_c)^2 + 2 BAND_RATE_CHANGE_MPS3 d)``, ``d`` its distance to the band: it brakes
    into the band at `BAND_RATE_CHANGE_MPS3` instead of stepping down its rate at the edge.
@@ -30,8 +35,10 @@ So `BandSlew` keeps what the table is read at, the **read speed** ``u`` (the sha
    reads 0.
 
 Everything else is the controller's as before: the phase advances by the legs' distance over the
-stride length at ``u`` (the legs stay locked to the carrier's distance), a stop plans from ``u``, the
-settle after a stop of the carrier starts from ``u``. Where ``u`` does not lag ``v`` and no step acts,
+stride length (the legs stay locked to the carrier's distance) at the **shape speed** ``v``, not at ``u``:
+the slew changes what a stride looks like, not how long it is (so the cadence is the carrier's, and the
+planner's, whose stride follows its spread style, is within 0.69 deg of it after the CPFA start where the
+stride at ``u`` left 2.08); a stop plans from ``u``, the settle after a stop of the carrier starts from ``u``. Where ``u`` does not lag ``v`` and no step acts,
 ``u`` is ``v`` bit for bit: a history whose shape speed stays `BAND_APPROACH_MPS` or more from the band
 (or approaches it slower than the rule 2 rate) gives the setpoints of the controller without it,
 byte for byte. ``GaitController(band_slew=False)`` (C: ``config.band_slew = 0``) reads the table at
@@ -43,8 +50,7 @@ from __future__ import annotations
 import math
 
 __all__ = ["BandSlew", "BAND_STOP_SHARE", "PROFILE_STOP_SHARE", "BAND_EASE_SHARE", "BAND_APPROACH_MPS",
-           "BAND_RATE_CHANGE_MPS3", "BAND_CATCH_UP_PER_S",
-           "SNAP_MPS"]
+           "BAND_RATE_CHANGE_MPS3", "BAND_CATCH_UP_PER_S", "BAND_EDGE_SLOPE", "SNAP_MPS"]
 
 #: The band's crossing takes at most this share of the time to standing at the carrier's deceleration.
 BAND_STOP_SHARE = 0.5
@@ -57,8 +63,12 @@ BAND_RATE_CHANGE_MPS3 = 100.0
 BAND_APPROACH_MPS = 10.0 ** 2 / (2.0 * BAND_RATE_CHANGE_MPS3)
 #: Inside the band the read speed's rate reaches the crossing's within this share of the crossing time at most.
 BAND_EASE_SHARE = 0.25
-#: A lagging read speed's ratio to the shape speed decays to 1 at this rate, 1/s.
-BAND_CATCH_UP_PER_S = 20.0
+#: A lagging read speed's ratio to the shape speed decays to 1 at this rate, 1/s (20 before the even style rate:
+#: the longer crossing leaves more lag, whose faster decay then swung the default adult's compact shoulder at 5.5x).
+BAND_CATCH_UP_PER_S = 12.0
+#: While the carrier slows, the crossing's rate is divided by the weight's slope ``W w'(u)``, but by no less than this
+#: (near the band's edges, where the slope goes to 0, the read speed moves at most 1 / this times the mean rate).
+BAND_EDGE_SLOPE = 0.5
 #: Outside the band, a read speed this close to the shape speed becomes it, m/s.
 SNAP_MPS = 1e-9
 
@@ -142,7 +152,11 @@ class BandSlew:
             crossing = PROFILE_STOP_SHARE * stop_left_s
         inside = (high - low) / crossing
         if low <= read_mps <= high:
-            return inside, min(BAND_RATE_CHANGE_MPS3, inside / (BAND_EASE_SHARE * crossing))
+            jerk = min(BAND_RATE_CHANGE_MPS3, inside / (BAND_EASE_SHARE * crossing))
+            if rate < 0.0 and not rising:       # slowing: the style at an even rate (step 1)
+                x = (read_mps - low) / (high - low)
+                inside /= max(30.0 * x * x * (1.0 - x) * (1.0 - x), BAND_EDGE_SLOPE)
+            return inside, jerk
         distance = low - read_mps if rising else read_mps - high
         if distance <= 0.0 or distance >= BAND_APPROACH_MPS:
             return math.inf, BAND_RATE_CHANGE_MPS3
