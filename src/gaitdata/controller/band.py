@@ -35,10 +35,8 @@ So `BandSlew` keeps what the table is read at, the **read speed** ``u`` (the sha
    reads 0.
 
 Everything else is the controller's as before: the phase advances by the legs' distance over the
-stride length (the legs stay locked to the carrier's distance) at the **shape speed** ``v``, not at ``u``:
-the slew changes what a stride looks like, not how long it is (so the cadence is the carrier's, and the
-planner's, whose stride follows its spread style, is within 0.69 deg of it after the CPFA start where the
-stride at ``u`` left 2.08); a stop plans from ``u``, the settle after a stop of the carrier starts from ``u``. Where ``u`` does not lag ``v`` and no step acts,
+stride length at ``u`` (the legs stay locked to the carrier's distance), a stop plans from ``u``, the
+settle after a stop of the carrier starts from ``u``. Where ``u`` does not lag ``v`` and no step acts,
 ``u`` is ``v`` bit for bit: a history whose shape speed stays `BAND_APPROACH_MPS` or more from the band
 (or approaches it slower than the rule 2 rate) gives the setpoints of the controller without it,
 byte for byte. ``GaitController(band_slew=False)`` (C: ``config.band_slew = 0``) reads the table at

@@ -403,8 +403,8 @@ class GaitController(ControllerStatus, CarrierInput, EmergencyStop, TableQueries
                 self._resume.end()
                 if tracker is not None:
                     tracker.reset(self._carrier, 0.0)
-        shape, gained, cadence = self._advance(dt, estimate, tracked)
-        advance = self._walk(cadence, gained)
+        shape, gained = self._advance(dt, estimate, tracked)
+        advance = self._walk(shape, gained)
         targets, self._ff_velocity, self._ff_accel = self._target_rates(dt, shape, advance)
         self._shape = shape
         self._time += dt
@@ -419,15 +419,15 @@ class GaitController(ControllerStatus, CarrierInput, EmergencyStop, TableQueries
         self._last = self._setpoints(measured, limited, clipped)
         return self._last
 
-    def _advance(self, dt: float, estimate: float, tracked: float) -> tuple[float, float, float]:
-        """The shape (read) speed (m/s), the legs' distance gained this tick (m), the stride's speed (m/s): steps 5, 6."""
+    def _advance(self, dt: float, estimate: float, tracked: float) -> tuple[float, float]:
+        """The shape speed (m/s) and the legs' distance gained this tick (m): steps 5 and 6."""
         if self._waiting and tracked >= self._legs:
             self._waiting, self._since_start = False, 0.0
         if not self._detector.moving or self._waiting:      # standing, or behind the furthest distance reached
             settled = self._settle(dt)
             if self._band is not None:
                 self._band.reset(settled)
-            return settled, 0.0, settled
+            return settled, 0.0
         shape = 0.0 if estimate < 0.0 else (self._top if estimate > self._top else estimate)
         if self._since_start < START_BLEND_S:
             self._since_start += dt
@@ -449,13 +449,12 @@ class GaitController(ControllerStatus, CarrierInput, EmergencyStop, TableQueries
             after = self._stop_speed()
             shape = min(shape, after)
             gained = min(gained, 0.5 * (before + after) * dt)
-        cadence = shape     # the stride length is the shape speed's: the band's slew changes the style, not the stride
         if self._band is not None:      # the walk -> run band: what the table is read at slews through it
             left = self._stop[0][-2] - self._stop_elapsed if self._stopping and self._stop is not None else _INF
             shape = self._band.read_speed(shape, self._shape, self._shape_rate, dt, left)
         if resuming:        # the legs walk at the eased (read) speed, the gait's cadence, as in a start
             gained = min(gained, 0.5 * (self._shape + shape) * dt)
-        return shape, gained, cadence
+        return shape, gained
 
     def _settle(self, dt: float) -> float:
         """Step 6 standing: the shape speed (m/s) from its value at the stop to 0 over `SETTLE_S`, then 0."""
@@ -466,9 +465,9 @@ class GaitController(ControllerStatus, CarrierInput, EmergencyStop, TableQueries
             return 0.0
         return self._settle_from * (1.0 - smoothstep(self._since_stop / SETTLE_S))
 
-    def _walk(self, cadence: float, gained: float) -> float:
-        """Step 5's phase: advance it by the legs' distance gained (m) over the stride length at ``cadence`` (m/s)."""
-        inverse = 1.0 / self._reader.stride_length_m(cadence)
+    def _walk(self, shape: float, gained: float) -> float:
+        """Step 5's phase: advance it by the legs' distance gained (m) over the stride length; the advance, cycles."""
+        inverse = 1.0 / self._reader.stride_length_m(shape)
         advance = gained * 0.5 * (inverse + self._inverse_length)
         self._fraction += advance
         self._legs_walked += gained

@@ -81,6 +81,7 @@ _SOURCE_CONTROLLER = r"""
 #define GD_BAND_APPROACH_MPS @BAND_APPROACH_MPS@
 #define GD_BAND_CATCH_UP_PER_S @BAND_CATCH_UP_PER_S@
 #define GD_BAND_SNAP_MPS @BAND_SNAP_MPS@
+#define GD_BAND_EDGE_SLOPE @BAND_EDGE_SLOPE@
 #define GD_INF ((gd_real)INFINITY)
 #ifdef GD_DOUBLE
 #define GD_ASIN asin
@@ -555,6 +556,7 @@ def _constants() -> dict:
         "BAND_APPROACH_MPS": real_literal(band_module.BAND_APPROACH_MPS),
         "BAND_CATCH_UP_PER_S": real_literal(band_module.BAND_CATCH_UP_PER_S),
         "BAND_SNAP_MPS": real_literal(band_module.SNAP_MPS),
+        "BAND_EDGE_SLOPE": real_literal(band_module.BAND_EDGE_SLOPE),
     }
 
 
