@@ -15,13 +15,14 @@ So `BandSlew` keeps what the table is read at, the **read speed** ``u`` (the sha
    window), shortened while the carrier slows to a share of the time its deceleration ``-v'`` leaves
    until it stands (during `GaitController.stop`, also to `PROFILE_STOP_SHARE` of the stop profile's
    time left: its deceleration is still to come), so that the change of style is over well before
-   the legs must stand, and the lag it leaves is small. That rate is divided by the weight's slope
-   ``W w'(u) = 30 x^2 (1 - x)^2`` (``x`` where ``u`` is across the band; its mean over the band is 1;
-   at least `BAND_EDGE_SLOPE`): the **style** then changes at an even rate, ``w'(u) u'`` about
-   ``1 / T_c``, where a uniform ``u'`` changed it 1.875x faster at the band's middle than on average.
-   So braking from inside the band (the 1.80 m adult at 8 km/h) no longer spends its short crossing
-   where the style changes fastest, and a start crosses the band's edges, where the style hardly
-   changes, sooner (closer to the planner, whose window begins the change before the crossing).
+   the legs must stand, and the lag it leaves is small. Moving down the band, that rate is divided by
+   the weight's slope ``W w'(u) = 30 x^2 (1 - x)^2`` (``x`` where ``u`` is across the band; its mean
+   over the band is 1; at least `BAND_EDGE_SLOPE`): the **style** then changes at an even rate,
+   ``w'(u) u'`` about ``1 / T_c``, where a uniform ``u'`` changed it 1.875x faster at the band's middle
+   than on average. So braking from inside the band (the 1.80 m adult at 8 km/h) no longer spends its
+   short crossing where the style changes fastest. (Moving up, as in a start, ``u`` keeps its even rate:
+   the even style there lowered the start's peaks, and so the limits a test derives from them, below
+   what the motor limiter can follow through the band.)
 2. **Approaching it** (within `BAND_APPROACH_MPS`, moving toward it) ``u``'s rate is at most
    ``sqrt((W / T_c)^2 + 2 BAND_RATE_CHANGE_MPS3 d)``, ``d`` its distance to the band: it brakes
    into the band at `BAND_RATE_CHANGE_MPS3` instead of stepping down its rate at the edge.
@@ -65,8 +66,9 @@ BAND_EASE_SHARE = 0.25
 #: A lagging read speed's ratio to the shape speed decays to 1 at this rate, 1/s (20 before the even style rate:
 #: the longer crossing leaves more lag, whose faster decay then swung the default adult's compact shoulder at 5.5x).
 BAND_CATCH_UP_PER_S = 12.0
-#: The crossing's rate is divided by the weight's slope ``W w'(u)`` (the style at an even rate), but by no less than this
-#: (near the band's edges, where the slope goes to 0, the read speed moves at most 1 / this times the mean rate).
+#: Down the band the crossing's rate is divided by the weight's slope ``W w'(u)`` (the style at an even rate), but by no
+#: less than this (near the band's edges, where the slope goes to 0, the read speed moves at most 1 / this times the
+#: mean rate).
 BAND_EDGE_SLOPE = 0.5
 #: Outside the band, a read speed this close to the shape speed becomes it, m/s.
 SNAP_MPS = 1e-9
@@ -152,8 +154,9 @@ class BandSlew:
         inside = (high - low) / crossing
         if low <= read_mps <= high:
             jerk = min(BAND_RATE_CHANGE_MPS3, inside / (BAND_EASE_SHARE * crossing))
-            x = (read_mps - low) / (high - low)      # the style at an even rate (step 1)
-            inside /= max(30.0 * x * x * (1.0 - x) * (1.0 - x), BAND_EDGE_SLOPE)
+            if not rising:      # moving down the band: the style at an even rate (step 1)
+                x = (read_mps - low) / (high - low)
+                inside /= max(30.0 * x * x * (1.0 - x) * (1.0 - x), BAND_EDGE_SLOPE)
             return inside, jerk
         distance = low - read_mps if rising else read_mps - high
         if distance <= 0.0 or distance >= BAND_APPROACH_MPS:

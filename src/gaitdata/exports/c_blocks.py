@@ -431,8 +431,8 @@ static void gd_from_stop(gd_controller *c, gd_real dt, gd_reading *r) {
 #: `C_BLOCKS` (its ``gd_resume`` and the state's functions use it).
 C_BAND = r"""/* ---- the walk -> run band (gaitdata.controller.band.BandSlew): what the table is read at ---- */
 /* The read speed's largest rate (m/s^2) at read, moving up (rising) or down: inside the band its width over a stride
-   (or a share of the time to standing while the carrier slows, or of a stop profile's time left), divided by the
-   weight's slope, so that the style changes at an even rate; approaching it, braking into it. */
+   (or a share of the time to standing while the carrier slows, or of a stop profile's time left), moving down it
+   divided by the weight's slope, so that the style changes at an even rate; approaching it, braking into it. */
 static gd_real gd_band_cap(gd_real read, int rising, gd_real shape, gd_real rate, gd_real stop_left, gd_real *jerk) {
     gd_real crossing = GD_BAND_STRIDE_S, inside, distance;
     if (rate < GD_R(0.0) && GD_BAND_STOP_SHARE * shape < crossing * -rate) {
@@ -443,7 +443,7 @@ static gd_real gd_band_cap(gd_real read, int rising, gd_real shape, gd_real rate
     *jerk = GD_BAND_RATE_CHANGE_MPS3;
     if (GD_BAND_LOW_MPS <= read && read <= GD_BAND_HIGH_MPS) {
         *jerk = gd_min(GD_BAND_RATE_CHANGE_MPS3, inside / (GD_BAND_EASE_SHARE * crossing));
-        {   /* the style at an even rate: divided by the weight's slope */
+        if (!rising) {      /* moving down the band: the style at an even rate (divided by the weight's slope) */
             gd_real x = (read - GD_BAND_LOW_MPS) / (GD_BAND_HIGH_MPS - GD_BAND_LOW_MPS);
             inside /= gd_max(GD_R(30.0) * x * x * (GD_R(1.0) - x) * (GD_R(1.0) - x), GD_BAND_EDGE_SLOPE);
         }

@@ -7,25 +7,30 @@ import dataclasses
 import numpy as np
 import pytest
 
-from gaitdata.controller import GaitController
+from gaitdata.controller import GaitController, build_table
 from gaitdata.errors import InputValueError
 from gaitdata.trajectory.scurves import motion_profile
+from gaitdata.trajectory.shapes import blend_weight
 
 DT = 0.001
 KMH8 = 8 / 3.6
 PHASES = (0.0, 0.25, 0.5, 0.75)
 SHOULDERS, KNEES = [4, 5], [2, 3]
-#: Bounds through the band, as multiples of the same run's steady-gait peak at 8 km/h (joint pair), the default adult
-#: and the 1.154 m child: measured with the slew up to 1.34 (velocity) and 4.4 (acceleration, the compact table's
-#: shoulder; the lookup table's 3.5); read at the tracked speed (``band_slew=False``) 2.2-9.8 and 9.2-87 (the
-#: shoulder braking at up to 2,017 deg/s and 2.4e5 deg/s^2).
+#: Bounds through the band, as multiples of the same run's steady-gait peak at 8 km/h (joint pair), the default adult,
+#: the 1.154 m child and the 1.80 m adult (whose 8 km/h lies inside its band): measured with the slew up to 1.32
+#: (velocity) and 4.9 (acceleration, the default adult's compact shoulder in the catch-up below the band); read at the
+#: tracked speed (``band_slew=False``) 2.2-9.8 and 9.2-87 (the shoulder braking at up to 2,017 deg/s and
+#: 2.4e5 deg/s^2). Before the style's even rate (`BAND_EDGE_SLOPE`), braking from inside the band was 1.84x.
 VELOCITY_BOUND, ACCEL_BOUND = 1.5, 5.0
 
 
 @pytest.fixture(scope="module")
-def tables(lookup_adult, lookup_child, compact_adult, compact_child):
+def tables(model, run_once, lookup_adult, lookup_child, compact_adult, compact_child, compact_adult_180cm):
+    lookup_180 = run_once("lookup-adult-180cm", lambda directory: build_table(model, population="adult",
+                                                                              height_cm=180.0))
     return {("adult", "lookup"): lookup_adult, ("child", "lookup"): lookup_child,
-            ("adult", "compact"): compact_adult, ("child", "compact"): compact_child}
+            ("adult", "compact"): compact_adult, ("child", "compact"): compact_child,
+            ("adult 1.80 m", "lookup"): lookup_180, ("adult 1.80 m", "compact"): compact_adult_180cm}
 
 
 def _braking() -> np.ndarray:
@@ -58,12 +63,13 @@ def _peak_ratios(ticks, steady: slice, moving: slice) -> np.ndarray:
 
 
 @pytest.mark.parametrize("kind", ["lookup", "compact"])
-@pytest.mark.parametrize("population", ["adult", "child"])
+@pytest.mark.parametrize("population", ["adult", "child", "adult 1.80 m"])
 def test_braking_at_4_mps2_from_8_kmh_through_the_band_keeps_near_the_steady_gaits_peaks(tables, population, kind):
     """Every phase: joint velocity within 1.5x and acceleration within 5x of the steady gait's, then standing.
 
     Read at the tracked speed (the controller before the slew) the same braking is 2.2-9.8x and 9.2-73x: the
-    test's bounds fail on it (checked here at one phase).
+    test's bounds fail on it (checked here at one phase). The 1.80 m adult brakes from inside its band: its shoulder
+    was 1.84x with a uniform read-speed rate through the band, 1.32x with the style's even rate.
     """
     table, speeds = tables[population, kind], _braking()
     steady, moving = slice(100, 400), slice(400, None)
@@ -76,15 +82,35 @@ def test_braking_at_4_mps2_from_8_kmh_through_the_band_keeps_near_the_steady_gai
     assert old[0] > 2.0 * VELOCITY_BOUND and old[2] > 2.0 * ACCEL_BOUND
 
 
+def test_the_style_crosses_the_band_at_an_even_rate(tables):
+    """Braking at 4 m/s^2 from 8 km/h: the run weight at the read speed falls at a peak rate <= 1.75x its mean.
+
+    The read speed's rate is divided by the weight's slope (`BAND_EDGE_SLOPE`, `gaitdata.controller.band`); at a
+    uniform read-speed rate the weight fell 1.9-2.6x faster at the band's middle than on average (the default adult,
+    the 1.154 m child, the 1.80 m adult; measured 1.43-1.60 now).
+    """
+    for key in (("adult", "lookup"), ("child", "lookup"), ("adult 1.80 m", "compact")):
+        table = tables[key]
+        low, high = table.info["transition_band_mps"]
+        read = np.array([t.speed_mps for t in _run(table, _braking(), 0.0)])
+        falling = -np.diff(blend_weight((read - low) / (high - low))) / DT
+        crossing = falling > 1e-3
+        assert crossing.sum() > 100 and falling.max() <= 1.75 * falling[crossing].mean(), key
+
+
 def test_a_start_to_8_kmh_through_the_band_keeps_near_the_steady_gaits_peaks(tables):
-    """0 -> 8 km/h within 1.5 m (the default adult, whose band it crosses at its end): within 1.5x / 5x of steady."""
-    table, speeds = tables["adult", "lookup"], _start()
+    """0 -> 8 km/h within 1.5 m (the default adult, whose band it crosses at its end; the 1.80 m adult, inside whose
+    band it ends): within 1.5x / 5x of steady (measured: the shoulder 1.20x and 1.35x; the 1.80 m adult's 1.47x with the
+    lag's faster decay of before)."""
+    speeds = _start()
     steady, moving = slice(2400, 3000), slice(100, 2400)
-    for phase in (0.0, 0.5):
-        ratios = _peak_ratios(_run(table, speeds, phase), steady, moving)
-        assert (ratios[:2] <= VELOCITY_BOUND).all() and (ratios[2:] <= ACCEL_BOUND).all(), (phase, ratios)
-    old = _peak_ratios(_run(table, speeds, 0.0, band_slew=False), steady, moving)
-    assert old[0] > VELOCITY_BOUND
+    for population in ("adult", "adult 1.80 m"):
+        table = tables[population, "lookup"]
+        for phase in (0.0, 0.5):
+            ratios = _peak_ratios(_run(table, speeds, phase), steady, moving)
+            assert (ratios[:2] <= VELOCITY_BOUND).all() and (ratios[2:] <= ACCEL_BOUND).all(), (phase, ratios)
+        old = _peak_ratios(_run(table, speeds, 0.0, band_slew=False), steady, moving)
+        assert old[0] > VELOCITY_BOUND
 
 
 @pytest.mark.parametrize("population", ["adult", "child"])
