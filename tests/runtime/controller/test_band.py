@@ -99,9 +99,11 @@ def test_the_style_crosses_the_band_at_an_even_rate(tables):
 
 
 def test_a_start_to_8_kmh_through_the_band_keeps_near_the_steady_gaits_peaks(tables):
-    """0 -> 8 km/h within 1.5 m (the default adult, whose band it crosses at its end; the 1.80 m adult, inside whose
-    band it ends): within 1.5x / 5x of steady (measured: the shoulder 1.20x and 1.35x; the 1.80 m adult's 1.47x with the
-    lag's faster decay of before)."""
+    """0 -> 8 km/h within 1.5 m: the default adult (crossing its band at the end) and the 1.80 m adult within 1.5x / 5x.
+
+    The 1.80 m adult's start ends inside its band. Measured: the shoulder 1.20x and 1.35x of steady (the 1.80 m
+    adult's 1.47x with the lag's faster decay of before).
+    """
     speeds = _start()
     steady, moving = slice(2400, 3000), slice(100, 2400)
     for population in ("adult", "adult 1.80 m"):
