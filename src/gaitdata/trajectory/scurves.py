@@ -17,8 +17,8 @@ from ..errors import InputValueError
 from .profiles import MAX_ACCEL_MPS2, SpeedProfile, check_profile
 
 __all__ = ["s_curve_seconds", "ramp_profile", "motion_profile", "stop_profile", "falling_easing_fits",
-           "shortest_stop_s", "stop_top_mps", "easing_s", "cubic_lasts", "STAND_AFTER_S", "EASING_JERK_MPS3",
-           "EASING_S", "MIN_STOP_S"]
+           "held_stop_fits", "held_level_mps", "shortest_stop_s", "stop_top_mps", "easing_s", "cubic_lasts",
+           "STAND_AFTER_S", "EASING_JERK_MPS3", "EASING_S", "MIN_STOP_S"]
 
 #: Standing after a safe stop (`stop_profile`), s.
 STAND_AFTER_S = 0.5
@@ -161,7 +161,8 @@ def _motion_knots(speed, before, start, steady, stop, after):
 
 
 # -- the safe stop's speed profile (`gaitdata.trajectory.stop.plan_safe_stop`, `GaitController.stop`) --
-def stop_profile(v0: float, a0: float, length: float, *, eased: bool | None = None) -> SpeedProfile:
+def stop_profile(v0: float, a0: float, length: float, *, eased: bool | None = None,
+                 hold_s: float = 0.0) -> SpeedProfile:
     """The stop's speed profile: from (v0 m/s, a0 m/s^2) at t = 0 to speed 0 at ``length`` s, standing after.
 
     Standing lasts `STAND_AFTER_S`. `GaitController.stop` follows the same profile in real time.
@@ -175,7 +176,18 @@ def stop_profile(v0: float, a0: float, length: float, *, eased: bool | None = No
     first (to ``v0 + a0 tau / 2``, `falling_easing_fits`), then the S-curve of any length down.
     By default (``eased=None``) the cubic where it can last, the easing beyond ``3 v0 / -a0`` where
     it fits (`falling_easing_fits`), else the cubic still (its speed clipped at 0).
+
+    ``hold_s > 0`` (slowing only, whatever ``eased``) is the held stop: the deceleration eased off
+    over the same `easing_s` but with the jerk falling linearly to 0 (acceleration ``a0 (1 -
+    t / tau)^2``, to `held_level_mps`: a third of ``-a0 tau`` lost, not a half), the speed held
+    ``hold_s`` so that a swing can end, then the S-curve down to 0 at ``length``
+    (`held_stop_fits`). The jerk starts at ``2 -a0 / tau`` (20 m/s^3 from -1 m/s^2, twice the
+    constant easing's) and ends at 0, so the hold begins with no step in jerk.
     """
+    if a0 < 0 and hold_s > 0.0:
+        tau = easing_s(-a0)
+        return SpeedProfile([0.0, tau, tau + hold_s, length, length + STAND_AFTER_S],
+                            [v0, held_level_mps(v0, a0), held_level_mps(v0, a0), 0.0, 0.0], [a0, 0.0, 0.0, 0.0, 0.0])
     beyond = eased is None and not cubic_lasts(v0, a0, length) and falling_easing_fits(v0, a0, length)
     falling = a0 < 0 and (eased or beyond)
     if a0 > 0 or falling:
@@ -210,6 +222,29 @@ def falling_easing_fits(v0: float, a0: float, length: float) -> bool:
     tau = easing_s(-a0)
     level = v0 + 0.5 * a0 * tau
     return level > 0.0 and length - tau >= 1.5 * level / MAX_ACCEL_MPS2
+
+
+def held_level_mps(v0: float, a0: float) -> float:
+    """The speed (m/s) a held stop from (v0 m/s, a0 < 0 m/s^2) holds: ``v0 + a0 tau / 3``, ``tau = easing_s(-a0)``.
+
+    The easing's acceleration ``a0 (1 - t / tau)^2`` (its jerk falling linearly from ``2 -a0 / tau`` to 0)
+    loses ``-a0 tau / 3``: from 0.4 m/s at -1 m/s^2, 0.367 m/s, where the constant jerk of the eased stop
+    (`stop_profile`'s ``eased``) loses ``-a0 tau / 2`` (0.350 m/s).
+    """
+    return v0 + a0 * easing_s(-a0) / 3.0
+
+
+def held_stop_fits(v0: float, a0: float, length: float, hold_s: float) -> bool:
+    """Whether a held stop (`stop_profile`'s ``hold_s``) from (v0 m/s, a0 m/s^2) fits in ``length`` s.
+
+    Slowing only (``a0 < 0``), its held speed (`held_level_mps`) above standing, and the S-curve
+    after the easing and the hold long enough for a deceleration within `MAX_ACCEL_MPS2`
+    (``1.5 u / (length - tau - hold_s)``), as `falling_easing_fits` asks of the eased stop.
+    """
+    if a0 >= 0 or hold_s <= 0.0:
+        return False
+    level = held_level_mps(v0, a0)
+    return level > 0.0 and length - easing_s(-a0) - hold_s >= 1.5 * level / MAX_ACCEL_MPS2
 
 
 def shortest_stop_s(v0: float, a0: float = 0.0) -> float:

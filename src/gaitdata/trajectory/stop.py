@@ -49,6 +49,8 @@ from .scurves import (
     cubic_lasts,
     easing_s,
     falling_easing_fits,
+    held_level_mps,
+    held_stop_fits,
     shortest_stop_s,
     stop_profile,
     stop_top_mps,
@@ -58,8 +60,8 @@ from .sizing import SIZING_RATE_HZ, motor_sizing
 
 #: The stop's speed profile is `gaitdata.trajectory.scurves`' (`stop_profile` and its helpers): named here too.
 __all__ = ["SafeStop", "plan_safe_stop", "safe_stop_at", "stop_profile", "shortest_stop_s", "stop_top_mps",
-           "default_stop_limits", "falling_easing_fits", "STAND_AFTER_S", "SLOWING_SHARE", "EASING_JERK_MPS3",
-           "EASING_S"]
+           "default_stop_limits", "falling_easing_fits", "held_stop_fits", "STAND_AFTER_S", "SLOWING_SHARE",
+           "EASING_JERK_MPS3", "EASING_S"]
 
 #: What the default limits of a state given alone allow above the steady gait's peaks for the speed change itself.
 #: The slowing gait's velocity is the steady gait's plus ``d theta / dv x dv/dt`` (its acceleration gains the
@@ -112,7 +114,11 @@ class SafeStop:
     eased : bool or None
         The shape from a slowing state (`stop_profile`'s ``eased``): True if the deceleration eases
         off first, False for the single cubic, None if the speed was not falling. Give it to
-        `GaitController.stop` with ``stop_time_s`` to stop as planned.
+        `GaitController.stop` with ``stop_time_s`` to stop as planned (not a held stop: below).
+    hold_s : float
+        How long a held stop holds its speed so that the swing can end (`stop_profile`'s ``hold_s``),
+        s; 0 for every other stop. `GaitController.stop` has no hold yet: given this stop's
+        ``eased`` and length it follows the eased stop without the hold.
     """
 
     trajectory: object
@@ -125,6 +131,7 @@ class SafeStop:
     ok: bool
     note: str
     eased: bool | None = None
+    hold_s: float = 0.0
 
 
 def plan_safe_stop(model, *, speed_mps, phase=0.0, acceleration_mps2=0.0, rate_hz=1000.0, max_velocity_dps=None,
@@ -172,12 +179,12 @@ def plan_safe_stop(model, *, speed_mps, phase=0.0, acceleration_mps2=0.0, rate_h
     limits, source, asked = _limits(model, v0, max_velocity_dps, max_accel_dps2, request, plan, a0=a0, phase0=phase0)
     found = _stop_length(model, v0, a0, phase0, limits, request, plan)
     ok = found.ok and asked
-    profile = stop_profile(v0, a0, found.length_s, eased=found.eased)
+    profile = stop_profile(v0, a0, found.length_s, eased=found.eased, hold_s=found.hold_s)
     trajectory = plan_trajectory(model, profile, rate_hz, request=request.replace(start_phase=phase0),
                                  speed_plan=plan)
     distance = float(profile.distance_at(found.length_s))
     return SafeStop(trajectory, profile, 0.0, found.length_s, distance, found.swing, dict(limits, source=source), ok,
-                    _note(0.0, distance, source, ok, found, a0), found.eased)
+                    _note(0.0, distance, source, ok, found, a0), found.eased, found.hold_s)
 
 
 def safe_stop_at(model, speed_profile, stop_at_s, rate_hz, *, max_velocity_dps=None, max_accel_dps2=None,
@@ -238,11 +245,11 @@ def safe_stop_at(model, speed_profile, stop_at_s, rate_hz, *, max_velocity_dps=N
                 limits, source, asked = _limits(model, v0, max_velocity_dps, max_accel_dps2, stop_request, plan)
             found = _stop_length(model, v0, a0, phase0, limits, stop_request, plan)
             ok = found.ok and asked
-    whole = _joined(profile, t_s, v0, a0, found.length_s, found.eased)
+    whole = _joined(profile, t_s, v0, a0, found.length_s, found.eased, found.hold_s)
     trajectory = plan_trajectory(model, whole, rate_hz, request=request)
     distance = float(whole.distance_at(t_s + found.length_s) - whole.distance_at(t_s))
     return SafeStop(trajectory, whole, t_s, found.length_s, distance, found.swing, dict(limits, source=source), ok,
-                    _note(t_s, distance, source, ok, found, a0), found.eased)
+                    _note(t_s, distance, source, ok, found, a0), found.eased, found.hold_s)
 
 
 def _finite(value, name: str, unit: str) -> float:
@@ -265,11 +272,11 @@ def _phase_at(model, profile: SpeedProfile, t_s: float, request: PlanRequest, pl
 
 
 def _joined(profile: SpeedProfile, t_s: float, v0: float, a0: float, length: float,
-            eased: bool | None = None) -> SpeedProfile:
-    """``profile`` up to ``t_s`` (its cubic pieces unchanged), then the stop (`stop_profile`, ``eased``), standing."""
+            eased: bool | None = None, hold_s: float = 0.0) -> SpeedProfile:
+    """``profile`` up to ``t_s`` (its cubic pieces unchanged), then the stop (`stop_profile`), standing."""
     keep = profile.time_s < t_s
     if length:
-        stop = stop_profile(v0, a0, length, eased=eased)
+        stop = stop_profile(v0, a0, length, eased=eased, hold_s=hold_s)
         tail_t, tail_v, tail_a = stop.time_s + t_s, stop.speed_mps, stop.acceleration_mps2
     else:
         tail_t, tail_v, tail_a = np.array([t_s, t_s + STAND_AFTER_S]), np.zeros(2), np.zeros(2)
@@ -403,11 +410,26 @@ class _StopFound(NamedTuple):
     eased: bool | None      # `stop_profile`'s ``eased``
     searched_s: float       # the longest stop searched, s
     unfinished: bool        # not met because no swing ends while the amplitude is kept
+    hold_s: float = 0.0     # `stop_profile`'s ``hold_s`` (a held stop, `_held_stop_length`)
 
 
 def _stop_length(model, v0: float, a0: float, phase0: float, limits: dict, request: PlanRequest,
                  plan) -> _StopFound:
     """The shortest stop (s) meeting the swing and the limits, and how it was found (`_StopFound`).
+
+    The cubic and the eased stop first (`_shaped_stop_length`); from a slowing state where no length
+    of those lets the swing end, the held stop (`_held_stop_length`), else what the first search found.
+    """
+    found = _shaped_stop_length(model, v0, a0, phase0, limits, request, plan)
+    if found.ok or not found.unfinished or a0 >= 0:
+        return found
+    held = _held_stop_length(model, v0, a0, phase0, found.swing, limits, request, plan)
+    return found if held is None else held
+
+
+def _shaped_stop_length(model, v0: float, a0: float, phase0: float, limits: dict, request: PlanRequest,
+                        plan) -> _StopFound:
+    """The shortest stop (s) of the cubic or the eased stop meeting the swing and the limits (`_StopFound`).
 
     At each length the shapes of `_shapes` in turn (the cubic first); the shape returned is
     `stop_profile`'s ``eased``. The search ends at `_MAX_STOP_S`, or from a slowing state that
@@ -435,6 +457,32 @@ def _stop_length(model, v0: float, a0: float, phase0: float, limits: dict, reque
             unfinished = not _swing_finished(plan, stop_profile(v0, a0, found, eased=eased), found, swing)
             return _StopFound(found, swing, False, eased, length, unfinished)
         length *= _GROWTH
+
+
+def _held_stop_length(model, v0: float, a0: float, phase0: float, swing: dict, limits: dict, request: PlanRequest,
+                      plan) -> _StopFound | None:
+    """The shortest held stop (`stop_profile`'s ``hold_s``) meeting the swing and the limits, or None.
+
+    Tried only where neither the cubic nor the eased stop of any length lets the swing end (so every
+    stop met by those keeps its bytes): the eased stop's constant jerk loses ``-a0 tau / 2`` before the
+    deceleration is gone, the held stop's falling jerk a third, and the speed is then held for the
+    swing left at its stride frequency (the easing's own advance is a margin). From 0.4 m/s at
+    -1 m/s^2 the eased stop reaches 0.350 m/s, 88.9 % of the command's amplitude (90 % needs
+    0.354 m/s: no easing at <= 10 m/s^3, which loses at least ``a0^2 / 2J`` = 0.05 m/s, can keep it);
+    the held stop holds 0.367 m/s. The lengths are the first search's (`shortest_stop_s` x 1.25^n).
+    """
+    level = held_level_mps(v0, a0)
+    frequency = float(np.interp(level, plan.grid_mps, plan.stride_frequency_hz))
+    if level <= 0.0 or frequency <= 0.0:
+        return None
+    hold = max(swing.values()) / frequency
+    length = shortest_stop_s(v0, a0)
+    while length <= _MAX_STOP_S:
+        if held_stop_fits(v0, a0, length, hold) and _stop_met(
+                model, stop_profile(v0, a0, length, hold_s=hold), length, phase0, swing, limits, request, plan):
+            return _StopFound(length, swing, True, True, length, False, hold)
+        length *= _GROWTH
+    return None
 
 
 def _shapes(v0: float, a0: float, length: float) -> tuple:
@@ -495,8 +543,11 @@ def _swing_finished(plan, profile: SpeedProfile, length: float, swing: dict) -> 
     return advance[last] >= max(swing.values())
 
 
-def _falling_easing(a0: float, eased: bool | None) -> str:
-    """The note's words for a slowing state's easing (`stop_profile`'s ``eased``), or nothing for the cubic."""
+def _falling_easing(a0: float, eased: bool | None, hold_s: float = 0.0) -> str:
+    """The note's words for a slowing state's easing (`stop_profile`'s ``eased``, ``hold_s``); nothing for a cubic."""
+    if a0 < 0 and hold_s > 0.0:
+        return (f"the deceleration ({a0:.3g} m/s^2) eased off over {easing_s(-a0):.3f} s (its jerk falling to 0), "
+                f"then the speed held {hold_s:.3f} s for the swing")
     if a0 < 0 and eased:
         return f"the deceleration ({a0:.3g} m/s^2) eased off over {easing_s(-a0):.3f} s first"
     return ""
@@ -506,7 +557,7 @@ def _note(begins_s: float, distance: float, source: str, ok: bool, found: _StopF
     """The stop's one line: its length, distance, the easing of a slowing state, the swing, the verdict."""
     does = "'s swing cannot end ({left:.2f} cycle)" if found.unfinished else " finishes its swing ({left:.2f} cycle)"
     legs = ", ".join(f"the {leg} leg" + does.format(left=left) for leg, left in found.swing.items())
-    legs = "; ".join(part for part in (_falling_easing(a0, found.eased), legs) if part)
+    legs = "; ".join(part for part in (_falling_easing(a0, found.eased, found.hold_s), legs) if part)
     if "cannot be met" in source:
         verdict = f"; {source}"
     elif ok:

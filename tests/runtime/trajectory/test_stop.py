@@ -250,14 +250,16 @@ def test_a_fall_too_steep_to_ease_off_ends_at_the_cubic_s_bound(model):
 
 
 def test_a_slowing_stop_that_no_length_meets_is_the_cubic_not_a_minute_of_creeping(model):
-    """From 0.4 m/s at -1 m/s^2 no stop keeps 90 % of the amplitude (the easing alone loses 11 %): NOT met, said.
+    """From 0.35 m/s at -1 m/s^2 no stop keeps 90 % of the amplitude, the held one neither (its easing alone takes
+    0.35 -> 0.317 m/s, ~10 % of the amplitude this far below walking): NOT met, said.
 
-    The eased stops were searched up to 52.9 s, but the stop returned is the last cubic within 3 v0 / -a0 = 1.2 s,
-    as before the easing: the longest eased one would creep toward standing for almost a minute.
+    The eased stops were searched up to 52.9 s (and the held ones), but the stop returned is the last cubic within
+    3 v0 / -a0 = 1.05 s, as before the easing: the longest eased one would creep toward standing for almost a minute.
+    (0.4 m/s at -1 m/s^2, this test's case before the held stop, is met now: trajectory/test_stop_held.py.)
     """
-    stop = tr.plan_safe_stop(model, speed_mps=0.4, acceleration_mps2=-1.0, phase=0.0, rate_hz=50)
-    assert not stop.ok
-    assert 0.0 < stop.stop_time_s <= 1.2 and len(stop.profile) == 3          # the cubic and its standing
+    stop = tr.plan_safe_stop(model, speed_mps=0.35, acceleration_mps2=-1.0, phase=0.0, rate_hz=50)
+    assert not stop.ok and stop.hold_s == 0.0 and "held" not in stop.note
+    assert 0.0 < stop.stop_time_s <= 1.05 and len(stop.profile) == 3          # the cubic and its standing
     assert "NOT met even by a 52.9 s stop: no swing ends while the amplitude is >= 90%" in stop.note
     assert "swing cannot end" in stop.note and "finishes its swing" not in stop.note
 
