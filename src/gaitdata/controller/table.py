@@ -107,6 +107,45 @@ class LookupTable:
         """Highest speed the table covers, m/s."""
         return float(self.speeds_mps[-1])
 
+    def hermite_cubics(self) -> np.ndarray:
+        """(S, 3, P, 4) power coefficients of each phase interval's cubic Hermite on t in [0, 1), computed once.
+
+        Speed node, joint (`TABLE_JOINTS`), phase interval: ``y0 + m0 t + (3 dy - 2 m0 - m1) t^2 + (m0 + m1 -
+        2 dy) t^3``, the slopes ``m`` in deg per phase interval (deg per cycle / P), the last interval ending at
+        the first node. What `TableReader` reads (as plain floats) and `angles_of` (as an array).
+        """
+        cached = self.__dict__.get("_cubics")
+        if cached is None:
+            cached = _hermite_cubics(self)
+            cached.flags.writeable = False
+            object.__setattr__(self, "_cubics", cached)
+        return cached
+
+    def angles_of(self, speeds_mps: np.ndarray, phases: np.ndarray) -> np.ndarray:
+        """`TableReader.angles` of many points at once, bit for bit: (N, 6) setpoints (deg) in `JOINTS` order.
+
+        ``speeds_mps`` (m/s, in [0, top]) and ``phases`` (cycles) are 1-D float arrays of one length N: the
+        reader's speed interval and phase cells and its products in its order, elementwise (`max_error_deg`
+        of `gaitdata.exports.table` checks a table at 10^5 points so, in ~2 % of the point-by-point time).
+        """
+        nodes, points = self.speeds_mps, self.phase_points
+        i = np.minimum(np.searchsorted(nodes, speeds_mps, side="right") - 1, nodes.size - 2)
+        w = (speeds_mps - nodes[i]) * (1.0 / (nodes[1:] - nodes[:-1]))[i]
+        right = (phases - np.floor(phases)) * points
+        j = right.astype(np.int64)
+        whole = j >= points                # a phase a hair below a whole cycle
+        j, right = np.where(whole, points - 1, j), np.where(whole, float(points), right)
+        left = right + 0.5 * points
+        left = np.where(left >= points, left - points, left)
+        jl = left.astype(np.int64)
+        cubics = self.hermite_cubics()
+        out = np.empty((speeds_mps.size, 2 * len(TABLE_JOINTS)))
+        for k in range(len(TABLE_JOINTS)):
+            for side, (cell, x) in enumerate(((jl, left - jl), (j, right - j))):    # the left side first
+                a, b = (_horner(cubics[node, k, cell], x) for node in (i, i + 1))
+                out[:, 2 * k + side] = a + w * (b - a)
+        return out
+
     def reader(self) -> "TableReader":
         """The table's plain-float reader (`TableReader`), built once and shared (it holds no state)."""
         cached = self.__dict__.get("_reader")
@@ -326,22 +365,14 @@ class TableReader:
         self._inverse = [1.0 / (b - a) for a, b in zip(self._nodes[:-1], self._nodes[1:])]
         self._last_node = len(self._nodes) - 2
         self._neighbours = _neighbours(self._nodes, self._inverse)
-        width = 1.0 / points
-        coefficients = []
-        for i in range(len(self._nodes)):
-            for joint in TABLE_JOINTS:
-                y = table.angles_deg[joint][i].tolist()
-                m = (table.slopes_dpc[joint][i] * width).tolist()
-                for j in range(points):
-                    k = (j + 1) % points
-                    # Cubic Hermite on [0, 1): y0 + m0 t + (3 dy - 2 m0 - m1) t^2 + (m0 + m1 - 2 dy) t^3.
-                    dy = y[k] - y[j]
-                    coefficients += (y[j], m[j], 3 * dy - 2 * m[j] - m[k], m[j] + m[k] - 2 * dy)
+        cubics = table.hermite_cubics()
+        coefficients = cubics.ravel().tolist()
         self._coefficients = coefficients
         # the same cubics as tuples (one index each), for `motion`: (node, joint, phase interval) -> c0, c1, c2,
         # c3 and the derivatives' 2 c2 and 3 c3 (the very products `motion` would form each tick: the same bits)
-        self._cubics = [(c0, c1, c2, c3, 2.0 * c2, 3.0 * c3) for c0, c1, c2, c3 in
-                        (coefficients[k:k + 4] for k in range(0, len(coefficients), 4))]
+        c2, c3 = cubics[..., 2], cubics[..., 3]
+        self._cubics = list(map(tuple, np.stack([cubics[..., 0], cubics[..., 1], c2, c3, 2.0 * c2, 3.0 * c3],
+                                                axis=-1).reshape(-1, 6).tolist()))
         self._node_stride = 4 * points * len(TABLE_JOINTS)
         self._half_cycle = 0.5 * points
         self._knee_offset = 4 * points   # the knee's coefficients follow the hip's at each speed node
@@ -354,8 +385,7 @@ class TableReader:
         self._last_grid = len(self._grid) - 2
         first = next((s for s in self._stride_slope if s > 0.0), 0.0)
         self._length_at_rest = 1.0 / first if first > 0.0 else 0.0
-        self._lows, self._highs = _node_extrema(np.asarray(coefficients).reshape(
-            len(self._nodes), len(TABLE_JOINTS), points, 4))
+        self._lows, self._highs = _node_extrema(cubics)
 
     def stride_frequency_hz(self, speed_mps: float) -> float:
         """Stride frequency (Hz) at a speed in [0, top], linear on the planner's grid."""
@@ -517,6 +547,26 @@ class TableReader:
         jl = int(left)
         tl = left - jl
         return j, t, jl, tl
+
+
+def _horner(c: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """``c0 + x (c1 + x (c2 + x c3))`` of (N, 4) coefficients at (N,) points: `TableReader.angles`' rounding."""
+    return c[:, 0] + x * (c[:, 1] + x * (c[:, 2] + x * c[:, 3]))
+
+
+def _hermite_cubics(table) -> np.ndarray:
+    """`LookupTable.hermite_cubics`, computed: the products of the reader's former loop, elementwise."""
+    width = 1.0 / table.phase_points
+    out = np.empty((table.speeds_mps.size, len(TABLE_JOINTS), table.phase_points, 4))
+    for k, joint in enumerate(TABLE_JOINTS):
+        y = np.asarray(table.angles_deg[joint], dtype=float)
+        m = np.asarray(np.asarray(table.slopes_dpc[joint]) * width, dtype=float)   # in the slopes' dtype, as before
+        y1, m1 = np.roll(y, -1, axis=1), np.roll(m, -1, axis=1)
+        dy = y1 - y
+        out[:, k, :, 0], out[:, k, :, 1] = y, m
+        out[:, k, :, 2] = 3.0 * dy - 2.0 * m - m1
+        out[:, k, :, 3] = m + m1 - 2.0 * dy
+    return out
 
 
 def _neighbours(nodes: list, inverse: list) -> tuple[list, list]:

@@ -39,7 +39,7 @@ import numpy as np
 from .._atomic import atomic_pair
 from .._checks import check_choice
 from .._version import __version__
-from ..controller import TABLE_JOINTS, GaitController, LookupTable
+from ..controller import TABLE_JOINTS, LookupTable
 from ..controller.compact import CompactTable
 from ..controller.feedforward import FEED_FORWARD_RULE
 from ..errors import InputValueError
@@ -138,11 +138,11 @@ def max_error_deg(table: LookupTable) -> float:
     """Largest deviation (deg) of the table's interpolation from the planner it samples.
 
     Checked at the middle of every phase interval at every speed node and at the middle of every
-    speed interval, for every joint.
+    speed interval, for every joint. The table is read as `GaitController.angles_at` reads it
+    (`TableReader.angles`), at all points at once (`LookupTable.angles_of`, the same bits).
     """
     if table.plan is None:
         raise InputValueError("this lookup table carries no plan to check it against; build it with build_table")
-    controller = GaitController(table=table, speed_filter_hz=None)
     points = table.phase_points
     phases = (np.arange(points) + 0.5) / points
     nodes = table.speeds_mps
@@ -150,9 +150,9 @@ def max_error_deg(table: LookupTable) -> float:
     grid_speed, grid_phase = np.repeat(speeds, points), np.tile(phases, speeds.size)
     exact = plan_angles(table.plan, grid_phase, grid_speed, shoulder_factor=table.shoulder_factor,
                         shoulder=table.shoulder)
-    values = controller.angles_at(grid_speed, grid_phase)
-    names = [f"{j}_{side}_deg" for j in TABLE_JOINTS for side in ("left", "right")]
-    return float(max(np.abs(values[n] - exact[n]).max() for n in names))
+    values = table.angles_of(np.clip(grid_speed, 0.0, table.top_speed_mps), grid_phase)   # angles_at's clip
+    names = [f"{j}_{side}_deg" for j in TABLE_JOINTS for side in ("left", "right")]    # angles_of's columns
+    return float(max(np.abs(values[:, k] - exact[name]).max() for k, name in enumerate(names)))
 
 
 def table_metadata(table: LookupTable, *, options: dict | None = None, error_deg: float | None = None) -> dict:
