@@ -3,9 +3,10 @@
 Run: ``.venv/bin/python benchmarks/safe_stop_grid.py [--phases 0,0.25,0.5,0.75] [--speeds ...] [--accels ...]
 [--digest]`` from the repository root. For every start speed (m/s, rows) and acceleration (m/s^2,
 columns) it plans the default stop (`default_stop_limits`, 50 Hz setpoints) from each phase and
-prints one cell: ``ok`` with the longest stop time (s) over the phases, or ``NO`` with how many
-phases failed and why (``swing``: no stop finished the swing at >= 90 % of the amplitude; ``limits``:
-the limits were not met; ``bound+limits``: the search ended at the cubic's ``3 v0 / -a0``). ``--digest``
+prints one cell: ``ok`` with the longest stop time (s) over the phases (``held`` after it where a phase
+took the held stop, `stop_profile`'s ``hold_s``), or ``NO`` with how many phases failed and why
+(``swing``: no stop finished the swing at >= 90 % of the amplitude; ``limits``: the limits were not
+met; ``bound+limits``: the search ended at the cubic's ``3 v0 / -a0``). ``--digest``
 prints a sha256 per cell of the stop's setpoints and limits (to compare stops before and after a
 change). CPU time (`time.process_time`) is printed at the end: the machine is shared.
 """
@@ -55,16 +56,17 @@ def _digest(stop) -> str:
 
 
 def _cell(model, speed: float, accel: float, phases, digests: list) -> str:
-    fails, longest = [], 0.0
+    fails, longest, held = [], 0.0, False
     for phase in phases:
         stop = trajectory.plan_safe_stop(model, speed_mps=speed, acceleration_mps2=accel, phase=phase, rate_hz=50)
         digests.append(f"{speed:g} {accel:+g} {phase:g} ok={stop.ok} T={stop.stop_time_s:.4f} {_digest(stop)}")
         if stop.ok:
             longest = max(longest, stop.stop_time_s)
+            held = held or stop.hold_s > 0.0
         else:
             fails.append(_why(model, stop, speed, accel, phase))
     if not fails:
-        return f"ok {longest:.2f}"
+        return f"ok {longest:.2f}" + (" held" if held else "")
     return "NO " + ",".join(f"{fails.count(why)} {why}" for why in dict.fromkeys(fails))
 
 

@@ -7,7 +7,9 @@ acceleration to 0 at a jerk of at most `EASING_JERK_MPS3`), then the S-curve dow
 cubic where it lasts (``T <= 3 v0 / -a0``), else, or where the cubic meets no rule below, the
 deceleration eased off the same way first (`stop_profile`'s ``eased``, `falling_easing_fits`):
 the cubic keeps slowing at about ``a0`` at first, so from a fall at the bottom of walking the
-amplitude was gone before a swing just begun could end. Its length ``T`` is the shortest (from
+amplitude was gone before a swing just begun could end. Where no length of those lets the swing
+end, the held stop (`stop_profile`'s ``hold_s``): the easing's jerk falling to 0 (less speed
+lost), the speed held while the swing ends, then the S-curve. Its length ``T`` is the shortest (from
 ``1.5 v0 / MAX_ACCEL_MPS2`` up, in steps of 25 %) for which
 
 1. **the swing is finished**: a leg that is swinging at the command (its knee between the stance

@@ -251,7 +251,7 @@ def test_a_fall_too_steep_to_ease_off_ends_at_the_cubic_s_bound(model):
 
 def test_a_slowing_stop_that_no_length_meets_is_the_cubic_not_a_minute_of_creeping(model):
     """From 0.35 m/s at -1 m/s^2 no stop keeps 90 % of the amplitude, the held one neither (its easing alone takes
-    0.35 -> 0.317 m/s, ~10 % of the amplitude this far below walking): NOT met, said.
+    0.35 -> 0.317 m/s, 88.3 % of the amplitude this far below walking): NOT met, said.
 
     The eased stops were searched up to 52.9 s (and the held ones), but the stop returned is the last cubic within
     3 v0 / -a0 = 1.05 s, as before the easing: the longest eased one would creep toward standing for almost a minute.
