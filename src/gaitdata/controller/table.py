@@ -34,6 +34,7 @@ from ..trajectory import PlanEvaluator, check_shoulder_factor, plan_angles, plan
 from ..trajectory.arm import SHOULDER_RULE_TEXT, fallback_note
 from ..trajectory.request import PlanRequest
 from ..trajectory.writer import coefficients_record
+from .phase_cubics import cubic_angles, hermite_cubics, node_extrema
 
 __all__ = ["LookupTable", "TableReader", "build_table", "table_request", "PHASE_POINTS", "TOLERANCE_DEG",
            "MIN_TOLERANCE_DEG", "MAX_TABLE_CELLS", "LEG_JOINTS", "TABLE_JOINTS", "TABLE_FIELDS"]
@@ -108,16 +109,14 @@ class LookupTable:
         return float(self.speeds_mps[-1])
 
     def hermite_cubics(self) -> np.ndarray:
-        """(S, 3, P, 4) power coefficients of each phase interval's cubic Hermite on t in [0, 1), computed once.
+        """(S, 3, P, 4) power coefficients of the cubics in phase (`phase_cubics.hermite_cubics`), computed once.
 
-        Speed node, joint (`TABLE_JOINTS`), phase interval: ``y0 + m0 t + (3 dy - 2 m0 - m1) t^2 + (m0 + m1 -
-        2 dy) t^3``, the slopes ``m`` in deg per phase interval (deg per cycle / P), the last interval ending at
-        the first node. What `TableReader` reads (as plain floats) and `angles_of` (as an array).
+        Speed node, joint (`TABLE_JOINTS`), phase interval, coefficient on t in [0, 1): what `TableReader`
+        reads (as plain floats) and `angles_of` (as an array); read-only.
         """
         cached = self.__dict__.get("_cubics")
         if cached is None:
-            cached = _hermite_cubics(self)
-            cached.flags.writeable = False
+            cached = hermite_cubics(self.angles_deg, self.slopes_dpc, TABLE_JOINTS, self.phase_points)
             object.__setattr__(self, "_cubics", cached)
         return cached
 
@@ -125,26 +124,10 @@ class LookupTable:
         """`TableReader.angles` of many points at once, bit for bit: (N, 6) setpoints (deg) in `JOINTS` order.
 
         ``speeds_mps`` (m/s, in [0, top]) and ``phases`` (cycles) are 1-D float arrays of one length N: the
-        reader's speed interval and phase cells and its products in its order, elementwise (`max_error_deg`
-        of `gaitdata.exports.table` checks a table at 10^5 points so, in ~2 % of the point-by-point time).
+        reader's speed interval and phase cells and its products in its order, elementwise
+        (`phase_cubics.cubic_angles`; `max_error_deg` of `gaitdata.exports.table` checks a table at 10^5 points so).
         """
-        nodes, points = self.speeds_mps, self.phase_points
-        i = np.minimum(np.searchsorted(nodes, speeds_mps, side="right") - 1, nodes.size - 2)
-        w = (speeds_mps - nodes[i]) * (1.0 / (nodes[1:] - nodes[:-1]))[i]
-        right = (phases - np.floor(phases)) * points
-        j = right.astype(np.int64)
-        whole = j >= points                # a phase a hair below a whole cycle
-        j, right = np.where(whole, points - 1, j), np.where(whole, float(points), right)
-        left = right + 0.5 * points
-        left = np.where(left >= points, left - points, left)
-        jl = left.astype(np.int64)
-        cubics = self.hermite_cubics()
-        out = np.empty((speeds_mps.size, 2 * len(TABLE_JOINTS)))
-        for k in range(len(TABLE_JOINTS)):
-            for side, (cell, x) in enumerate(((jl, left - jl), (j, right - j))):    # the left side first
-                a, b = (_horner(cubics[node, k, cell], x) for node in (i, i + 1))
-                out[:, 2 * k + side] = a + w * (b - a)
-        return out
+        return cubic_angles(self.hermite_cubics(), self.speeds_mps, speeds_mps, phases)
 
     def reader(self) -> "TableReader":
         """The table's plain-float reader (`TableReader`), built once and shared (it holds no state)."""
@@ -385,7 +368,7 @@ class TableReader:
         self._last_grid = len(self._grid) - 2
         first = next((s for s in self._stride_slope if s > 0.0), 0.0)
         self._length_at_rest = 1.0 / first if first > 0.0 else 0.0
-        self._lows, self._highs = _node_extrema(cubics)
+        self._lows, self._highs = node_extrema(cubics)
 
     def stride_frequency_hz(self, speed_mps: float) -> float:
         """Stride frequency (Hz) at a speed in [0, top], linear on the planner's grid."""
@@ -549,26 +532,6 @@ class TableReader:
         return j, t, jl, tl
 
 
-def _horner(c: np.ndarray, x: np.ndarray) -> np.ndarray:
-    """``c0 + x (c1 + x (c2 + x c3))`` of (N, 4) coefficients at (N,) points: `TableReader.angles`' rounding."""
-    return c[:, 0] + x * (c[:, 1] + x * (c[:, 2] + x * c[:, 3]))
-
-
-def _hermite_cubics(table) -> np.ndarray:
-    """`LookupTable.hermite_cubics`, computed: the products of the reader's former loop, elementwise."""
-    width = 1.0 / table.phase_points
-    out = np.empty((table.speeds_mps.size, len(TABLE_JOINTS), table.phase_points, 4))
-    for k, joint in enumerate(TABLE_JOINTS):
-        y = np.asarray(table.angles_deg[joint], dtype=float)
-        m = np.asarray(np.asarray(table.slopes_dpc[joint]) * width, dtype=float)   # in the slopes' dtype, as before
-        y1, m1 = np.roll(y, -1, axis=1), np.roll(m, -1, axis=1)
-        dy = y1 - y
-        out[:, k, :, 0], out[:, k, :, 1] = y, m
-        out[:, k, :, 2] = 3.0 * dy - 2.0 * m - m1
-        out[:, k, :, 3] = m + m1 - 2.0 * dy
-    return out
-
-
 def _neighbours(nodes: list, inverse: list) -> tuple[list, list]:
     """For `TableReader.motion`'s d^2/d speed^2: per speed interval, its neighbour below and above.
 
@@ -589,25 +552,3 @@ def _neighbours(nodes: list, inverse: list) -> tuple[list, list]:
             else:
                 out.append((i, 0.0, 0.0, 0.0))
     return below, above
-
-
-def _node_extrema(cubics: np.ndarray) -> tuple[list, list]:
-    """Per speed node and table joint, the lowest and highest value of the cyclic Hermite cubics (deg).
-
-    ``cubics`` is (S, J, P, 4): the power coefficients of each phase interval on t in [0, 1]; the
-    extrema are at the interval ends or where the derivative ``c1 + 2 c2 t + 3 c3 t^2`` vanishes.
-    """
-    c0, c1, c2, c3 = (cubics[..., k] for k in range(4))
-    candidates = [np.zeros_like(c0), np.ones_like(c0)]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        disc = np.sqrt(np.maximum(c2 * c2 - 3.0 * c1 * c3, 0.0))
-        for sign in (1.0, -1.0):
-            quadratic = (-c2 + sign * disc) / (3.0 * c3)
-            linear = -c1 / (2.0 * c2)
-            candidates.append(np.where(np.abs(c3) > 1e-300, quadratic, linear))
-    values = []
-    for t in candidates:
-        t = np.where(np.isfinite(t), np.clip(t, 0.0, 1.0), 0.0)
-        values.append(c0 + t * (c1 + t * (c2 + t * c3)))
-    stacked = np.stack(values)
-    return stacked.min(axis=(0, 3)).tolist(), stacked.max(axis=(0, 3)).tolist()
