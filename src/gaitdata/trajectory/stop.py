@@ -419,8 +419,9 @@ def _stop_length(model, v0: float, a0: float, phase0: float, limits: dict, reque
                  plan) -> _StopFound:
     """The shortest stop (s) meeting the swing and the limits, and how it was found (`_StopFound`).
 
-    The cubic and the eased stop first (`_shaped_stop_length`); from a slowing state where no length
-    of those lets the swing end, the held stop (`_held_stop_length`), else what the first search found.
+    The cubic and the eased stop first (`_shaped_stop_length`); from a slowing state where those meet
+    at no length and the stop they leave does not let the swing end (`_StopFound.unfinished`), the
+    held stop (`_held_stop_length`); where that meets nothing either, what the first search found.
     """
     found = _shaped_stop_length(model, v0, a0, phase0, limits, request, plan)
     if found.ok or not found.unfinished or a0 >= 0:
@@ -465,8 +466,8 @@ def _held_stop_length(model, v0: float, a0: float, phase0: float, swing: dict, l
                       plan) -> _StopFound | None:
     """The shortest held stop (`stop_profile`'s ``hold_s``) meeting the swing and the limits, or None.
 
-    Tried only where neither the cubic nor the eased stop of any length lets the swing end (so every
-    stop met by those keeps its bytes): the eased stop's constant jerk loses ``-a0 tau / 2`` before the
+    Tried only where neither the cubic nor the eased stop meets at any length (so every stop met by
+    those keeps its bytes) and the swing is what fails: the eased stop's constant jerk loses ``-a0 tau / 2`` before the
     deceleration is gone, the held stop's falling jerk a third, and the speed is then held for the
     swing left at its stride frequency (the easing's own advance is a margin). From 0.4 m/s at
     -1 m/s^2 the eased stop reaches 0.350 m/s, 88.9 % of the command's amplitude (90 % needs
