@@ -285,10 +285,11 @@ def test_distance_input_follows_the_carrier_and_holds_when_it_goes_back(table):
 def test_speed_outside_the_table_is_clipped_and_said(table):
     """Above the top speed (reached at 9 m/s^2) the speed is clipped to the top; a negative one is flagged.
 
-    (The read speed slews through the walk -> run band over about a stride, then catches up: 1.5 s at the top.)
+    (The read speed slews through the walk -> run band over about a stride, then catches up: 2.5 s at the top; the
+    lag's ratio, decaying at `BAND_CATCH_UP_PER_S` = 12 /s, is below 1e-9 m/s and snapped after 1.93 s.)
     """
     controller = GaitController(table=table, speed_filter_hz=None)
-    for k in list(range(1, 1000)) + [1000] * 1500:
+    for k in list(range(1, 1000)) + [1000] * 2500:
         top = controller.update(0.001, speed_mps=0.009 * k)
     assert top.clipped and top.speed_mps == table.top_speed_mps and top.measured_speed_mps == table.top_speed_mps
     assert not top.fault
