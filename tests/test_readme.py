@@ -13,6 +13,8 @@ import sys
 import tokenize
 from pathlib import Path
 
+import pytest
+
 REPO = Path(__file__).resolve().parents[1]
 README = (REPO / "README.md").read_text(encoding="utf-8")
 
@@ -116,6 +118,13 @@ def _run_in_process(words: list[str]) -> tuple[int, str]:
     return status, err.getvalue()
 
 
+#: The tour's `gaitdata audit` is the audit tests/pipeline/audit/test_findings.py computes (`run_audit()`, kept per
+#: process by `findings._compute`): the tour runs on that file's worker (its xdist group, tests/conftest.py), so the
+#: audit (1.4-3.5 CPU-s) is computed once per run, not once on each of two workers.
+AUDIT_GROUP = "tests/pipeline/audit/test_findings.py"
+
+
+@pytest.mark.xdist_group(AUDIT_GROUP)
 def test_readme_tour_commands_run(tmp_path, monkeypatch):
     """Each `$ gaitdata ...` line of the README's console blocks exits 0, in order, in one scratch directory.
 

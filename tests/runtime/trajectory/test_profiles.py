@@ -166,9 +166,14 @@ def _rows_file(path, rows: int) -> None:
 
 
 def test_reading_a_profile_costs_little_memory_per_row(tmp_path):
-    """Issue 16 item 5: 200,000 rows are read and checked with under 200 bytes a row at the peak (main: 490)."""
+    """Issue 16 item 5: a long profile is read and checked with under 200 bytes a row at the peak (main: 490).
+
+    50,000 rows rather than the issue's 200,000: the reader's peak per row is the same figure at either length
+    (138.1 and 138.0 bytes, 138.2 at 25,000: what a row costs, not a fixed part spread over the rows), while
+    the traced read of 200,000 rows took 4 of this test's 4.4 CPU-s (tracemalloc slows it sixfold).
+    """
     path = tmp_path / "long.csv"
-    rows = 200_000
+    rows = 50_000
     _rows_file(path, rows)
     tracemalloc.start()
     try:
