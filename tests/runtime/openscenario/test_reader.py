@@ -7,6 +7,7 @@ constructs that must be refused in one line.
 
 from __future__ import annotations
 
+import dataclasses
 import re
 import shutil
 from pathlib import Path
@@ -33,8 +34,27 @@ def test_every_shared_file_is_there():
     assert len(SHARED) == 9, SHARED
 
 
+@pytest.fixture(scope="module")
+def planned_motions():
+    """Plans of the shared files' runs by their motion: the run's preset without its name, notes and record.
+
+    The 83 runs of the shared files are 10 motions (a variation's lighting or ego speed leaves the pedestrian's
+    preset as it is but for those three): `plan_xosc_run` plans each motion once, for its first run, and a later
+    run of the same motion is checked against that plan (planning all 83 took 5.5 CPU-s; each repeated plan gave
+    the same speeds, array for array).
+    """
+    return {}
+
+
+def _plan_of_motion(plans: dict, model, run):
+    motion = repr(dataclasses.replace(xosc_preset(run, model), name="", notes=(), record={}))
+    if motion not in plans:
+        plans[motion] = plan_xosc_run(model, run, rate_hz=50.0)
+    return plans[motion]
+
+
 @pytest.mark.parametrize("path", SHARED, ids=lambda p: str(p.relative_to(NCAP)))
-def test_every_shared_file_is_read_and_every_run_planned(path, model):
+def test_every_shared_file_is_read_and_every_run_planned(path, model, planned_motions):
     """Every shared file gives its runs (CBLA, a bicyclist base, names its entities instead), each planned."""
     if path.name == "CBLA.xosc":
         with pytest.raises(ScenarioFileError, match=r"no pedestrian entity .*Target \(Vehicle NCAP_Bicycle\)"):
@@ -44,7 +64,7 @@ def test_every_shared_file_is_read_and_every_run_planned(path, model):
     assert runs and all(r.height_m in (1.8, 1.154) and r.speed_mps > 0 for r in runs)
     for run in runs:
         assert run.reach_distance_m > 0
-        planned = plan_xosc_run(model, run, rate_hz=50.0)
+        planned = _plan_of_motion(planned_motions, model, run)
         speed = planned.trajectory.speed_mps
         assert speed.max() == pytest.approx(run.speed_mps, abs=1e-9) and speed[0] == 0 and speed[-1] == 0
 
