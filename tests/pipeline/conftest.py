@@ -6,7 +6,27 @@ import pytest
 
 
 @pytest.fixture(scope="session")
-def held_out_document():
+def study_units():
+    """``study_units(study)``: `validation.units` of ``study``, made once per session (a fresh list each call).
+
+    A runners' study takes 0.7-0.8 CPU-s (`units` reads and pools every runner's strides) and the held-out
+    documents, the incremental builds and three tests of test_validation asked for the same units again;
+    the tests read the units (`held_out`, `model_without`) and never change them.
+    """
+    from gaitdata.pipeline import validation
+
+    made: dict[str, list] = {}
+
+    def units(study: str) -> list:
+        if study not in made:
+            made[study] = validation.units(study)
+        return list(made[study])
+
+    return units
+
+
+@pytest.fixture(scope="session")
+def held_out_document(study_units):
     """``held_out_document(study)``: canonical bytes of the document `validation.model_without` builds
     without the first unit of ``study``, built from scratch once per session.
 
@@ -22,7 +42,7 @@ def held_out_document():
 
     def build(study: str) -> bytes:
         if study not in built:
-            built[study] = document.canonical_bytes(validation.model_without(validation.units(study)[0]).document)
+            built[study] = document.canonical_bytes(validation.model_without(study_units(study)[0]).document)
         return built[study]
 
     return build

@@ -25,14 +25,14 @@ def test_cycle_rmse_finds_a_known_shift():
     assert none == pytest.approx(20 * np.sqrt(2 * (1 - np.cos(2 * np.pi * 0.03)) / 2), rel=1e-3)
 
 
-def test_held_out_drops_the_unit_from_every_loader_and_restores_them():
-    unit = next(u for u in validation.units("schreiber2019") if u.unit_id.startswith("2014007"))
+def test_held_out_drops_the_unit_from_every_loader_and_restores_them(study_units):
+    unit = next(u for u in study_units("schreiber2019") if u.unit_id.startswith("2014007"))
     before = schreiber2019.walking_curves
     with validation.held_out(unit):
         assert "2014007" not in set(schreiber2019.walking_curves()["subject"])
         assert "2014007" not in set(schreiber2019.stride_parameters()["subject"])
     assert schreiber2019.walking_curves is before
-    group = validation.units("schwartz2008")[0]
+    group = study_units("schwartz2008")[0]
     with validation.held_out(group):
         assert group.unit_id not in schwartz2008.SPEED_GROUPS
         assert group.unit_id not in set(schwartz2008.joint_curves(("knee",))["speed_group"])
@@ -54,7 +54,7 @@ def test_a_model_without_a_unit_is_fitted_without_its_points(held_out_document, 
     assert spec["statistics"]["n"] == n
 
 
-def test_tolerances_are_one_between_subject_sd_of_the_data():
+def test_tolerances_are_one_between_subject_sd_of_the_data(study_units):
     """Hamner IK: the SD over runners pooled within speed, by hand for the step frequency."""
     from gaitdata.pipeline.sources import hamner2013_ik
 
@@ -62,7 +62,7 @@ def test_tolerances_are_one_between_subject_sd_of_the_data():
     frequency = steps["step_frequency_steps_per_s"]
     dev = frequency - steps.groupby("speed_mps")["step_frequency_steps_per_s"].transform("mean")
     expected = np.sqrt(np.sum(dev**2) / (len(steps) - 4))
-    unit = validation.units("hamner2013_ik")[0]
+    unit = study_units("hamner2013_ik")[0]
     assert unit.tolerance["step_frequency_steps_per_s"] == pytest.approx(expected)
 
 
@@ -127,15 +127,15 @@ def test_a_groups_person_sd_at_one_speed_removes_its_spread_of_speeds():
     assert person_sd_at_speed(0.05, 1.0, 0.1) == pytest.approx(MIN_CONDITIONAL_SD_SHARE * 0.05)
 
 
-def test_a_unit_its_held_out_model_refuses_is_listed_not_dropped(monkeypatch):
+def test_a_unit_its_held_out_model_refuses_is_listed_not_dropped(monkeypatch, study_units):
     """A held-out unit whose speed its held-out model refuses has no rows, and `refused_units` names it with why."""
     from gaitdata import GaitModel
     from gaitdata.errors import SpeedDomainError
     from gaitdata.pipeline.validation import compare
 
     data = compare.data  # the units module (the package's `units` is its function)
-    name = min(data.DATASETS, key=lambda key: len(data.units(key)))
-    units = data.units(name)
+    name = min(data.DATASETS, key=lambda key: len(study_units(key)))
+    units = study_units(name)
     model = GaitModel.load()
     monkeypatch.setattr(compare, "model_without", lambda unit: model)  # the fit itself is not what is tested
     refused_id, real_predict = units[0].unit_id, compare.predict

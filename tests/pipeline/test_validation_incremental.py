@@ -52,12 +52,12 @@ def _spies(monkeypatch) -> dict:
 
 
 @pytest.fixture(scope="module")
-def documents(held_out_document):
+def documents(held_out_document, study_units):
     """For each study's first unit: the document built from scratch and the one built incrementally.
 
     With, per held-out document, how many adult walking fits and arm least squares it computed.
     """
-    units = {study: validation.units(study)[0] for study in STUDIES}
+    units = {study: study_units(study)[0] for study in STUDIES}
     scratch = {study: held_out_document(study) for study in STUDIES}  # `model_without`, from scratch
     built, computed = {}, {}
     with pytest.MonkeyPatch.context() as monkeypatch:
