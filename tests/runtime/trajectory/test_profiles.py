@@ -170,7 +170,7 @@ def test_reading_a_profile_costs_little_memory_per_row(tmp_path):
 
     50,000 rows rather than the issue's 200,000: the reader's peak per row is the same figure at either length
     (138.1 and 138.0 bytes, 138.2 at 25,000: what a row costs, not a fixed part spread over the rows), while
-    the traced read of 200,000 rows took 4 of this test's 4.4 CPU-s (tracemalloc slows it sixfold).
+    the traced read of 200,000 rows was most of this test's 4.1 CPU-s (tracemalloc slows the read about sixfold).
     """
     path = tmp_path / "long.csv"
     rows = 50_000
