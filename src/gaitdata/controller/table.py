@@ -34,6 +34,7 @@ from ..trajectory import PlanEvaluator, check_shoulder_factor, plan_angles, plan
 from ..trajectory.arm import SHOULDER_RULE_TEXT, fallback_note
 from ..trajectory.request import PlanRequest
 from ..trajectory.writer import coefficients_record
+from .phase_cubics import cubic_angles, hermite_cubics, node_extrema
 
 __all__ = ["LookupTable", "TableReader", "build_table", "table_request", "PHASE_POINTS", "TOLERANCE_DEG",
            "MIN_TOLERANCE_DEG", "MAX_TABLE_CELLS", "LEG_JOINTS", "TABLE_JOINTS", "TABLE_FIELDS"]
@@ -106,6 +107,27 @@ class LookupTable:
     def top_speed_mps(self) -> float:
         """Highest speed the table covers, m/s."""
         return float(self.speeds_mps[-1])
+
+    def hermite_cubics(self) -> np.ndarray:
+        """(S, 3, P, 4) power coefficients of the cubics in phase (`phase_cubics.hermite_cubics`), computed once.
+
+        Speed node, joint (`TABLE_JOINTS`), phase interval, coefficient on t in [0, 1): what `TableReader`
+        reads (as plain floats) and `angles_of` (as an array); read-only.
+        """
+        cached = self.__dict__.get("_cubics")
+        if cached is None:
+            cached = hermite_cubics(self.angles_deg, self.slopes_dpc, TABLE_JOINTS, self.phase_points)
+            object.__setattr__(self, "_cubics", cached)
+        return cached
+
+    def angles_of(self, speeds_mps: np.ndarray, phases: np.ndarray) -> np.ndarray:
+        """`TableReader.angles` of many points at once, bit for bit: (N, 6) setpoints (deg) in `JOINTS` order.
+
+        ``speeds_mps`` (m/s, in [0, top]) and ``phases`` (cycles) are 1-D float arrays of one length N: the
+        reader's speed interval and phase cells and its products in its order, elementwise
+        (`phase_cubics.cubic_angles`; `max_error_deg` of `gaitdata.exports.table` checks a table at 10^5 points so).
+        """
+        return cubic_angles(self.hermite_cubics(), self.speeds_mps, speeds_mps, phases)
 
     def reader(self) -> "TableReader":
         """The table's plain-float reader (`TableReader`), built once and shared (it holds no state)."""
@@ -326,22 +348,14 @@ class TableReader:
         self._inverse = [1.0 / (b - a) for a, b in zip(self._nodes[:-1], self._nodes[1:])]
         self._last_node = len(self._nodes) - 2
         self._neighbours = _neighbours(self._nodes, self._inverse)
-        width = 1.0 / points
-        coefficients = []
-        for i in range(len(self._nodes)):
-            for joint in TABLE_JOINTS:
-                y = table.angles_deg[joint][i].tolist()
-                m = (table.slopes_dpc[joint][i] * width).tolist()
-                for j in range(points):
-                    k = (j + 1) % points
-                    # Cubic Hermite on [0, 1): y0 + m0 t + (3 dy - 2 m0 - m1) t^2 + (m0 + m1 - 2 dy) t^3.
-                    dy = y[k] - y[j]
-                    coefficients += (y[j], m[j], 3 * dy - 2 * m[j] - m[k], m[j] + m[k] - 2 * dy)
+        cubics = table.hermite_cubics()
+        coefficients = cubics.ravel().tolist()
         self._coefficients = coefficients
         # the same cubics as tuples (one index each), for `motion`: (node, joint, phase interval) -> c0, c1, c2,
         # c3 and the derivatives' 2 c2 and 3 c3 (the very products `motion` would form each tick: the same bits)
-        self._cubics = [(c0, c1, c2, c3, 2.0 * c2, 3.0 * c3) for c0, c1, c2, c3 in
-                        (coefficients[k:k + 4] for k in range(0, len(coefficients), 4))]
+        c2, c3 = cubics[..., 2], cubics[..., 3]
+        self._cubics = list(map(tuple, np.stack([cubics[..., 0], cubics[..., 1], c2, c3, 2.0 * c2, 3.0 * c3],
+                                                axis=-1).reshape(-1, 6).tolist()))
         self._node_stride = 4 * points * len(TABLE_JOINTS)
         self._half_cycle = 0.5 * points
         self._knee_offset = 4 * points   # the knee's coefficients follow the hip's at each speed node
@@ -354,8 +368,7 @@ class TableReader:
         self._last_grid = len(self._grid) - 2
         first = next((s for s in self._stride_slope if s > 0.0), 0.0)
         self._length_at_rest = 1.0 / first if first > 0.0 else 0.0
-        self._lows, self._highs = _node_extrema(np.asarray(coefficients).reshape(
-            len(self._nodes), len(TABLE_JOINTS), points, 4))
+        self._lows, self._highs = node_extrema(cubics)
 
     def stride_frequency_hz(self, speed_mps: float) -> float:
         """Stride frequency (Hz) at a speed in [0, top], linear on the planner's grid."""
@@ -539,25 +552,3 @@ def _neighbours(nodes: list, inverse: list) -> tuple[list, list]:
             else:
                 out.append((i, 0.0, 0.0, 0.0))
     return below, above
-
-
-def _node_extrema(cubics: np.ndarray) -> tuple[list, list]:
-    """Per speed node and table joint, the lowest and highest value of the cyclic Hermite cubics (deg).
-
-    ``cubics`` is (S, J, P, 4): the power coefficients of each phase interval on t in [0, 1]; the
-    extrema are at the interval ends or where the derivative ``c1 + 2 c2 t + 3 c3 t^2`` vanishes.
-    """
-    c0, c1, c2, c3 = (cubics[..., k] for k in range(4))
-    candidates = [np.zeros_like(c0), np.ones_like(c0)]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        disc = np.sqrt(np.maximum(c2 * c2 - 3.0 * c1 * c3, 0.0))
-        for sign in (1.0, -1.0):
-            quadratic = (-c2 + sign * disc) / (3.0 * c3)
-            linear = -c1 / (2.0 * c2)
-            candidates.append(np.where(np.abs(c3) > 1e-300, quadratic, linear))
-    values = []
-    for t in candidates:
-        t = np.where(np.isfinite(t), np.clip(t, 0.0, 1.0), 0.0)
-        values.append(c0 + t * (c1 + t * (c2 + t * c3)))
-    stacked = np.stack(values)
-    return stacked.min(axis=(0, 3)).tolist(), stacked.max(axis=(0, 3)).tolist()
