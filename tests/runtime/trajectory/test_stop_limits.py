@@ -15,7 +15,8 @@ from gaitdata.trajectory.stop import SLOWING_SHARE, default_stop_limits, stop_to
 #: from a fall at the bottom of walking lost the amplitude before the swing ended, and near the top of walking
 #: (1.8-2.05 m/s at -0.5 to -1) the state itself asked more than the steady peaks + 3 %; both met now
 #: (trajectory/stop.py: the deceleration eased off first, the limits bound that easing). Below walking a steep
-#: fall is not met: 0.4 m/s at -1 m/s^2 loses 11 % of the amplitude in the easing alone.
+#: fall (0.4 m/s at -1 m/s^2) is met by the held stop (tests/runtime/trajectory/test_stop_held.py); below 0.4 m/s
+#: at -1 m/s^2 it is not (0.35 m/s keeps 88.3 % of the amplitude).
 SPEEDS_MPS = st.floats(0.5, 4.88)
 ACCELERATIONS_MPS2 = st.floats(-1.0, 1.0)
 
