@@ -1,7 +1,10 @@
 """Compiling the generated C in tests (fixture ``cc``): the system compiler, installed from Debian when missing.
 
-Each source is compiled once per worker and set of flags (`build` keeps the objects: the same table's C
-files are compiled for several tests, ~0.45 CPU-s each at -O2, ~1.4 under the sanitizers), then linked.
+Each source is compiled once per test run and set of flags (`build` keeps the objects: the same table's C
+files are compiled for several tests and files, ~0.45 CPU-s each at -O2, ~1.4 under the sanitizers), then
+linked. The objects lie in the run's shared temporary directory (that of `run_once`), so a pytest-xdist
+worker links what another compiled (test_c_controller.py and test_c_controller_resume.py build the same
+drivers of the same tables).
 
 The compact tables of the presets' mannequins (``compact_adult_180cm``, ``compact_child_115cm``), which the C
 controller and C table tests read, are tests/runtime/conftest.py's (test_compact_table.py checks them too).
@@ -9,6 +12,7 @@ controller and C table tests read, are tests/runtime/conftest.py's (test_compact
 
 from __future__ import annotations
 
+import fcntl
 import hashlib
 import os
 import shutil
@@ -36,14 +40,17 @@ def compiler() -> str:
 
 #: Objects compiled so far in this worker: key (flags, source, the headers beside it) -> object file.
 _OBJECTS: dict = {}
+#: Where the objects go: the run's shared temporary directory (set by ``cc``), else a directory of this process.
 _OBJECT_DIRECTORY: list = []
 
 
 def _compiled(source: Path, flags: list, include: list) -> Path:
-    """``source`` compiled (``-c``) with ``flags``, once per worker for the same source, headers and flags.
+    """``source`` compiled (``-c``) with ``flags``, once per test run for the same source, headers and flags.
 
     The key is the source's bytes, the bytes of every header in the include directories and the flags: the
-    same inputs give the same object (a test that compiles them again would see the same diagnostics).
+    same inputs give the same object (a test that compiles them again would see the same diagnostics). The
+    first worker to ask compiles under a lock of the key and renames the object into place; any later one,
+    in any worker, links it. A failed compile leaves no object: the next asker compiles again and fails alike.
     """
     headers = sorted((h.name, h.read_bytes()) for d in include for h in Path(d[2:]).glob("*.h"))
     key = hashlib.sha256(repr((flags, Path(source).name, Path(source).read_bytes(), headers)).encode()).hexdigest()
@@ -51,9 +58,18 @@ def _compiled(source: Path, flags: list, include: list) -> Path:
         if not _OBJECT_DIRECTORY:
             _OBJECT_DIRECTORY.append(Path(tempfile.mkdtemp(prefix="gaitdata-c-objects-")))
         out = _OBJECT_DIRECTORY[0] / f"{Path(source).stem}-{key[:16]}.o"
-        command = [compiler(), *flags, *include, "-c", "-o", str(out), str(source)]
-        result = subprocess.run(command, capture_output=True, text=True, timeout=600)
-        assert result.returncode == 0 and not result.stderr.strip(), " ".join(command) + "\n" + result.stderr[-4000:]
+        with open(out.with_suffix(".lock"), "a") as lock:
+            fcntl.flock(lock, fcntl.LOCK_EX)
+            try:
+                if not out.is_file():
+                    partial = out.with_suffix(f".{os.getpid()}.o")
+                    command = [compiler(), *flags, *include, "-c", "-o", str(partial), str(source)]
+                    result = subprocess.run(command, capture_output=True, text=True, timeout=600)
+                    assert result.returncode == 0 and not result.stderr.strip(), \
+                        " ".join(command) + "\n" + result.stderr[-4000:]
+                    partial.replace(out)
+            finally:
+                fcntl.flock(lock, fcntl.LOCK_UN)
         _OBJECTS[key] = out
     return _OBJECTS[key]
 
@@ -97,8 +113,13 @@ def run(executable: Path, text: str = "", *, timeout: float = 120, args=()) -> s
 def cc(tmp_path_factory):
     """``compiler``, ``build``, ``object_size`` and ``run`` for the C tests (the compiler found or installed once)."""
     compiler()
-    if not _OBJECT_DIRECTORY:   # the kept objects in the run's temporary directory
-        _OBJECT_DIRECTORY.append(tmp_path_factory.mktemp("c-objects"))
+    if not _OBJECT_DIRECTORY:   # the kept objects in the run's temporary directory, shared by its workers
+        root = tmp_path_factory.getbasetemp()
+        if os.environ.get("PYTEST_XDIST_WORKER"):
+            root = root.parent      # the controller's base temp, which every worker's lies in (as `run_once`'s)
+        directory = root / "c-objects"
+        directory.mkdir(exist_ok=True)
+        _OBJECT_DIRECTORY.append(directory)
     return SimpleNamespace(compiler=compiler, build=build, object_size=object_size, run=run, driver=DRIVER,
                            history_text=history_text, run_python=run_python, run_c=run_c, text_rows=text_rows)
 
