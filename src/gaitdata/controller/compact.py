@@ -49,6 +49,7 @@ from ..trajectory.control_points import STANDING_POSE_DEG
 from ..trajectory.hermite import centred_slopes, cubic_coefficients
 from ..trajectory.output import JOINTS
 from ..trajectory.shapes import blend_weight
+from .kept import KeptRead
 from .table import TABLE_JOINTS
 
 __all__ = ["CompactTable", "CompactReader", "stride_slopes", "HARMONICS",
@@ -147,7 +148,7 @@ class CompactTable:
                      for bound in (self.envelope_low_deg, self.envelope_high_deg))
 
     def reader(self) -> "CompactReader":
-        """The table's plain-float reader (`CompactReader`), built once and shared (it holds no state)."""
+        """The table's plain-float reader (`CompactReader`), built once and shared (its reads are pure)."""
         cached = self.__dict__.get("_reader")
         if cached is None:
             cached = CompactReader(self)
@@ -217,6 +218,7 @@ class CompactReader:
         self._length_at_rest = self._lowest / self._stride_lowest
         self._low = table.envelope_low_deg.tolist()
         self._high = table.envelope_high_deg.tolist()
+        self._standing = KeptRead()
 
     def _locate(self, speed_mps: float) -> tuple[int, float]:
         i = bisect_right(self._nodes, speed_mps) - 1
@@ -250,8 +252,13 @@ class CompactReader:
         Six lists in `JOINTS` order (as `TableReader.motion`): the angle (deg), d/d phase (deg per
         cycle), d^2/d phase^2, d/d speed (deg per m/s), d^2/(d phase d speed), d^2/d speed^2: the
         Fourier series and the cubics in speed differentiated, the standing amplitude by the product
-        rule below ``v_lo``. Nothing more is stored than for `angles`.
+        rule below ``v_lo``. Nothing more is stored than for `angles` (but the read at speed 0, `KeptRead`).
         """
+        if speed_mps == 0.0:    # standing: every tick reads the same point at rest
+            return self._standing.read((speed_mps, phase), self._motion, speed_mps, phase)
+        return self._motion(speed_mps, phase)
+
+    def _motion(self, speed_mps: float, phase: float) -> tuple[list, list, list, list, list, list]:
         i, s = self._locate(speed_mps)
         inverse = self._inverse[i]
         speed_basis = np.array(((1.0, s, s * s, s * s * s), (0.0, inverse, 2.0 * s * inverse, 3.0 * s * s * inverse),

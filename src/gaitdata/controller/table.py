@@ -34,6 +34,7 @@ from ..trajectory import PlanEvaluator, check_shoulder_factor, plan_angles, plan
 from ..trajectory.arm import SHOULDER_RULE_TEXT, fallback_note
 from ..trajectory.request import PlanRequest
 from ..trajectory.writer import coefficients_record
+from .kept import KeptRead
 
 __all__ = ["LookupTable", "TableReader", "build_table", "table_request", "PHASE_POINTS", "TOLERANCE_DEG",
            "MIN_TOLERANCE_DEG", "MAX_TABLE_CELLS", "LEG_JOINTS", "TABLE_JOINTS", "TABLE_FIELDS"]
@@ -108,7 +109,7 @@ class LookupTable:
         return float(self.speeds_mps[-1])
 
     def reader(self) -> "TableReader":
-        """The table's plain-float reader (`TableReader`), built once and shared (it holds no state)."""
+        """The table's plain-float reader (`TableReader`), built once and shared (its reads are pure)."""
         cached = self.__dict__.get("_reader")
         if cached is None:
             cached = TableReader(self)
@@ -343,6 +344,7 @@ class TableReader:
         self._cubics = [(c0, c1, c2, c3, 2.0 * c2, 3.0 * c3) for c0, c1, c2, c3 in
                         (coefficients[k:k + 4] for k in range(0, len(coefficients), 4))]
         self._node_stride = 4 * points * len(TABLE_JOINTS)
+        self._standing = KeptRead()
         self._half_cycle = 0.5 * points
         self._knee_offset = 4 * points   # the knee's coefficients follow the hip's at each speed node
         self._shoulder_offset = 8 * points   # and the shoulder's the knee's
@@ -439,7 +441,10 @@ class TableReader:
         shape_accel)`` with the angles first (`gaitdata.controller.feedforward`: the rates in cycles/s,
         m/s^2, cycles/s^2 and m/s^3), without building the six lists of partials: what a tick reads.
         """
-        return self._read(speed_mps, phase, (phase_rate, shape_rate, phase_accel, shape_accel))
+        rates = (phase_rate, shape_rate, phase_accel, shape_accel)
+        if speed_mps == 0.0:    # standing: every tick reads the same point at rest (kept: `KeptRead`)
+            return self._standing.read((speed_mps, phase, *rates), self._read, speed_mps, phase, rates)
+        return self._read(speed_mps, phase, rates)
 
     def _read(self, speed_mps: float, phase: float, rates: tuple | None) -> tuple:
         """`motion` (``rates`` None: the six partials) or `motion_rates` (the angles and the chain rule's rates).
