@@ -84,7 +84,7 @@ from .._checks import check_positive
 from ..errors import InputValueError
 from ..trajectory.output import JOINTS
 from ..trajectory.request import PlanRequest
-from ..trajectory.scurves import cubic_lasts, falling_easing_fits
+from ..trajectory.scurves import cubic_lasts, falling_easing_fits, held_stop_fits
 from ..trajectory.stop import shortest_stop_s, stop_profile
 from .band import BandSlew
 from .drive import MotorSetpoints, joint_map_of, motor_setpoints
@@ -277,7 +277,7 @@ class GaitController(ControllerStatus, CarrierInput, EmergencyStop, TableQueries
         self._last = self._setpoints(speed, False, False)
         return self._last
 
-    def stop(self, *, stop_time_s=None, eased: bool | None = None) -> float:
+    def stop(self, *, stop_time_s=None, eased: bool | None = None, hold_s: float = 0.0) -> float:
         """Bring the legs to standing along the safe stop's speed profile, never faster than the carrier.
 
         Parameters
@@ -294,6 +294,11 @@ class GaitController(ControllerStatus, CarrierInput, EmergencyStop, TableQueries
             cubic from the steepest deceleration that lasts (``a0 = -3 v0 / T``); True or False
             the shape `plan_safe_stop` chose (`SafeStop.eased`), where it can be followed (else
             the default). Ignored unless the speed is falling.
+        hold_s : float, optional
+            The held stop's hold, s (>= 0; `SafeStop.hold_s`): from a slowing state, where it fits
+            (`gaitdata.trajectory.scurves.held_stop_fits`), the deceleration eased off with a falling
+            jerk, the speed held ``hold_s`` so a swing ends, then the S-curve (`stop_profile`'s
+            ``hold_s``), whatever ``eased``. 0 (default) or where it does not fit: no hold.
 
         Returns
         -------
@@ -308,10 +313,12 @@ class GaitController(ControllerStatus, CarrierInput, EmergencyStop, TableQueries
         legs stop with it; when the profile ends first, the legs stand while the carrier goes on.
         Without an input (``update(dt)``), the carrier is taken to follow the profile. Give
         `plan_safe_stop`'s ``stop_time_s`` to stop as it planned (the carrier following it, the
-        angles are the planned ones; from a slowing state give its ``eased`` too).
+        angles are the planned ones; from a slowing state give its ``eased`` and ``hold_s`` too).
         """
         if eased is not None and not isinstance(eased, bool):
             raise InputValueError(f"eased {eased!r} is not a bool; give True, False or None (the default shape)")
+        if isinstance(hold_s, bool) or not isinstance(hold_s, (int, float)) or not 0.0 <= hold_s < _INF:
+            raise InputValueError(f"hold_s {hold_s!r} is not a time >= 0 s; give SafeStop.hold_s, or 0 for no hold")
         v0, a0 = self._shape, self.acceleration_mps2
         frequency = self._reader.stride_frequency_hz(v0)
         shortest = shortest_stop_s(v0, a0)
@@ -320,7 +327,7 @@ class GaitController(ControllerStatus, CarrierInput, EmergencyStop, TableQueries
         else:
             length = check_positive(stop_time_s, "stop time", "s")
         length = max(length, shortest)
-        profile = _slowing_stop_profile(v0, a0, length, eased) if v0 > 0.0 else None
+        profile = _slowing_stop_profile(v0, a0, length, eased, float(hold_s)) if v0 > 0.0 else None
         self._stop = None if profile is None else (profile.time_s.tolist(), profile.speed_mps.tolist(),
                                                    profile.acceleration_mps2.tolist())
         self._stop_elapsed = 0.0
@@ -547,16 +554,18 @@ def _band_slew(table, reader, band_slew) -> BandSlew | None:
     return BandSlew(band, 1.0 / reader.stride_frequency_hz(float(band[1])))
 
 
-def _slowing_stop_profile(v0: float, a0: float, length: float, eased: bool | None):
+def _slowing_stop_profile(v0: float, a0: float, length: float, eased: bool | None, hold_s: float = 0.0):
     """The stop profile from (v0 > 0 m/s, a0 m/s^2) over ``length`` s, its shape as `GaitController.stop` says.
 
-    The cubic from (v0, a0) lasts while ``length <= 3 v0 / -a0``; beyond, the deceleration eases
-    off first where it fits (the first piece begins at ``a0``, so the shape speed's slope is
-    continuous at the command), else the cubic from ``a0 = -3 v0 / length`` (a longer cubic from
-    a steeper (v0, a0) would dip below 0).
+    The held stop where ``hold_s`` is given and fits; the cubic from (v0, a0) lasts while ``length <=
+    3 v0 / -a0``; beyond, the deceleration eases off first where it fits (the first piece begins at
+    ``a0``, so the shape speed's slope is continuous at the command), else the cubic from ``a0 = -3
+    v0 / length`` (a longer cubic from a steeper (v0, a0) would dip below 0).
     """
     if a0 >= 0.0:
         return stop_profile(v0, a0, length)
+    if hold_s > 0.0 and held_stop_fits(v0, a0, length, hold_s):
+        return stop_profile(v0, a0, length, hold_s=hold_s)
     fits = falling_easing_fits(v0, a0, length)
     if eased is None:
         eased = not cubic_lasts(v0, a0, length) and fits

@@ -59,12 +59,12 @@ typedef struct {                    /* the whole state; the caller owns it (no h
     gd_real previous_speed, previous_distance, previous_increment;
     gd_real shape, inverse_length, since_start, settle_from, since_stop;
     gd_real resume_from, resume_slope, resume_x, resume_rate;    /* resume_from: from its first tick, the time since */
-    gd_real stop_t[4], stop_v[4], stop_a0, stop_elapsed, emergency_time, limit_delay, stood_at;
+    gd_real stop_t[5], stop_v[5], stop_a0, stop_elapsed, emergency_time, limit_delay, stood_at;
     gd_real fraction, fraction_error, last_measured, phase_rate, shape_rate;
     gd_real output[GD_JOINTS], velocity[GD_JOINTS], limiter_velocity[GD_JOINTS], previous_target[GD_JOINTS];
     gd_real stand_accel[GD_JOINTS], accel[GD_JOINTS];   /* velocity, accel: the feed-forward (and an emergency's) */
     long long whole;
-    signed char mode, stop_nodes, emergency;      /* input kind 0-2, stop profile nodes 0-4, emergency mode 0-2 */
+    signed char mode, stop_nodes, emergency;      /* input kind 0-2, stop profile nodes 0-5, emergency mode 0-2 */
     _Bool moving, clean, has_distance, stopping, fault, standing, limiter, has_stood_at, last_limited, last_clipped;
     _Bool waiting;
 } gd_controller;
@@ -78,6 +78,7 @@ int gd_update_distance(gd_controller *c, gd_real dt_s, gd_real distance_m, gd_se
 int gd_update(gd_controller *c, gd_real dt_s, gd_setpoints *out);   /* no input: stopping or emergency */
 gd_real gd_stop(gd_controller *c, gd_real stop_time_s);   /* s; <= 0 or NaN: one stride; returns the time used */
 gd_real gd_stop_shaped(gd_controller *c, gd_real stop_time_s, int eased);   /* slowing: -1 gd_stop, 0 cubic, 1 eased */
+gd_real gd_stop_held(gd_controller *c, gd_real stop_time_s, int eased, gd_real hold_s);   /* + SafeStop.hold_s, s */
 void gd_resume(gd_controller *c);                          /* after gd_stop: the gait eased in as a start */
 gd_real gd_emergency_stop(gd_controller *c, int mode, gd_real stand_time_s);   /* returns the time it takes, s */
 void gd_setpoints_now(const gd_controller *c, gd_setpoints *out);
@@ -194,6 +195,14 @@ static int gd_falling_easing_fits(gd_real v0, gd_real a0, gd_real length) {
     tau = gd_easing_s(-a0);
     level = v0 + GD_R(0.5) * a0 * tau;
     return level > GD_R(0.0) && length - tau >= GD_R(1.5) * level / GD_MAX_ACCEL_MPS2;
+}
+
+static int gd_held_stop_fits(gd_real v0, gd_real a0, gd_real length, gd_real hold_s) {   /* scurves.held_stop_fits */
+    gd_real tau, level;
+    if (a0 >= GD_R(0.0) || !(hold_s > GD_R(0.0))) return 0;
+    tau = gd_easing_s(-a0);
+    level = v0 + a0 * tau / GD_R(3.0);
+    return level > GD_R(0.0) && length - tau - hold_s >= GD_R(1.5) * level / GD_MAX_ACCEL_MPS2;
 }
 
 static gd_real gd_shortest_stop_s(gd_real v0, gd_real a0) {

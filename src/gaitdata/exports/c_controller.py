@@ -47,7 +47,7 @@ __all__ = ["c_files", "CONTROLLER_FUNCTIONS", "real_literal"]
 
 #: The controller's entry points the ``.h`` declares (every one takes any input).
 CONTROLLER_FUNCTIONS = ("gd_default_config", "gd_gnss_10hz_config", "gd_init", "gd_reset", "gd_update_speed",
-                        "gd_update_distance", "gd_update", "gd_stop", "gd_stop_shaped", "gd_resume",
+                        "gd_update_distance", "gd_update", "gd_stop", "gd_stop_shaped", "gd_stop_held", "gd_resume",
                         "gd_emergency_stop", "gd_setpoints_now")
 
 
@@ -285,10 +285,11 @@ int gd_reset(gd_controller *c, gd_real speed_mps, gd_real phase) {
 }
 
 gd_real gd_stop(gd_controller *c, gd_real stop_time_s) { return gd_stop_shaped(c, stop_time_s, -1); }
+gd_real gd_stop_shaped(gd_controller *c, gd_real stop_s, int eased) { return gd_stop_held(c, stop_s, eased, 0); }
 
-gd_real gd_stop_shaped(gd_controller *c, gd_real stop_time_s, int eased) {
+gd_real gd_stop_held(gd_controller *c, gd_real stop_time_s, int eased, gd_real hold_s) {
     gd_real v0 = c->shape, frequency, shortest, length;
-    int ease = 0;
+    int ease = 0, held = 0;
     gd_real a0 = c->config.speed_filter_hz > GD_R(0.0) ? c->trk_a : GD_R(0.0);
     a0 = v0 > GD_R(0.0) ? gd_min(gd_max(a0, -GD_MAX_ACCEL_MPS2), GD_MAX_ACCEL_MPS2) : GD_R(0.0);
     frequency = gd_table_stride_frequency_hz(v0);
@@ -296,7 +297,8 @@ gd_real gd_stop_shaped(gd_controller *c, gd_real stop_time_s, int eased) {
     if (gd_finite_positive(stop_time_s)) length = stop_time_s;
     else length = frequency > GD_R(0.0) ? GD_R(1.0) / frequency : shortest;
     length = gd_max(length, shortest);
-    if (a0 < GD_R(0.0)) {   /* slowing: the cubic where it lasts, else eased where that fits (GaitController.stop) */
+    held = a0 < GD_R(0.0) && gd_held_stop_fits(v0, a0, length, hold_s);     /* hold_s <= 0 or NaN: no hold */
+    if (a0 < GD_R(0.0) && !held) {  /* slowing: the cubic where it lasts, else eased where it fits (the Python stop) */
         int lasts = -a0 * length <= GD_R(3.0) * v0 * (GD_R(1.0) + GD_R(1e-9));
         int fits = gd_falling_easing_fits(v0, a0, length);
         ease = fits && (eased < 0 ? !lasts : eased > 0);
@@ -307,7 +309,11 @@ gd_real gd_stop_shaped(gd_controller *c, gd_real stop_time_s, int eased) {
         int n = 0;
         c->stop_a0 = a0;
         c->stop_t[n] = GD_R(0.0); c->stop_v[n] = v0; ++n;
-        if (a0 > GD_R(0.0) || ease) {  /* still speeding up, or an eased slowing: level off first */
+        if (held) {     /* the held stop: eased off with a falling jerk to v0 + a0 tau / 3, held hold_s */
+            gd_real tau = gd_easing_s(-a0), level = v0 + a0 * tau / GD_R(3.0);
+            c->stop_t[n] = tau; c->stop_v[n] = level; ++n;
+            c->stop_t[n] = tau + hold_s; c->stop_v[n] = level; ++n;
+        } else if (a0 > GD_R(0.0) || ease) {  /* still speeding up, or an eased slowing: level off first */
             gd_real tau = gd_easing_s(GD_FABS(a0));
             c->stop_t[n] = tau; c->stop_v[n] = v0 + GD_R(0.5) * a0 * tau; ++n;
         }

@@ -116,11 +116,11 @@ class SafeStop:
     eased : bool or None
         The shape from a slowing state (`stop_profile`'s ``eased``): True if the deceleration eases
         off first, False for the single cubic, None if the speed was not falling. Give it to
-        `GaitController.stop` with ``stop_time_s`` to stop as planned (not a held stop: below).
+        `GaitController.stop` with ``stop_time_s`` (and ``hold_s``) to stop as planned.
     hold_s : float
         How long a held stop holds its speed so that the swing can end (`stop_profile`'s ``hold_s``),
-        s; 0 for every other stop. `GaitController.stop` has no hold yet: given this stop's
-        ``eased`` and length it follows the eased stop without the hold.
+        s; 0 for every other stop. Give it to `GaitController.stop` with ``stop_time_s`` and
+        ``eased`` (C `gd_stop_held`) to stop as planned.
     """
 
     trajectory: object

@@ -69,6 +69,46 @@ def test_stop_with_the_planned_shape_follows_plan_safe_stop_from_a_slowing_state
     assert controller.standing
 
 
+def test_stop_with_the_planned_hold_follows_plan_safe_stops_held_stop(model, lookup_adult):
+    """A steep fall below walking (0.4 m/s at -1 m/s^2): `stop(stop_time_s=, eased=, hold_s=)` gives the held stop.
+
+    `plan_safe_stop` meets it only by holding the speed while the swing ends (`SafeStop.hold_s`); the carrier
+    stopping so, the controller given the length, shape and hold keeps to the planned angles within 1 deg (the 5 Hz
+    tracker's lag at -1 m/s^2: 0.56 deg) and to the carrier within 5 mm. Without the hold: 21 deg away, 0.29 m behind.
+    """
+    controller = GaitController(table=lookup_adult)
+    tick = _slow_down(controller, to_mps=0.4, accel_mps2=-1.0)
+    planned = tr.plan_safe_stop(model, speed_mps=tick.speed_mps, phase=tick.phase,
+                                acceleration_mps2=controller.acceleration_mps2, rate_hz=1.0 / DT)
+    assert planned.ok and planned.hold_s > 0.0
+    controller.stop(stop_time_s=planned.stop_time_s, eased=planned.eased, hold_s=planned.hold_s)
+    expected = planned.trajectory.to_numpy()[1:]
+    rows, behind_m = _follow(controller, expected[:, 2])
+    assert np.abs(rows[:, 2] - expected[:, 2]).max() < 0.02 and abs(behind_m) < 0.005
+    assert np.abs(rows[:, 3:] - expected[:, 3:]).max() < 1.0
+    assert controller.standing
+
+
+@pytest.mark.parametrize("hold_s", [-0.1, float("nan"), float("inf"), True, "0.5"])
+def test_the_hold_must_be_a_time_of_at_least_0_s(lookup_adult, hold_s):
+    """`stop(hold_s=...)` names the value and what is valid."""
+    controller = GaitController(table=lookup_adult)
+    controller.reset(speed_mps=1.4)
+    with pytest.raises(InputValueError, match=rf"hold_s {hold_s!r} is not a time >= 0 s"):
+        controller.stop(hold_s=hold_s)
+
+
+def test_a_hold_that_does_not_fit_is_no_hold(lookup_adult):
+    """A hold that leaves the S-curve too short (`held_stop_fits` False) gives the stop without it, as ``hold_s=0``."""
+    stops = []
+    for hold_s in (0.0, 1.9):
+        controller = GaitController(table=lookup_adult)
+        _slow_down(controller, to_mps=0.4, accel_mps2=-1.0)
+        controller.stop(stop_time_s=2.0, eased=True, hold_s=hold_s)
+        stops.append([controller.update(DT)[:9] for _ in range(300)])
+    assert stops[0] == stops[1]
+
+
 def test_a_rising_or_steady_stop_has_no_slowing_shape(model):
     """`SafeStop.eased` is None where the speed was not falling, and the controller's stop ignores ``eased`` there."""
     assert tr.plan_safe_stop(model, speed_mps=1.4, rate_hz=50.0).eased is None

@@ -145,6 +145,8 @@ _COMMANDS = {
     "stop": lambda controller, args: controller.stop(stop_time_s=args[0] if args[0] > 0 else None),
     "shaped": lambda controller, args: controller.stop(stop_time_s=args[0] if args[0] > 0 else None,
                                                       eased=None if args[1] < 0 else bool(args[1])),
+    "held": lambda controller, args: controller.stop(stop_time_s=args[0] if args[0] > 0 else None,
+                                                    eased=None if args[1] < 0 else bool(args[1]), hold_s=args[2]),
     "resume": lambda controller, args: controller.resume(),
     "hold": lambda controller, args: controller.emergency_stop("hold"),
     "stand": lambda controller, args: controller.emergency_stop("stand", stand_time_s=args[0]),

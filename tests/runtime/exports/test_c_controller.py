@@ -164,6 +164,12 @@ def _histories() -> list:
                            ("cubic as planned, beyond its bound", ("shaped", 6.0, 0.0))):
         out.append((f"stop() slowing at 0.5 m/s^2, {label}", "adult",
                     [("init", 0.0), ("reset", 1.4, 0.0), *_speed_ticks(slowing), command, *[("n", DT)] * 2500]))
+    # the held stop (SafeStop.hold_s) from a steep fall below walking, 0.4 m/s at -1 m/s^2; a hold that does not fit
+    falling = np.concatenate([np.full(600, 1.4), 1.4 - 1.0 * DT * np.arange(1, 1001)])
+    for label, command in (("held 0.5 s", ("held", 2.0, 1.0, 0.5)),
+                           ("a hold too long: eased", ("held", 2.0, 1.0, 1.9))):
+        out.append((f"stop() slowing at 1 m/s^2, {label}", "adult",
+                    [("init", 0.0), ("reset", 1.4, 0.0), *_speed_ticks(falling), command, *[("n", DT)] * 2500]))
     return out
 
 

@@ -6,7 +6,7 @@
  *   noband                                  config.band_slew = 0 (the table read at the tracked speed)
  *   init PHASE                              gd_init with that configuration
  *   s DT SPEED | d DT DISTANCE | n DT       one tick: speed, distance or no input; prints a row
- *   stop T | resume | hold | stand T | reset SPEED PHASE | size
+ *   stop T | shaped T EASED | held T EASED HOLD | resume | hold | stand T | reset SPEED PHASE | size
  * A row: status time whole fraction shape angle0..angle5 measured limited clipped stopping standing
  * emergency fault velocity0..velocity5 accel0..accel5 (the feed-forward).
  * With a file as its argument (``driver ROWS``) the rows go there instead, each as 30 native doubles: the text
@@ -65,13 +65,13 @@ int main(int argc, char **argv) {
     static gd_controller c;
     gd_config config;
     gd_setpoints s;
-    char line[256], word[32], a[64], b[64];
+    char line[256], word[32], a[64], b[64], d[64];
     int k;
     gd_default_config(&config);
     memset(&s, 0, sizeof s);
     if (argc > 1 && !(rows_file = fopen(argv[1], "wb"))) return 2;
     while (fgets(line, sizeof line, stdin)) {
-        int n = sscanf(line, "%31s %63s %63s", word, a, b);
+        int n = sscanf(line, "%31s %63s %63s %63s", word, a, b, d);
         if (n < 1) continue;
         if (!strcmp(word, "gnss10")) gd_gnss_10hz_config(&config);
         else if (!strcmp(word, "filter")) config.speed_filter_hz = number(a);
@@ -87,6 +87,8 @@ int main(int argc, char **argv) {
         else if (!strcmp(word, "n")) { k = gd_update(&c, number(a), &s); row(k, &s); }
         else if (!strcmp(word, "stop")) printf("stop %.17g\n", (double)gd_stop(&c, number(a)));
         else if (!strcmp(word, "shaped")) printf("stop %.17g\n", (double)gd_stop_shaped(&c, number(a), (int)number(b)));
+        else if (!strcmp(word, "held"))
+            printf("stop %.17g\n", (double)gd_stop_held(&c, number(a), (int)number(b), number(d)));
         else if (!strcmp(word, "resume")) gd_resume(&c);
         else if (!strcmp(word, "hold")) printf("hold %.17g\n", (double)gd_emergency_stop(&c, GD_HOLD, (gd_real)0.3));
         else if (!strcmp(word, "stand")) printf("stand %.17g\n", (double)gd_emergency_stop(&c, GD_STAND, number(a)));
