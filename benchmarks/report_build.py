@@ -13,6 +13,9 @@ waited for (the kernels), then the totals. CPU time, not wall time: the machine 
 ``<sha256>  <path>`` line each, as ``sha256sum`` prints), so that two builds can be compared with
 ``diff``; ``--out DIR`` keeps the build there (default: a temporary directory, removed).
 
+``--kernel-per-notebook`` runs each notebook in a kernel of its own (`run_notebooks`'s option), so that
+the shared kernel's build can be compared with it, file by file and in CPU.
+
 Printed, never asserted.
 """
 
@@ -55,6 +58,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", type=Path, help="keep the build here (a new or previous build directory)")
     parser.add_argument("--digests", type=Path, help="write the sha256 of every file of the build here")
     parser.add_argument("--validation", action="store_true", help="also run the validation (as `reproduce` does)")
+    parser.add_argument("--kernel-per-notebook", action="store_true",
+                        help="a kernel for each notebook (as before the shared kernel), to compare")
     args = parser.parse_args(argv)
 
     print(f"# {platform.machine()}, Python {platform.python_version()}, {platform.node()}")
@@ -70,7 +75,8 @@ def main(argv: list[str] | None = None) -> int:
 
     try:
         reproduce.run_notebooks(build_dir=build, export_to=scratch / "coefficients.json",
-                                validation=args.validation, echo=echo)
+                                validation=args.validation, kernel_per_notebook=args.kernel_per_notebook,
+                                echo=echo)
         own, children = _cpu()
         print(f"total: {own - own0:.2f} own + {children - children0:.2f} children = "
               f"{own - own0 + children - children0:.2f} CPU-s, {time.perf_counter() - t_wall:.1f} s wall")

@@ -63,7 +63,8 @@ class Kernel:
     """
 
     def __init__(self, *, env: dict, cwd: Path, socket_dir: Path, number: int,
-                 kernel_name: str = KERNEL_NAME, warm_modules: Sequence[str] = WARM_MODULES):
+                 kernel_name: str = KERNEL_NAME, warm_modules: Sequence[str] = WARM_MODULES,
+                 shared: bool = False):
         from jupyter_client.manager import AsyncKernelManager
         from jupyter_core.utils import run_sync
 
@@ -72,12 +73,21 @@ class Kernel:
                                      ip=str(Path(socket_dir) / f"k{number}"),
                                      connection_file=str(Path(socket_dir) / f"kernel-{number}.json"))
         self._env, self._cwd, self._warm = env, cwd, tuple(warm_modules)
+        #: Runs notebook after notebook (`kernel_state.renew` before each but the first).
+        self.shared = shared
+        #: How many notebooks `execute_notebook` has begun in this kernel.
+        self.notebooks_begun = 0
 
     def start(self) -> Kernel:
-        """Start the kernel process (it imports the warm-up modules while the caller goes on)."""
+        """Start the kernel process (it imports the warm-up modules while the caller goes on).
+
+        A shared kernel then takes the state each notebook starts from (`kernel_state.remember`).
+        """
         code = ("import importlib\nfor m in %r:\n    try:\n        importlib.import_module(m)\n"
                 "    except Exception:\n        pass\n" % (self._warm,))
-        arguments = [f"--IPKernelApp.exec_lines=exec({code!r}, {{}})"] if self._warm else []
+        if self.shared:
+            code += "importlib.import_module('gaitdata.pipeline.report.kernel_state').remember()\n"
+        arguments = [f"--IPKernelApp.exec_lines=exec({code!r}, {{}})"] if self._warm or self.shared else []
         self._run_sync(self.km.start_kernel)(env=self._env, cwd=str(self._cwd), extra_arguments=arguments)
         return self
 
@@ -107,13 +117,30 @@ def _client_class():
     from nbclient import NotebookClient
 
     class QuietClient(NotebookClient):
-        """`NotebookClient` on a kernel it does not own, without nbclient's signal handlers."""
+        """`NotebookClient` on a kernel it does not own, without nbclient's signal handlers.
+
+        ``renew``: first run `kernel_state.RENEW_CODE` silently (a shared kernel's next notebook).
+        """
+
+        renew = False
 
         @asynccontextmanager
         async def async_setup_kernel(self, **kwargs):
             if self.kc is None:
                 await self.async_start_new_kernel_client()
+            if self.renew:
+                await self._renew()
             yield
+
+        async def _renew(self):
+            from .kernel_state import RENEW_CODE
+
+            msg_id = self.kc.execute(RENEW_CODE, silent=True, store_history=False)
+            reply = await self.async_wait_for_reply(msg_id)
+            content = reply["content"] if reply is not None else {}
+            if content.get("status") != "ok":
+                raise RuntimeError("the shared kernel could not be renewed for the next notebook: "
+                                   f"{content.get('ename', 'no reply')}: {content.get('evalue', '')}")
 
     return QuietClient
 
@@ -141,13 +168,14 @@ def _execution_error(exc, nb, index, path: Path) -> NotebookExecutionError:
 
 def execute_notebook(path: Path, *, cwd: Path, env: dict, timeout: float, kernel: Kernel | None = None,
                      kernel_name: str = KERNEL_NAME):
-    """Execute one notebook in a fresh kernel; return the executed `nbformat` node.
+    """Execute one notebook in a fresh kernel (or one renewed as fresh); return the executed `nbformat` node.
 
     ``kernel`` is a started `Kernel` to use (it is not shut down here); without one a kernel
-    is started for this notebook and stopped after it. Raises `NotebookExecutionError` naming
-    the cell on the first error; the partially executed notebook is attached to the exception
-    as ``.notebook_node``. An interrupt (`KeyboardInterrupt`, or what a SIGTERM handler raises)
-    propagates unchanged.
+    is started for this notebook and stopped after it. A shared kernel (``Kernel(shared=True)``)
+    is renewed before every notebook but its first (`gaitdata.pipeline.report.kernel_state`).
+    Raises `NotebookExecutionError` naming the cell on the first error; the partially executed
+    notebook is attached to the exception as ``.notebook_node``. An interrupt (`KeyboardInterrupt`,
+    or what a SIGTERM handler raises) propagates unchanged.
     """
     import nbformat
     from nbclient.exceptions import (
@@ -172,6 +200,8 @@ def execute_notebook(path: Path, *, cwd: Path, env: dict, timeout: float, kernel
         nb, timeout=timeout, kernel_name=kernel_name, allow_errors=False, record_timing=False,
         resources={"metadata": {"path": str(cwd)}}, on_cell_start=on_cell_start, km=kernel.km,
     )
+    client.renew = kernel.shared and kernel.notebooks_begun > 0
+    kernel.notebooks_begun += 1
     try:
         if own is not None:
             kernel.start()

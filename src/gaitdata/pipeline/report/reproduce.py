@@ -1,7 +1,10 @@
 """``gaitdata reproduce``: execute every notebook headless and build the report under ``build/``.
 
-Notebooks run in the fixed order of `NOTEBOOKS`, each in a fresh kernel (nbclient) with the
-working directory ``notebooks/``. A listed notebook that does not exist yet is skipped with a
+Notebooks run in the fixed order of `NOTEBOOKS` (nbclient), with the working directory ``notebooks/``,
+in one kernel that is renewed before each notebook as if it were fresh (an empty namespace, the
+execution count 1, no warning "already shown", the libraries' options and the process state given
+back: `gaitdata.pipeline.report.kernel_state`), or with ``kernel_per_notebook=True`` each in a kernel
+of its own. A listed notebook that does not exist yet is skipped with a
 note; a notebook in ``notebooks/`` that is not listed is an error (add it to `NOTEBOOKS`).
 The run stops at the first failing cell and names the notebook, the cell (index and first
 source line) and the error.
@@ -70,8 +73,8 @@ NOTEBOOKS: tuple[str, ...] = (
 #: Default time limit of one cell, seconds.
 DEFAULT_CELL_TIMEOUT_S = 600
 
-#: Kernels started ahead of the notebook that runs (each notebook still gets a fresh kernel;
-#: starting them early overlaps their start-up and imports with the running notebook).
+#: With ``kernel_per_notebook=True``: kernels started ahead of the notebook that runs (each notebook
+#: gets a fresh kernel; starting them early overlaps their start-up and imports with the running notebook).
 KERNELS_AHEAD = 2
 
 
@@ -146,8 +149,9 @@ def _runnable(order: Sequence[str] | None, nb_dir: Path, catalogue: Sequence[str
 
 
 def _execute_all(runnable: Sequence[str], *, nb_dir: Path, stage: Path, env: dict, timeout: float,
-                 warm_modules: Sequence[str], result: ReproduceResult, echo: Callable[[str], None]) -> None:
-    """Run each notebook in its own kernel, started `KERNELS_AHEAD` notebooks early; write the copies."""
+                 warm_modules: Sequence[str], result: ReproduceResult, echo: Callable[[str], None],
+                 kernel_per_notebook: bool = False) -> None:
+    """Run the notebooks in one shared kernel (or each in its own, `KERNELS_AHEAD` early); write the copies."""
     import nbformat
 
     socket_dir = build_directory.make_socket_dir()
@@ -162,11 +166,19 @@ def _execute_all(runnable: Sequence[str], *, nb_dir: Path, stage: Path, env: dic
         return kernels[-1].start()
 
     try:
-        upcoming = [start(i) for i in range(min(KERNELS_AHEAD, len(runnable)))]
+        if kernel_per_notebook:
+            upcoming = [start(i) for i in range(min(KERNELS_AHEAD, len(runnable)))]
+        else:
+            kernels.append(Kernel(env=env, cwd=nb_dir, socket_dir=socket_dir, number=0,
+                                  warm_modules=warm_modules, shared=True))
+            kernels[-1].start()
         for number, name in enumerate(runnable, 1):
             t0 = time.perf_counter()
-            kernel = upcoming.pop(0)
-            upcoming.append(start(number + KERNELS_AHEAD - 1))  # boots while this one runs
+            if kernel_per_notebook:
+                kernel = upcoming.pop(0)
+                upcoming.append(start(number + KERNELS_AHEAD - 1))  # boots while this one runs
+            else:
+                kernel = kernels[0]
             try:
                 executed = execute_notebook(nb_dir / name, cwd=nb_dir, env=env, timeout=timeout,
                                             kernel=kernel)
@@ -174,10 +186,11 @@ def _execute_all(runnable: Sequence[str], *, nb_dir: Path, stage: Path, env: dic
                 echo(f"[{number}/{len(runnable)}] {name} FAILED after {time.perf_counter() - t0:.1f} s")
                 print(exc.traceback, file=sys.stderr)
                 raise
-            except (RuntimeError, TimeoutError) as exc:  # kernel did not start or answer
+            except (RuntimeError, TimeoutError) as exc:  # kernel did not start, answer or renew
                 raise ReproduceError(f"notebook {name}: the kernel failed: {exc}") from exc
             finally:
-                kernel.shutdown()
+                if kernel_per_notebook:
+                    kernel.shutdown()
             nbformat.write(executed, stage / "notebooks" / name)
             result.seconds[name] = time.perf_counter() - t0
             echo(f"[{number}/{len(runnable)}] {name} {result.seconds[name]:.1f} s")
@@ -224,7 +237,8 @@ def run_notebooks(order: Sequence[str] | None = None, *, build_dir: Path | str |
                   catalogue: Sequence[str] = NOTEBOOKS, export: bool = True,
                   export_to: Path | str | None = None, html_report: bool = True,
                   warm_modules: Sequence[str] = WARM_MODULES, validation: bool = True,
-                  report_pages: bool = True, echo: Callable[[str], None] = print) -> ReproduceResult:
+                  report_pages: bool = True, kernel_per_notebook: bool = False,
+                  echo: Callable[[str], None] = print) -> ReproduceResult:
     """Execute the notebooks in the fixed order, write the report, re-export the JSON.
 
     Parameters
@@ -259,6 +273,11 @@ def run_notebooks(order: Sequence[str] | None = None, *, build_dir: Path | str |
         With the HTML report, also write ``explorer.html``, ``presets.html`` and the lookup tables
         they offer (default True; about 35 CPU-seconds: they plan every preset and build the
         tables). False: the index and the notebook pages only (the index still links the two).
+    kernel_per_notebook : bool
+        Start a kernel for each notebook (`KERNELS_AHEAD` early; its warm-up less `kernels.NOT_WARMED`)
+        instead of running every notebook in one kernel renewed in between (default False: a fresh
+        namespace, execution count and warnings, the libraries' options and the process state for each
+        notebook, `gaitdata.pipeline.report.kernel_state`; the same outputs, ~3.5 CPU-s less per notebook).
     echo : callable
         Receives each progress line (default `print`).
 
@@ -300,7 +319,7 @@ def run_notebooks(order: Sequence[str] | None = None, *, build_dir: Path | str |
         env = dict(os.environ, GAITDATA_ROOT=str(real_root), GAITDATA_BUILD_DIR=str(stage),
                    PYTHONHASHSEED="0", PYDEVD_DISABLE_FILE_VALIDATION="1")
         _execute_all(runnable, nb_dir=nb_dir, stage=stage, env=env, timeout=timeout,
-                     warm_modules=warm_modules, result=result, echo=echo)
+                     warm_modules=warm_modules, result=result, echo=echo, kernel_per_notebook=kernel_per_notebook)
         if export:  # first: the report's numbers come from the JSON this run wrote
             _export_coefficients(export_to, result, echo)
         if html_report:
