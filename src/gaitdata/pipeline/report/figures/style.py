@@ -27,8 +27,10 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+from matplotlib import rc_context
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from matplotlib.layout_engine import PlaceHolderLayoutEngine
 
 from ....errors import use_one_line_warnings
 from ... import paths
@@ -41,7 +43,7 @@ use_one_line_warnings()
 __all__ = [
     "DPI", "PUBLISHED_COLOUR", "REFIT_COLOUR", "RUNNING_REFIT_COLOUR", "WARNING_COLOUR", "GROUP_COLOURS",
     "SOURCE_COLOURS", "SERIES_COLOURS", "PARAMETER_COLOURS",
-    "SCRATCH_DIRNAME", "TIMING_LABEL", "SavedFigure", "output_dir", "new_figure", "save", "save_table",
+    "SCRATCH_DIRNAME", "TIMING_LABEL", "SavedFigure", "output_dir", "new_figure", "write_png", "save", "save_table",
     "legend_below", "plot_solid_inside",
 ]
 
@@ -171,6 +173,32 @@ def _output_path(name: str, suffix: str, directory: Path | None, kind: str) -> P
     return directory / f"{name}{suffix}"
 
 
+def write_png(fig: Figure, path: Path) -> None:
+    """Write ``fig`` as a PNG at `DPI` without Software metadata: `Figure.savefig`'s bytes, drawn once.
+
+    With a layout engine (every figure of `new_figure`: constrained layout), ``savefig`` first draws
+    the whole figure without rendering it, only so that the layout runs in that draw, then draws it
+    again, rendered, with the layout switched off. Here the layout runs alone (each axes' aspect
+    applied first, as that draw does before it), then ``savefig`` draws once: the same positions and
+    the same bytes (tests/pipeline/report/test_figures.py compares them), about a third less CPU.
+    """
+    engine = fig.get_layout_engine()
+    if engine is None or isinstance(engine, PlaceHolderLayoutEngine) or fig.dpi != DPI:
+        fig.savefig(path, dpi=DPI, format="png", metadata={"Software": None})  # laid out at another dpi
+        return
+    # set_layout_engine(None) takes the rc file's layout unless both are off
+    with rc_context({"figure.autolayout": False, "figure.constrained_layout.use": False}):
+        try:
+            for ax in fig.axes:
+                locator = ax.get_axes_locator()
+                ax.apply_aspect(locator(ax, fig.canvas.get_renderer()) if locator else None)
+            engine.execute(fig)
+            fig.set_layout_engine(None)  # savefig's unrendered draw is for the layout: done
+            fig.savefig(path, dpi=DPI, format="png", metadata={"Software": None})
+        finally:
+            fig.set_layout_engine(engine)
+
+
 def save(fig: Figure, name: str, *, directory: Path | None = None, alt: str | None = None) -> SavedFigure:
     """Write ``<directory>/<name>.png`` (fixed dpi, no Software metadata), check it, and return it.
 
@@ -196,8 +224,7 @@ def save(fig: Figure, name: str, *, directory: Path | None = None, alt: str | No
     """
     path = _output_path(name, ".png", directory, "figures")
     FigureCanvasAgg(fig)
-    drawn, renderer = record_drawn_texts(
-        fig, lambda: fig.savefig(path, dpi=DPI, format="png", metadata={"Software": None}))
+    drawn, renderer = record_drawn_texts(fig, lambda: write_png(fig, path))
     problems = check_figure(fig, drawn, renderer)
     if directory is None:
         record = output_dir("figures").parent / "figure_checks" / f"{name}.json"
