@@ -120,8 +120,8 @@ def c_pair_paths(path) -> tuple[Path, Path]:
 def write_json_document(path: Path, document: dict) -> list[Path]:
     """Write a table's JSON document compactly and atomically (one line and a newline); return ``[path]``."""
     with atomic_open(path, "w", encoding="utf-8", newline="") as handle:
-        json.dump(document, handle, separators=(",", ":"))
-        handle.write("\n")
+        # dumps, not dump: dump streams through json's Python encoder, dumps (no indent) is its C one; same text
+        handle.write(json.dumps(document, separators=(",", ":")) + "\n")
     return [path]
 
 
