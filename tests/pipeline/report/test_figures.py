@@ -200,3 +200,28 @@ def test_figure11_draws_each_childs_json_curve_in_its_own_style():
     lines = [ln for ln in fig.axes[2].get_lines() if ln.get_label() in curves]
     assert len(lines) == len(curves) == 2
     assert len({(ln.get_color(), ln.get_linestyle()) for ln in lines}) == 2
+
+
+def _busy_figure():
+    """Two panels under constrained layout: one of equal aspect, a 'best' legend, a suptitle, long tick labels."""
+    fig, axes = style.new_figure(7.0, 3.2, 1, 2)
+    x = np.linspace(0.0, 2.0 * np.pi, 400)
+    axes[0, 0].plot(x, np.sin(x), label="sin")
+    axes[0, 0].plot(x, np.cos(3 * x), label="cos 3x")
+    axes[0, 0].legend(loc="best")
+    axes[0, 0].set(xlabel="phase (rad)", ylabel="value (1)", title="a panel")
+    axes[0, 1].plot(np.cos(x), np.sin(x) * 0.5)
+    axes[0, 1].set_aspect("equal")
+    axes[0, 1].set(xlabel="x (m)", ylabel="a long label of y (m)")
+    fig.suptitle("write_png against savefig")
+    return fig
+
+
+def test_write_png_gives_savefig_bytes_and_keeps_the_layout_engine(tmp_path):
+    """The layout run alone then one draw (`style.write_png`) writes the PNG ``savefig`` writes, bit for bit."""
+    reference, fig = _busy_figure(), _busy_figure()
+    reference.savefig(tmp_path / "savefig.png", dpi=style.DPI, format="png", metadata={"Software": None})
+    engine = fig.get_layout_engine()
+    style.write_png(fig, tmp_path / "write_png.png")
+    assert (tmp_path / "write_png.png").read_bytes() == (tmp_path / "savefig.png").read_bytes()
+    assert fig.get_layout_engine() is engine
