@@ -1,4 +1,4 @@
-"""The one reproduction of the whole report that the report tests share (about 40 s).
+"""The one reproduction of the whole report that the report tests share (~63 CPU-s: one kernel, the pages).
 
 It runs every notebook into a temporary build directory (the JSON is exported to a temporary
 file, never over ``data/fitted``); test_notebooks.py checks what the notebooks wrote,

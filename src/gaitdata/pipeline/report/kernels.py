@@ -1,5 +1,10 @@
 """Kernels for `gaitdata reproduce`: started ahead, executed by nbclient, stopped on any exit.
 
+One kernel runs every notebook (``Kernel(shared=True)``): it takes the state a notebook starts from
+after its warm-up imports, and is renewed to it before each further notebook
+(`gaitdata.pipeline.report.kernel_state`), which saves a kernel's start and imports per notebook
+(~3.5 CPU-s each). ``run_notebooks(kernel_per_notebook=True)`` starts one per notebook instead.
+
 Signals. nbclient installs its own SIGINT and SIGTERM handlers while it executes a notebook;
 they shut the kernel down, so that a Ctrl-C ends as "DeadKernelError" in the running cell, and
 on the way out they reset SIGTERM to the default action (the next SIGTERM would kill the
