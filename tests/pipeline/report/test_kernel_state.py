@@ -63,13 +63,13 @@ def _notebooks(directory) -> list[str]:
     return names
 
 
-def _executed(tmp_path, *, kernel_per_notebook: bool) -> dict:
+def _executed(tmp_path, *, kernel_per_notebook: bool, order=None) -> dict:
     build = tmp_path / ("each" if kernel_per_notebook else "shared")
     catalogue = _notebooks(build.parent / f"{build.name}-nbs" / "nbs")
-    reproduce.run_notebooks(build_dir=build, notebooks_dir=build.parent / f"{build.name}-nbs" / "nbs",
-                            catalogue=catalogue, export=False, html_report=False, warm_modules=(),
-                            kernel_per_notebook=kernel_per_notebook, echo=lambda line: None)
-    return {name: nbformat.read(build / "notebooks" / name, as_version=4) for name in catalogue}
+    result = reproduce.run_notebooks(order, build_dir=build, notebooks_dir=build.parent / f"{build.name}-nbs" / "nbs",
+                                     catalogue=catalogue, export=False, html_report=False, warm_modules=(),
+                                     kernel_per_notebook=kernel_per_notebook, echo=lambda line: None)
+    return {name: nbformat.read(build / "notebooks" / name, as_version=4) for name in result.seconds}
 
 
 def _cells(nb) -> list:
@@ -89,9 +89,11 @@ def test_a_shared_kernel_gives_each_notebook_what_a_kernel_of_its_own_would(tmp_
     same as with a kernel each (the warning shown again, the column width back, execution counts from 1).
     """
     shared = _executed(tmp_path, kernel_per_notebook=False)
-    each = _executed(tmp_path, kernel_per_notebook=True)
+    # the first notebook of the shared kernel runs in a fresh one by construction: the second alone, in its own
+    each = _executed(tmp_path, kernel_per_notebook=True, order=["check.ipynb"])
+    assert list(shared) == ["change.ipynb", "check.ipynb"] and list(each) == ["check.ipynb"]
+    assert _cells(shared["check.ipynb"]) == _cells(each["check.ipynb"])
     for name in shared:
-        assert _cells(shared[name]) == _cells(each[name]), name
         assert [count for count, _, _ in _cells(shared[name])] == [1, 2], name
     _, streams, _ = _cells(shared["check.ipynb"])[0]
     assert streams["stderr"].strip() == "gaitdata: warning: shown once per kernel"
