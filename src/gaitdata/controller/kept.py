@@ -15,20 +15,22 @@ from collections.abc import Callable
 class KeptRead:
     """One reader call at speed 0 (its arguments' bytes and its lists, as tuples), answered again from memory."""
 
-    __slots__ = ("_key", "_lists")
+    __slots__ = ("_kept",)
 
     def __init__(self) -> None:
-        self._key: bytes | None = None
-        self._lists: tuple = ()
+        self._kept: tuple = (None, ())
 
     def read(self, numbers: tuple, compute: Callable[..., tuple], *arguments) -> tuple:
         """``compute(*arguments)`` (a tuple of lists), kept: the same ``numbers``, bit for bit, give copies of them.
 
-        ``numbers`` are the floats the read depends on (its arguments, unpacked).
+        ``numbers`` are the floats the read depends on (its arguments, unpacked). The key and its lists are one
+        attribute, replaced whole: a reader shared by controllers in two threads never pairs a key with
+        another key's lists.
         """
         key = struct.pack(f"{len(numbers)}d", *numbers)
-        if key != self._key:
+        kept_key, kept_lists = self._kept
+        if key != kept_key:
             lists = compute(*arguments)
-            self._key, self._lists = key, tuple(tuple(values) for values in lists)
+            self._kept = (key, tuple(tuple(values) for values in lists))
             return lists
-        return tuple([*values] for values in self._lists)
+        return tuple([*values] for values in kept_lists)
