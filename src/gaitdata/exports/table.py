@@ -49,7 +49,7 @@ from .c_source import comment_block, float_array, guard_name
 from .compact import export_metadata, write_c_pair, write_compact, write_json_document
 
 __all__ = ["TABLE_FORMATS", "INTERPOLATION", "REFERENCE_C", "C_FORMAT_VERSION", "table_metadata", "table_document",
-           "c_header", "c_source", "write_table", "max_error_deg", "stride_path"]
+           "c_header", "c_source", "write_table", "max_error_deg", "check_points", "stride_path"]
 
 TABLE_FORMATS = ("csv", "json", "c")
 _FORMAT_ID = "gaitdata-lookup-table"
@@ -143,6 +143,17 @@ def max_error_deg(table: LookupTable) -> float:
     """
     if table.plan is None:
         raise InputValueError("this lookup table carries no plan to check it against; build it with build_table")
+    grid_speed, grid_phase, exact = check_points(table)
+    values = table.angles_of(np.clip(grid_speed, 0.0, table.top_speed_mps), grid_phase)   # angles_at's clip
+    names = [f"{j}_{side}_deg" for j in TABLE_JOINTS for side in ("left", "right")]    # angles_of's columns
+    return float(max(np.abs(values[:, k] - exact[name]).max() for k, name in enumerate(names)))
+
+
+def check_points(table: LookupTable) -> tuple[np.ndarray, np.ndarray, dict]:
+    """Where `max_error_deg` checks a table: speeds (m/s), phases (cycles) and the planner's angles there (deg).
+
+    The middle of every phase interval at every speed node and at the middle of every speed interval.
+    """
     points = table.phase_points
     phases = (np.arange(points) + 0.5) / points
     nodes = table.speeds_mps
@@ -150,9 +161,7 @@ def max_error_deg(table: LookupTable) -> float:
     grid_speed, grid_phase = np.repeat(speeds, points), np.tile(phases, speeds.size)
     exact = plan_angles(table.plan, grid_phase, grid_speed, shoulder_factor=table.shoulder_factor,
                         shoulder=table.shoulder)
-    values = table.angles_of(np.clip(grid_speed, 0.0, table.top_speed_mps), grid_phase)   # angles_at's clip
-    names = [f"{j}_{side}_deg" for j in TABLE_JOINTS for side in ("left", "right")]    # angles_of's columns
-    return float(max(np.abs(values[:, k] - exact[name]).max() for k, name in enumerate(names)))
+    return grid_speed, grid_phase, exact
 
 
 def table_metadata(table: LookupTable, *, options: dict | None = None, error_deg: float | None = None) -> dict:

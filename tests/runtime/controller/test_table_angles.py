@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from gaitdata.controller import TABLE_JOINTS, GaitController, build_table
-from gaitdata.exports.table import max_error_deg
+from gaitdata.exports.table import check_points, max_error_deg
 
 
 def _bits(values) -> np.ndarray:
@@ -67,16 +67,8 @@ def test_max_error_deg_is_the_point_by_point_figure(model, small_table):
     """The table's error against the planner is the figure read point by point through `GaitController.angles_at`
     (as before `angles_of`), to the bit, and no larger than the build's tolerance allows here.
     """
-    from gaitdata.trajectory import plan_angles
-
     table = small_table
-    points = table.phase_points
-    phases = (np.arange(points) + 0.5) / points
-    nodes = table.speeds_mps
-    speeds = np.concatenate([nodes, 0.5 * (nodes[1:] + nodes[:-1])])
-    grid_speed, grid_phase = np.repeat(speeds, points), np.tile(phases, speeds.size)
-    exact = plan_angles(table.plan, grid_phase, grid_speed, shoulder_factor=table.shoulder_factor,
-                        shoulder=table.shoulder)
+    grid_speed, grid_phase, exact = check_points(table)
     read = GaitController(table=table, speed_filter_hz=None).angles_at(grid_speed, grid_phase)
     names = [f"{j}_{side}_deg" for j in TABLE_JOINTS for side in ("left", "right")]
     by_points = float(max(np.abs(read[n] - exact[n]).max() for n in names))
