@@ -1,0 +1,65 @@
+"""Target 4's varying profile: the planner and a table-read route against `speed.setpoint_floor`, in CPU time.
+
+Run: ``.venv/bin/python benchmarks/varying_routes.py [--duration-s 600] [--repeat 3]`` from the repository root.
+
+The profile is `speed.py`'s (1-4.5 m/s, ``2.75 + 1.75 sin(t / 7)``) at 1 kHz. Three ways to its six joint
+angles, alternately, best CPU time (`time.process_time`) of ``--repeat`` rounds:
+
+- the floor: six fixed 101-point templates interpolated at the phase (no speed-dependent shape);
+- the planner: `plan_trajectory`, every sample's shape evaluated exactly at its speed;
+- the table route: the phase as the floor's, the angles read from the controller's `LookupTable`
+  (`LookupTable.angles_of`, bicubic in speed and phase, within the table's `max_error_deg` of the planner),
+  i.e. what an approximating planner that samples the model once would at least pay.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+from speed import setpoint_floor
+
+from gaitdata import GaitModel, trajectory
+from gaitdata.controller import build_table
+from gaitdata.exports.table import max_error_deg
+
+RATE_HZ = 1000.0
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--duration-s", type=float, default=600.0)
+    parser.add_argument("--repeat", type=int, default=3)
+    args = parser.parse_args()
+    model = GaitModel.load()
+    table = build_table(model)
+    n = int(args.duration_s * RATE_HZ)
+    knots = np.linspace(0.0, args.duration_s, int(args.duration_s) + 1)
+    varying = (knots, 2.75 + 1.75 * np.sin(knots / 7.0))
+    plan = trajectory.plan_speed_grid(model, [0.0, 4.5], intervals=[(0.0, 4.5)])
+
+    def table_route() -> np.ndarray:
+        speed = np.interp(np.arange(n) / RATE_HZ, *varying)
+        phase = np.cumsum(np.interp(speed, plan.grid_mps, plan.stride_frequency_hz) / RATE_HZ)
+        return table.angles_of(np.clip(speed, 0.0, table.top_speed_mps), phase - np.floor(phase))
+
+    routes = {"floor": lambda: setpoint_floor(model, lambda t: np.interp(t, *varying), n, RATE_HZ),
+              "planner": lambda: trajectory.plan_trajectory(model, varying, RATE_HZ),
+              "table route": table_route}
+    cpu = {name: [] for name in routes}
+    for round_number in range(args.repeat):
+        order = list(routes.items())
+        for name, route in order if round_number % 2 == 0 else order[::-1]:
+            start = time.process_time()
+            route()
+            cpu[name].append(time.process_time() - start)
+    best = {name: min(values) for name, values in cpu.items()}
+    print(f"{args.duration_s:g} s at {RATE_HZ:g} Hz, varying 1-4.5 m/s, best CPU of {args.repeat}:")
+    for name, seconds in best.items():
+        print(f"  {name:12s} {seconds:.3f} s  {seconds / best['floor']:.2f}x the floor")
+    print(f"  the table's max_error_deg against the planner: {max_error_deg(table):.3f} deg")
+
+
+if __name__ == "__main__":
+    main()
