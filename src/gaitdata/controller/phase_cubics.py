@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..trajectory.hermite import cubic_coefficients
+
 __all__ = ["hermite_cubics", "cubic_angles", "node_extrema"]
 
 
@@ -27,11 +29,10 @@ def hermite_cubics(angles_deg: dict, slopes_dpc: dict, joints, phase_points: int
     for k, joint in enumerate(joints):
         y = np.asarray(angles_deg[joint], dtype=float)
         m = np.asarray(np.asarray(slopes_dpc[joint]) * width, dtype=float)   # in the slopes' dtype, as before
-        y1, m1 = np.roll(y, -1, axis=1), np.roll(m, -1, axis=1)
-        dy = y1 - y
-        out[:, k, :, 0], out[:, k, :, 1] = y, m
-        out[:, k, :, 2] = 3.0 * dy - 2.0 * m - m1
-        out[:, k, :, 3] = m + m1 - 2.0 * dy
+        # the cycle closed (the last interval ends at the first node); the slopes already per interval: h = 1
+        closed_y, closed_m = (np.concatenate([a, a[:, :1]], axis=1) for a in (y, m))
+        out[:, k, :, 0] = y
+        out[:, k, :, 1], out[:, k, :, 2], out[:, k, :, 3] = cubic_coefficients(closed_y, closed_m, 1.0)
     out.flags.writeable = False
     return out
 
