@@ -36,11 +36,10 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .._checks import check_positive, plain, to_number
+from .._checks import check_choice, check_positive, plain, to_number
 from ..errors import InputValueError
-from ..parameters import JOINT_EXTREMA
 from .evaluate import SetpointStream, plan_trajectory, speed_plan_for, stride_frequency_hz
-from .planner import lerp, lowest_speed_mps
+from .planner import lowest_speed_mps
 from .profiles import SpeedProfile, as_speed_profile
 from .request import PlanRequest
 from .scurves import (
@@ -57,13 +56,21 @@ from .scurves import (
     stop_profile,
     stop_top_mps,
 )
-from .shapes import blend_weight
 from .sizing import SIZING_RATE_HZ, motor_sizing
+from .swing_rule import (
+    AMPLITUDE_KEPT,
+    SafeStopWarning,
+    amplitude_kept,
+    held_amplitude_kept,
+    swing_finished,
+    swing_left,
+    warn_unfinished,
+)
 
 #: The stop's speed profile is `gaitdata.trajectory.scurves`' (`stop_profile` and its helpers): named here too.
 __all__ = ["SafeStop", "plan_safe_stop", "safe_stop_at", "stop_profile", "shortest_stop_s", "stop_top_mps",
            "default_stop_limits", "falling_easing_fits", "held_stop_fits", "STAND_AFTER_S", "SLOWING_SHARE",
-           "EASING_JERK_MPS3", "EASING_S"]
+           "EASING_JERK_MPS3", "EASING_S", "SafeStopWarning", "PREFER"]
 
 #: What the default limits of a state given alone allow above the steady gait's peaks for the speed change itself.
 #: The slowing gait's velocity is the steady gait's plus ``d theta / dv x dv/dt`` (its acceleration gains the
@@ -76,8 +83,11 @@ SLOWING_SHARE = 0.03
 _STEADY_STEP_MPS = 0.05
 #: Sized beyond the easing's end (s), so that motor sizing has its samples however short the easing.
 _EASING_TAIL_S = 0.005
-#: The swinging leg must finish its swing while the amplitude is at least this share of what it was.
-_AMPLITUDE_KEPT = 0.9
+#: The swing rule (`gaitdata.trajectory.swing_rule`), named here as before.
+_swing_left = swing_left
+_swing_finished = swing_finished
+#: `plan_safe_stop`'s ``prefer``: the held stop only where the other shapes meet at no length, or the shortest met.
+PREFER = ("default", "shortest")
 _GROWTH = 1.25
 _MAX_STOP_S = 60.0
 #: The shortest stop, s (`MIN_STOP_S`; exports/c_controller.py reads it here).
@@ -121,6 +131,13 @@ class SafeStop:
         How long a held stop holds its speed so that the swing can end (`stop_profile`'s ``hold_s``),
         s; 0 for every other stop. Give it to `GaitController.stop` with ``stop_time_s`` and
         ``eased`` (C `gd_stop_held`) to stop as planned.
+    amplitude_kept_pct : float or None
+        The swing rule's number: the least standing amplitude (% of its value at the command) until the
+        swinging leg's swing ends, along the stop returned; where no stop lets the swing end
+        (`SafeStopWarning`), the most that any of the planner's stop shapes keeps (the held stop's, whose
+        easing loses the least speed: `held_level_mps`). None with no leg in swing.
+    amplitude_rule_pct : float
+        What the swing rule asks of ``amplitude_kept_pct``, % (90).
     """
 
     trajectory: object
@@ -134,10 +151,13 @@ class SafeStop:
     note: str
     eased: bool | None = None
     hold_s: float = 0.0
+    amplitude_kept_pct: float | None = None
+    amplitude_rule_pct: float = 100.0 * AMPLITUDE_KEPT
 
 
 def plan_safe_stop(model, *, speed_mps, phase=0.0, acceleration_mps2=0.0, rate_hz=1000.0, max_velocity_dps=None,
-                   max_accel_dps2=None, request: PlanRequest | None = None, **options) -> SafeStop:
+                   max_accel_dps2=None, prefer: str = "default", request: PlanRequest | None = None,
+                   **options) -> SafeStop:
     """Stop from a state (phase, speed, acceleration) to standing, finishing the swing, within the limits.
 
     Parameters
@@ -155,6 +175,11 @@ def plan_safe_stop(model, *, speed_mps, phase=0.0, acceleration_mps2=0.0, rate_h
         Limits (`joint_limits` forms); default `default_stop_limits`: per joint the largest peak of
         the steady gait at any speed from ``v_lo`` to the stop's top (`stop_top_mps`), plus
         `SLOWING_SHARE` (3 %) for the speed change itself.
+    prefer : {"default", "shortest"}
+        ``"default"``: at each length the cubic, then the eased stop; the held stop (``hold_s``) only
+        where those meet at no length with the swing unfinished. ``"shortest"``: the shortest stop met
+        by any of the three (from a slowing state a held stop can be much shorter: from 0.4 m/s at
+        -0.5 m/s^2, 2.33 s instead of 7.11 s; `benchmarks/safe_stop_grid.py --prefer shortest`).
     request, **options
         As `plan_trajectory` (population, gait, height_cm, shoulder_factor, ...).
 
@@ -162,6 +187,12 @@ def plan_safe_stop(model, *, speed_mps, phase=0.0, acceleration_mps2=0.0, rate_h
     -------
     SafeStop
         ``trajectory`` starts at the command (``t = 0``).
+
+    Warns
+    -----
+    SafeStopWarning
+        Once, where no stop lets the swing end at >= 90 % of the amplitude, naming the speed, the
+        acceleration and the most of the amplitude kept (``ok`` is then False; the stop is the last cubic).
 
     Notes
     -----
@@ -172,6 +203,7 @@ def plan_safe_stop(model, *, speed_mps, phase=0.0, acceleration_mps2=0.0, rate_h
     v0 = check_positive(speed_mps, "speed at the stop", "m/s", allow_zero=True)
     a0 = _finite(acceleration_mps2, "acceleration at the stop", "m/s^2")
     phase0 = _finite(phase, "phase at the stop", "cycles")
+    check_choice("prefer", prefer, PREFER)
     request = PlanRequest.of(request, **options)
     if v0 == 0.0:
         profile = as_speed_profile(([0.0, STAND_AFTER_S], [0.0, 0.0]))
@@ -179,18 +211,22 @@ def plan_safe_stop(model, *, speed_mps, phase=0.0, acceleration_mps2=0.0, rate_h
         return SafeStop(trajectory, profile, 0.0, 0.0, 0.0, {}, {}, True, "standing already: nothing to stop")
     plan = _stop_plan(model, v0, a0, request)
     limits, source, asked = _limits(model, v0, max_velocity_dps, max_accel_dps2, request, plan, a0=a0, phase0=phase0)
-    found = _stop_length(model, v0, a0, phase0, limits, request, plan)
+    found = _stop_length(model, v0, a0, phase0, limits, request, plan, prefer=prefer)
     ok = found.ok and asked
     profile = stop_profile(v0, a0, found.length_s, eased=found.eased, hold_s=found.hold_s)
     trajectory = plan_trajectory(model, profile, rate_hz, request=request.replace(start_phase=phase0),
                                  speed_plan=plan)
     distance = float(profile.distance_at(found.length_s))
+    kept = _kept_pct(plan, v0, a0, profile, found)
+    if found.unfinished and not found.ok:
+        warn_unfinished(v0, a0, kept)
     return SafeStop(trajectory, profile, 0.0, found.length_s, distance, found.swing, dict(limits, source=source), ok,
-                    _note(0.0, distance, source, ok, found, a0), found.eased, found.hold_s)
+                    _note(0.0, distance, source, ok, found, a0, prefer), found.eased, found.hold_s, kept)
 
 
 def safe_stop_at(model, speed_profile, stop_at_s, rate_hz, *, max_velocity_dps=None, max_accel_dps2=None,
-                 duration_s=None, request: PlanRequest | None = None, **options) -> SafeStop:
+                 duration_s=None, prefer: str = "default", request: PlanRequest | None = None,
+                 **options) -> SafeStop:
     """The run of a speed profile until ``stop_at_s``, then a safe stop (`plan_safe_stop`) and standing.
 
     Parameters
@@ -202,8 +238,8 @@ def safe_stop_at(model, speed_profile, stop_at_s, rate_hz, *, max_velocity_dps=N
         When the stop is commanded, s (> 0).
     rate_hz : float
         Setpoint rate, Hz.
-    max_velocity_dps, max_accel_dps2, request, **options
-        As `plan_safe_stop` (``start_phase``/``lead`` set the run's start).
+    max_velocity_dps, max_accel_dps2, prefer, request, **options
+        As `plan_safe_stop` (``start_phase``/``lead`` set the run's start; its `SafeStopWarning` too).
     duration_s : float, optional
         The run's planned length: sizes the run's own peaks of a constant speed (else the run up to
         the stop).
@@ -221,6 +257,7 @@ def safe_stop_at(model, speed_profile, stop_at_s, rate_hz, *, max_velocity_dps=N
     """
     profile = as_speed_profile(speed_profile)
     t_s = check_positive(stop_at_s, "stop time", "s")
+    check_choice("prefer", prefer, PREFER)
     request = PlanRequest.of(request, **options)
     duration = duration_s
     if len(profile) < 2:  # a constant speed: its run has no length of its own
@@ -235,6 +272,7 @@ def safe_stop_at(model, speed_profile, stop_at_s, rate_hz, *, max_velocity_dps=N
         run = SetpointStream(model, profile, SIZING_RATE_HZ, duration_s=run_end + 2.0 / SIZING_RATE_HZ,
                              request=request).speed_plan
         phase0 = _phase_at(model, profile, t_s, request, run)
+        kept = None
         if v0 == 0.0:
             found, ok, limits, source = _StopFound(0.0, {}, True, None, 0.0, False), True, {}, "none needed"
         else:
@@ -245,13 +283,17 @@ def safe_stop_at(model, speed_profile, stop_at_s, rate_hz, *, max_velocity_dps=N
                 source, asked = "the run's own peaks", True
             else:
                 limits, source, asked = _limits(model, v0, max_velocity_dps, max_accel_dps2, stop_request, plan)
-            found = _stop_length(model, v0, a0, phase0, limits, stop_request, plan)
+            found = _stop_length(model, v0, a0, phase0, limits, stop_request, plan, prefer=prefer)
             ok = found.ok and asked
+            kept = _kept_pct(plan, v0, a0, stop_profile(v0, a0, found.length_s, eased=found.eased,
+                                                        hold_s=found.hold_s), found)
+    if found.unfinished and not found.ok:
+        warn_unfinished(v0, a0, kept)
     whole = _joined(profile, t_s, v0, a0, found.length_s, found.eased, found.hold_s)
     trajectory = plan_trajectory(model, whole, rate_hz, request=request)
     distance = float(whole.distance_at(t_s + found.length_s) - whole.distance_at(t_s))
     return SafeStop(trajectory, whole, t_s, found.length_s, distance, found.swing, dict(limits, source=source), ok,
-                    _note(t_s, distance, source, ok, found, a0), found.eased, found.hold_s)
+                    _note(t_s, distance, source, ok, found, a0, prefer), found.eased, found.hold_s, kept)
 
 
 def _finite(value, name: str, unit: str) -> float:
@@ -416,17 +458,20 @@ class _StopFound(NamedTuple):
 
 
 def _stop_length(model, v0: float, a0: float, phase0: float, limits: dict, request: PlanRequest,
-                 plan) -> _StopFound:
+                 plan, *, prefer: str = "default") -> _StopFound:
     """The shortest stop (s) meeting the swing and the limits, and how it was found (`_StopFound`).
 
     The cubic and the eased stop first (`_shaped_stop_length`); from a slowing state where those meet
     at no length and the stop they leave does not let the swing end (`_StopFound.unfinished`), the
     held stop (`_held_stop_length`); where that meets nothing either, what the first search found.
+    With ``prefer="shortest"`` the held stop is tried from every slowing state, below the length the
+    first search met (the same lengths), and the shorter met stop is taken.
     """
     found = _shaped_stop_length(model, v0, a0, phase0, limits, request, plan)
-    if found.ok or not found.unfinished or a0 >= 0:
+    if a0 >= 0 or (prefer == "default" and (found.ok or not found.unfinished)):
         return found
-    held = _held_stop_length(model, v0, a0, phase0, found.swing, limits, request, plan)
+    below = found.length_s if found.ok else math.inf
+    held = _held_stop_length(model, v0, a0, phase0, found.swing, limits, request, plan, below_s=below)
     return found if held is None else held
 
 
@@ -446,7 +491,7 @@ def _shaped_stop_length(model, v0: float, a0: float, phase0: float, limits: dict
     longest = _MAX_STOP_S
     if a0 < 0 and not falling_easing_fits(v0, a0, _MAX_STOP_S):
         longest = 3.0 * v0 / -a0
-    swing = _swing_left(plan, v0, phase0)
+    swing = swing_left(plan, v0, phase0)
     fallback = length
     while True:
         for eased in _shapes(v0, a0, length):
@@ -457,13 +502,13 @@ def _shaped_stop_length(model, v0: float, a0: float, phase0: float, limits: dict
             fallback = length
         if length * _GROWTH > min(longest, _MAX_STOP_S):
             found, eased = (fallback, False) if a0 < 0 else (length, None)
-            unfinished = not _swing_finished(plan, stop_profile(v0, a0, found, eased=eased), found, swing)
+            unfinished = not swing_finished(plan, stop_profile(v0, a0, found, eased=eased), found, swing)
             return _StopFound(found, swing, False, eased, length, unfinished)
         length *= _GROWTH
 
 
 def _held_stop_length(model, v0: float, a0: float, phase0: float, swing: dict, limits: dict, request: PlanRequest,
-                      plan) -> _StopFound | None:
+                      plan, *, below_s: float = math.inf) -> _StopFound | None:
     """The shortest held stop (`stop_profile`'s ``hold_s``) meeting the swing and the limits, or None.
 
     Tried only where neither the cubic nor the eased stop meets at any length (so every stop met by
@@ -472,7 +517,8 @@ def _held_stop_length(model, v0: float, a0: float, phase0: float, swing: dict, l
     swing left at its stride frequency (the easing's own advance is a margin). From 0.4 m/s at
     -1 m/s^2 the eased stop reaches 0.350 m/s, 88.9 % of the command's amplitude (90 % needs
     0.354 m/s: no easing at <= 10 m/s^3, which loses at least ``a0^2 / 2J`` = 0.05 m/s, can keep it);
-    the held stop holds 0.367 m/s. The lengths are the first search's (`shortest_stop_s` x 1.25^n).
+    the held stop holds 0.367 m/s. The lengths are the first search's (`shortest_stop_s` x 1.25^n), those
+    shorter than ``below_s`` (s).
     """
     level = held_level_mps(v0, a0)
     frequency = float(np.interp(level, plan.grid_mps, plan.stride_frequency_hz))
@@ -480,7 +526,7 @@ def _held_stop_length(model, v0: float, a0: float, phase0: float, swing: dict, l
         return None
     hold = max(swing.values()) / frequency
     length = shortest_stop_s(v0, a0)
-    while length <= _MAX_STOP_S:
+    while length <= _MAX_STOP_S and length < below_s:
         if held_stop_fits(v0, a0, length, hold) and _stop_met(
                 model, stop_profile(v0, a0, length, hold_s=hold), length, phase0, swing, limits, request, plan):
             return _StopFound(length, swing, True, True, length, False, hold)
@@ -505,45 +551,12 @@ def _shapes(v0: float, a0: float, length: float) -> tuple:
 def _stop_met(model, profile: SpeedProfile, length: float, phase0: float, swing: dict, limits: dict,
               request: PlanRequest, plan) -> bool:
     """Whether a candidate stop finishes the swing (`_swing_finished`) and keeps within the limits."""
-    if not _swing_finished(plan, profile, length, swing):
+    if not swing_finished(plan, profile, length, swing):
         return False
     sizing = motor_sizing(model, profile, max_velocity_dps=limits["velocity_dps"] or None,
                           max_accel_dps2=limits["accel_dps2"] or None,
                           request=request.replace(start_phase=phase0), speed_plan=plan)
     return sizing.ok
-
-
-def _swing_left(plan, speed: float, phase0: float) -> dict:
-    """Leg -> cycles left of its swing at the command (the knee between stance and swing extension)."""
-    names = JOINT_EXTREMA["knee"]
-    order = list(plan.order["knee"])
-    index = int(min(max(np.searchsorted(plan.grid_mps, speed, side="right") - 1, 0), plan.grid_mps.size - 2))
-    weight = (speed - plan.grid_mps[index]) / (plan.grid_mps[index + 1] - plan.grid_mps[index])
-    pct = lerp(plan.pct["knee"], index, weight)
-    begin = pct[order.index(names.index("knee_stance_extension"))] / 100.0 % 1.0
-    end = pct[order.index(names.index("knee_swing_extension"))] / 100.0 % 1.0
-    span = (end - begin) % 1.0
-    out = {}
-    for leg, shift in (("right", 0.0), ("left", 0.5)):
-        into = (phase0 + shift - begin) % 1.0
-        if into < span:
-            out[leg] = float(span - into)
-    return out
-
-
-def _swing_finished(plan, profile: SpeedProfile, length: float, swing: dict) -> bool:
-    """Whether the phase advances by the swing left while the amplitude is >= 90 % of its start value."""
-    if not swing:
-        return True
-    v_lo = plan.lowest_speed_mps
-    times = np.linspace(0.0, length, 2001)
-    speeds = profile.speed_at(times)
-    amplitude = np.where(speeds < v_lo, blend_weight(speeds / v_lo), 1.0)
-    kept = amplitude >= _AMPLITUDE_KEPT * amplitude[0]
-    stride = np.interp(speeds, plan.grid_mps, plan.stride_frequency_hz)
-    advance = np.concatenate([[0.0], np.cumsum(0.5 * (stride[1:] + stride[:-1]) * np.diff(times))])
-    last = int(np.flatnonzero(kept)[-1])
-    return advance[last] >= max(swing.values())
 
 
 def _falling_easing(a0: float, eased: bool | None, hold_s: float = 0.0) -> str:
@@ -556,7 +569,17 @@ def _falling_easing(a0: float, eased: bool | None, hold_s: float = 0.0) -> str:
     return ""
 
 
-def _note(begins_s: float, distance: float, source: str, ok: bool, found: _StopFound, a0: float) -> str:
+def _kept_pct(plan, v0: float, a0: float, profile: SpeedProfile, found: _StopFound) -> float | None:
+    """`SafeStop.amplitude_kept_pct`: along the stop returned; from a fall whose swing cannot end, the held stop's."""
+    if not found.swing:
+        return None
+    if found.unfinished and a0 < 0:
+        return 100.0 * held_amplitude_kept(plan, v0, a0)
+    return 100.0 * amplitude_kept(plan, profile, found.length_s, found.swing)
+
+
+def _note(begins_s: float, distance: float, source: str, ok: bool, found: _StopFound, a0: float,
+          prefer: str = "default") -> str:
     """The stop's one line: its length, distance, the easing of a slowing state, the swing, the verdict."""
     does = "'s swing cannot end ({left:.2f} cycle)" if found.unfinished else " finishes its swing ({left:.2f} cycle)"
     legs = ", ".join(f"the {leg} leg" + does.format(left=left) for leg, left in found.swing.items())
@@ -567,8 +590,9 @@ def _note(begins_s: float, distance: float, source: str, ok: bool, found: _StopF
         verdict = f"; within the limits ({source})"
     elif found.unfinished:
         verdict = (f"; NOT met even by a {found.searched_s:.3g} s stop: no swing ends while the amplitude is >= "
-                   f"{_AMPLITUDE_KEPT:.0%} of its value at the command (limits: {source})")
+                   f"{AMPLITUDE_KEPT:.0%} of its value at the command (limits: {source})")
     else:
         verdict = f"; the limits ({source}) are NOT met even by a {found.searched_s:.1f} s stop"
+    shortest = "; the shortest of the cubic, eased and held stops (prefer='shortest')" if prefer == "shortest" else ""
     return (f"safe stop at t = {begins_s:.3f} s: standing after {found.length_s:.3f} s and {distance:.3f} m"
-            + (f"; {legs}" if legs else "") + verdict)
+            + (f"; {legs}" if legs else "") + verdict + shortest)
