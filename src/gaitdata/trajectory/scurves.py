@@ -175,7 +175,10 @@ def stop_profile(v0: float, a0: float, length: float, *, eased: bool | None = No
     slowing at about ``a0`` at first; ``eased=True`` levels the deceleration off the same way
     first (to ``v0 + a0 tau / 2``, `falling_easing_fits`), then the S-curve of any length down.
     By default (``eased=None``) the cubic where it can last, the easing beyond ``3 v0 / -a0`` where
-    it fits (`falling_easing_fits`), else the cubic still (its speed clipped at 0).
+    it fits (`falling_easing_fits`), else the cubic from ``a0 = -3 v0 / length`` (`GaitController.stop`'s
+    rule: the longest cubic, ``v0 (1 - t / T)^3``; the cubic from ``a0`` would dip below 0 and be refused as a
+    profile: from 0.1 m/s at -2 m/s^2 no stop of the shortest length 0.2 s lasts and no easing fits, so
+    `plan_safe_stop` raised; the acceleration then steps at the command, to a gentler deceleration).
 
     ``hold_s > 0`` (slowing only, whatever ``eased``) is the held stop: the deceleration eased off
     over the same `easing_s` but with the jerk falling linearly to 0 (acceleration ``a0 (1 -
@@ -194,6 +197,8 @@ def stop_profile(v0: float, a0: float, length: float, *, eased: bool | None = No
         tau = easing_s(abs(a0))
         return SpeedProfile([0.0, tau, length, length + STAND_AFTER_S], [v0, v0 + 0.5 * a0 * tau, 0.0, 0.0],
                             [a0, 0.0, 0.0, 0.0])
+    if a0 < 0 and not cubic_lasts(v0, a0, length):
+        a0 = -3.0 * v0 / length
     return SpeedProfile([0.0, length, length + STAND_AFTER_S], [v0, 0.0, 0.0], [a0, 0.0, 0.0])
 
 
