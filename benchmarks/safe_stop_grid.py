@@ -17,6 +17,13 @@ are marked ``*``; each row ends with the steepest deceleration met from every ph
 carrier may ask there). ``--prefer shortest`` plans ``prefer="shortest"``; ``both`` plans both and
 prints, per size, how many stops the shortest preference shortens and by how much. ``--digest``
 prints a sha256 per stop of its setpoints and limits (to compare stops before and after a change).
+``--least-jerk`` plans no stop: for every slowing cell below ``v_lo`` it prints what the swing rule
+needs of ANY stop from there (each is continuous in acceleration, so with a peak jerk ``J`` it loses
+at least ``a0^2 / 2J`` before its deceleration is gone: keeping 90 % of the amplitude, i.e. the
+speed above ``v_keep``, needs ``J >= a0^2 / 2 (v0 - v_keep)``) and how far the least-jerk easing
+(constant jerk at that bound, then the speed held) takes the joints' accelerations past the default
+limits: the largest ratio over joints, its least and largest over the phases (``<= 1``: an easing that
+fast fits at that phase).
 CPU time (`time.process_time`) is printed per size: the machine is shared.
 """
 
@@ -37,6 +44,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
 from gaitdata import GaitModel, trajectory  # noqa: E402
 from gaitdata.trajectory import stop as stopping  # noqa: E402
+from gaitdata.trajectory.sizing import motor_sizing  # noqa: E402
+from gaitdata.trajectory.swing_rule import AMPLITUDE_KEPT, standing_amplitude  # noqa: E402
 
 #: The reference adult's start speeds, m/s: below walking (v_lo = 0.499 m/s), the walking and running domains.
 SPEEDS_MPS = (0.1, 0.2, 0.3, 0.35, 0.4, 0.45, 0.5, 0.6, 0.7, 0.8, 1.0, 1.2, 1.5, 1.8, 2.0, 2.05, 2.2, 2.5, 3.0,
@@ -135,6 +144,50 @@ def _size(model, name: str, args) -> tuple[int, int, list, list]:
     return met, total, digests, changes
 
 
+def _kept_speed_mps(v0: float, lowest: float) -> float:
+    """The least speed (m/s) at which the amplitude is still 90 % of its value at ``v0`` (bisection, 1e-12 m/s)."""
+    low, high = 0.0, v0
+    while high - low > 1e-12:
+        middle = 0.5 * (low + high)
+        low, high = (low, middle) if standing_amplitude(middle, lowest) >= AMPLITUDE_KEPT * standing_amplitude(
+            v0, lowest) else (middle, high)
+    return high
+
+
+def _least_jerk(model, v0: float, a0: float, phases, options: dict) -> str:
+    """The least peak jerk keeping the amplitude from (v0, a0 < 0), and its easing's acceleration / the limits."""
+    request = trajectory.PlanRequest.of(None, **options)
+    plan = stopping._stop_plan(model, v0, a0, request)
+    loss = v0 - _kept_speed_mps(v0, plan.lowest_speed_mps)
+    jerk = a0 * a0 / (2.0 * loss)
+    tau = -a0 / jerk
+    level = v0 + 0.5 * a0 * tau
+    easing = trajectory.SpeedProfile([0.0, tau, tau + 0.3], [v0, level, level], [a0, 0.0, 0.0])
+    ratios = []
+    for phase in phases:
+        limits, _, _ = stopping._limits(model, v0, None, None, request, plan, a0=a0, phase0=phase)
+        sizing = motor_sizing(model, easing, duration_s=tau + 0.005, request=request.replace(start_phase=phase),
+                              speed_plan=plan)
+        ratios.append(max(row["peak_accel_dps2"] / limits["accel_dps2"][row["joint"]] for row in sizing.table.rows()
+                          if row["phase"] == "all" and row["joint"] in limits["accel_dps2"]))
+    return f"J>={jerk:.1f} x{min(ratios):.2f}-{max(ratios):.2f}"
+
+
+def _least_jerk_table(model, name: str, args) -> None:
+    """Print `_least_jerk` for every slowing cell below ``v_lo`` of one size."""
+    options = SIZES[name]
+    leg = model.leg_length_m(**options) if options else None
+    scale = math.sqrt(leg / model.leg_length_m()) if leg else 1.0
+    lowest = model.speed_domain_mps(population=options.get("population", "adult"), gait="walk", leg_length_m=leg)[0]
+    speeds = args.speeds if args.speeds else sorted({round(v * scale, 3) for v in SPEEDS_MPS if v * scale < lowest})
+    accels = [a for a in args.accels if a < 0]
+    print(f"\n{name}: the least peak jerk (m/s^3) any stop needs to keep 90 %, x its easing's accel / the limits")
+    print("v0 \\ a0   " + "".join(f"{a:>22g}" for a in accels))
+    for speed in speeds:
+        print(f"{speed:<9g} " + "".join(f"{_least_jerk(model, speed, a, args.phases, options):>22}" for a in accels),
+              flush=True)
+
+
 def _shortening(name: str, changes: list) -> None:
     """Print how ``prefer="shortest"`` changes the slowing stops of one size (count, largest, mean)."""
     shorter = [(v, a, p, t0, t1) for v, a, p, t0, t1, ok0, ok1 in changes if ok0 and ok1 and t1 < t0]
@@ -159,12 +212,17 @@ def main(argv=None) -> int:
     parser.add_argument("--prefer", choices=("default", "shortest", "both"), default="default",
                         help="plan_safe_stop's prefer (both: plan both, print the shortening)")
     parser.add_argument("--digest", action="store_true", help="print a sha256 per stop")
+    parser.add_argument("--least-jerk", action="store_true", help="below v_lo: the least jerk the swing rule needs")
     args = parser.parse_args(argv)
     warnings.simplefilter("ignore")      # the extrapolation flags and SafeStopWarning: the cells say it
     model = GaitModel.load()
     print(f"phases {', '.join(f'{p:g}' for p in args.phases)}; cell: ok + the longest stop (s), or NO + how many "
           "phases failed and why (swing: + the least amplitude kept, % of the command's; the rule asks 90 %)")
-    for name in args.sizes:
+    for name in args.sizes if args.least_jerk else ():
+        start = time.process_time()
+        _least_jerk_table(model, name, args)
+        print(f"{name}: {time.process_time() - start:.1f} CPU-s")
+    for name in () if args.least_jerk else args.sizes:
         start = time.process_time()
         met, total, digests, changes = _size(model, name, args)
         print(f"{name}: met {met} of {total} cells; {time.process_time() - start:.1f} CPU-s")
