@@ -42,7 +42,7 @@ def swing_left(plan, speed: float, phase0: float) -> dict:
     """Leg -> cycles left of its swing at the command (the knee between stance and swing extension)."""
     names = JOINT_EXTREMA["knee"]
     order = list(plan.order["knee"])
-    index = int(min(max(np.searchsorted(plan.grid_mps, speed, side="right") - 1, 0), plan.grid_mps.size - 2))
+    index = int(np.clip(np.searchsorted(plan.grid_mps, speed, side="right") - 1, 0, plan.grid_mps.size - 2))
     weight = (speed - plan.grid_mps[index]) / (plan.grid_mps[index + 1] - plan.grid_mps[index])
     pct = lerp(plan.pct["knee"], index, weight)
     begin = pct[order.index(names.index("knee_stance_extension"))] / 100.0 % 1.0
