@@ -43,6 +43,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
 from gaitdata import GaitModel, trajectory  # noqa: E402
+from gaitdata.errors import InputValueError  # noqa: E402
 from gaitdata.trajectory import stop as stopping  # noqa: E402
 from gaitdata.trajectory.sizing import motor_sizing  # noqa: E402
 from gaitdata.trajectory.swing_rule import AMPLITUDE_KEPT, standing_amplitude  # noqa: E402
@@ -86,9 +87,14 @@ def _digest(stop) -> str:
     return hashlib.sha256(values.tobytes() + limits + repr(stop.stop_time_s).encode()).hexdigest()[:12]
 
 
-def _stops(model, speed: float, accel: float, phases, prefer: str, options: dict) -> list:
-    return [trajectory.plan_safe_stop(model, speed_mps=speed, acceleration_mps2=accel, phase=phase, rate_hz=50,
-                                      prefer=prefer, **options) for phase in phases]
+def _stops(model, speed: float, accel: float, phases, prefer: str, options: dict) -> list | None:
+    """The stops from each phase, or None where the state is refused (a rising stop from the top of running
+    levels off above it, outside the model's domain)."""
+    try:
+        return [trajectory.plan_safe_stop(model, speed_mps=speed, acceleration_mps2=accel, phase=phase, rate_hz=50,
+                                          prefer=prefer, **options) for phase in phases]
+    except InputValueError:
+        return None
 
 
 def _cell(model, speed: float, accel: float, phases, stops: list, options: dict) -> str:
@@ -126,6 +132,9 @@ def _size(model, name: str, args) -> tuple[int, int, list, list]:
         for accel in args.accels:
             stops = _stops(model, speed, accel, args.phases, "default" if args.prefer == "both" else args.prefer,
                            options)
+            if stops is None:
+                cells.append("outside domain")
+                continue
             digests += [f"{name} {speed:g} {accel:+g} {phase:g} ok={stop.ok} T={stop.stop_time_s:.4f} "
                         f"{_digest(stop)}" for phase, stop in zip(args.phases, stops)]
             if args.prefer == "both" and accel < 0:
