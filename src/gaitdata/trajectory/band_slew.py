@@ -43,15 +43,33 @@ settle after a stop of the carrier starts from ``u``. Where ``u`` does not lag `
 (or approaches it slower than the rule 2 rate) gives the setpoints of the controller without it,
 byte for byte. ``GaitController(band_slew=False)`` (C: ``config.band_slew = 0``) reads the table at
 ``v`` throughout, as before.
+
+The rule is the controller's (`gaitdata.controller.loop`, re-exported by `gaitdata.controller.band`), kept in the
+planner's layer so that the planner's ``band_window="causal"`` (`gaitdata.trajectory.evaluate`) reads the model at the
+same read speed (`CausalReadSpeeds`: this class, tick by tick over the samples) and advances the phase at the
+controller's stride rule (`stride_rate_at_distance`): the offline plan is then the online motion of an unfiltered
+controller fed the plan's speeds.
 """
 
 from __future__ import annotations
 
 import math
+import warnings
 
-__all__ = ["BandSlew", "BAND_STOP_SHARE", "PROFILE_STOP_SHARE", "BAND_EASE_SHARE", "BAND_APPROACH_MPS",
+import numpy as np
+
+from .planner import plan_speed_grid
+
+__all__ = ["BandSlew", "CausalReadSpeeds", "causal_read_speeds", "stride_rate_at_distance", "BAND_WINDOWS", "BAND_STOP_SHARE", "PROFILE_STOP_SHARE", "BAND_EASE_SHARE", "BAND_APPROACH_MPS",
            "BAND_RATE_CHANGE_MPS3", "BAND_CATCH_UP_PER_S", "BAND_EDGE_SLOPE", "SNAP_MPS"]
 
+#: The planner's ways through a fast crossing of the walk -> run band (`PlanRequest.band_window`) -> what a file says.
+BAND_WINDOWS = {
+    "centred": "the run weight averaged over a stride centred on each sample (looks half a stride ahead)",
+    "causal": ("the model read at GaitController's read speed through the band (its band slew, causal) and the "
+               "phase at its stride rule (the carrier's distance over the stride length at the read speed): "
+               "the online motion of an unfiltered controller fed these speeds"),
+}
 #: The band's crossing takes at most this share of the time to standing at the carrier's deceleration.
 BAND_STOP_SHARE = 0.5
 #: During `GaitController.stop` the crossing takes at most this share of the stop profile's time left.
@@ -172,3 +190,95 @@ def _eased(move: float, last_rate: float, step: float, dt: float) -> float:
     if rate > 0.0 and rate > max(last_rate, 0.0) + step:
         return dt * (max(last_rate, 0.0) + step)
     return move
+
+
+class CausalReadSpeeds:
+    """The read speed a `GaitController` (unfiltered) reads its table at, fed a sampled shape speed at a fixed tick.
+
+    `BandSlew.read_speed` once per sample after the first, with the last read speed and its rate
+    ``(u_k - u_(k-1)) / dt`` as the controller keeps them (`GaitController.update`, step 6): the samples are read
+    chunk by chunk in order, the state carried across. A run of samples with no lag and farther than
+    `BAND_APPROACH_MPS` from the band is the shape speed itself (the rule's own shortcut, taken without a call per
+    sample).
+
+    Parameters
+    ----------
+    band_mps : (float, float)
+        The walk -> run band, m/s.
+    stride_s : float
+        One stride at the band's top, s.
+    dt_s : float
+        The tick, s (the planner's ``1 / rate_hz``).
+    """
+
+    __slots__ = ("_slew", "dt_s", "_last_mps", "_rate_mps2")
+
+    def __init__(self, band_mps, stride_s: float, dt_s: float) -> None:
+        self._slew = BandSlew(band_mps, stride_s)
+        self.dt_s = float(dt_s)
+        self._last_mps: float | None = None
+        self._rate_mps2 = 0.0
+
+    def read(self, shape_mps: np.ndarray) -> np.ndarray:
+        """The read speeds (m/s) of the next samples of shape speed ``shape_mps`` (m/s, a 1-d array)."""
+        out = np.array(shape_mps, dtype=float)
+        n = out.size
+        if n == 0:
+            return out
+        slew, dt = self._slew, self.dt_s
+        near = np.flatnonzero((out >= slew.low_mps - BAND_APPROACH_MPS) & (out <= slew.high_mps + BAND_APPROACH_MPS))
+        last, rate, k = self._last_mps, self._rate_mps2, 0
+        if last is None:        # the first sample: where the controller starts (`GaitController.reset`), no lag
+            slew.reset(float(out[0]))
+            last, k = float(out[0]), 1
+        while k < n:
+            if slew.lag_mps == 0.0 and not slew.low_mps - BAND_APPROACH_MPS <= out[k] <= slew.high_mps \
+                    + BAND_APPROACH_MPS:
+                at = int(np.searchsorted(near, k))
+                j = int(near[at]) if at < near.size else n       # samples k .. j - 1 read the shape speed itself
+                before = float(out[j - 2]) if j - 2 >= k else last
+                last = float(out[j - 1])
+                rate = (last - before) / dt
+                slew.reset(last)      # the state the rule's shortcut leaves: the last shape speed, no lag
+                k = j
+                continue
+            read = slew.read_speed(float(out[k]), last, rate, dt)
+            rate, last = (read - last) / dt, read
+            out[k] = read
+            k += 1
+        self._last_mps, self._rate_mps2 = last, rate
+        return out
+
+
+def causal_read_speeds(model, plan, request, rate_hz: float) -> CausalReadSpeeds | None:
+    """The controller's read speed over the samples at ``rate_hz`` (Hz) of a `SpeedPlan`; None where it has no band.
+
+    The crossing's time is one stride at the band's top, as the controller takes it from its table (which covers
+    every speed): where the plan's grid stops below the band's top (a run that ends inside the band, CPFA's 1.80 m
+    adult), the request's grid is planned at that speed (`plan_speed_grid`, ``request`` a `PlanRequest`).
+    """
+    band = plan.transition_mps
+    if band is None or not plan.gait_pct:
+        return None
+    if plan.grid_mps[-1] < band[1]:
+        with warnings.catch_warnings():     # only its stride frequency is read: the run's own plan said the rest
+            warnings.simplefilter("ignore")
+            plan = plan_speed_grid(model, [float(band[1])], **request.grid_options())
+    stride_hz = float(np.interp(band[1], plan.grid_mps, plan.stride_frequency_hz))
+    return CausalReadSpeeds(band, 1.0 / stride_hz, 1.0 / rate_hz)
+
+
+def stride_rate_at_distance(stride_hz, shape_mps: np.ndarray, read_mps: np.ndarray) -> np.ndarray:
+    """The phase's rate (cycles/s) of legs that cover the carrier's distance at the stride length of the read speed.
+
+    The controller advances the phase by the distance over the stride length at the read speed ``u``,
+    ``L(u) = u / f(u)`` (`GaitController.update`, step 5), so its rate is ``f(u) v / u`` at shape speed ``v``
+    (m/s); ``stride_hz`` is ``f(u)`` (Hz) per sample. Where ``u == v`` (no lag) it is ``f(u)`` itself, and
+    ``stride_hz`` unchanged (the very object) where the read speeds are the shape speeds' array itself.
+    """
+    if read_mps is shape_mps:
+        return stride_hz
+    stride = np.array(np.broadcast_to(stride_hz, np.shape(read_mps)), dtype=float)
+    lagging = (read_mps != shape_mps) & (read_mps > 0.0)
+    stride[lagging] *= shape_mps[lagging] / read_mps[lagging]
+    return stride

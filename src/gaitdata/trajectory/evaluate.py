@@ -15,6 +15,7 @@ import numpy as np
 from .._checks import check_choice, check_positive, plain, to_number
 from ..errors import InputValueError
 from .arm import SHOULDER_RULE_TEXT, check_shoulder, fallback_note
+from .band_slew import BAND_WINDOWS, causal_read_speeds, stride_rate_at_distance
 from .control_points import JOINT_RANGE_DEG, STANDING_POSE_DEG
 from .grid import merge_intervals
 from .kernels import PlanEvaluator
@@ -25,7 +26,7 @@ from .request import PlanRequest
 from .transition import RunWeightSchedule
 from .writer import Writable, coefficients_record
 
-__all__ = ["MAX_SAMPLES", "CHUNK_SAMPLES", "MAX_SHOULDER_FACTOR", "LEADS", "check_shoulder_factor",
+__all__ = ["MAX_SAMPLES", "CHUNK_SAMPLES", "MAX_SHOULDER_FACTOR", "LEADS", "BAND_WINDOWS", "check_shoulder_factor",
            "check_setpoints", "plan_angles", "fill_in_chunks", "plan_trajectory", "SetpointStream",
            "stride_frequency_hz", "plan_cycle", "speed_plan_for", "PlanRequest"]
 
@@ -296,7 +297,9 @@ class SetpointStream(Writable):
             _check_covers(speed_plan, path_v, intervals)
         self.speed_plan = speed_plan
         self.constant = path_v[0] if np.ptp(path_v) == 0 else None
-        self.schedule = RunWeightSchedule(self.speed_plan, self.profile, end_s) if self.constant is None else None
+        self.band_window = check_choice("band window", request.band_window, tuple(BAND_WINDOWS))
+        centred = self.constant is None and self.band_window == "centred"
+        self.schedule = RunWeightSchedule(self.speed_plan, self.profile, end_s) if centred else None
         self._evaluator = PlanEvaluator(self.speed_plan, factor, shoulder)
         self._model = model
         start, motion_notes = _start_notes(self.profile, self.constant, lead)
@@ -309,6 +312,8 @@ class SetpointStream(Writable):
         self._complete = False
         if self.cadence_factor != 1.0 or self.amplitude_factor != 1.0:
             self.info.update(cadence_factor=self.cadence_factor, amplitude_factor=self.amplitude_factor)
+        if self.band_window != "centred":
+            self.info.update(band_window=self.band_window, band_window_rule=BAND_WINDOWS[self.band_window])
 
     def __len__(self) -> int:
         """Number of samples."""
@@ -345,13 +350,15 @@ class SetpointStream(Writable):
         buffer = np.empty((len(COLUMNS), min(CHUNK_SAMPLES, n))) if out is None else None
         phase_before, stride_before = self.start_phase, None
         reached = set()
+        causal = self._causal_reader()
         for begin in range(0, n, CHUNK_SAMPLES):
             end = min(begin + CHUNK_SAMPLES, n)
             block = out[:, begin:end] if out is not None else buffer[:, :end - begin]
             time_s, phase, speeds = block[0], block[1], block[2]
             run_weight = self._speeds(begin, time_s, speeds)
-            located = evaluator.locate(speeds, run_weight)
-            stride = evaluator.stride_frequency_hz(located)
+            read = speeds if causal is None else causal.read(speeds)    # the speed the model is read at
+            located = evaluator.locate(read, run_weight)
+            stride = stride_rate_at_distance(evaluator.stride_frequency_hz(located), speeds, read)
             if self.cadence_factor != 1.0:
                 stride = stride * self.cadence_factor
             phase_before, stride_before = _integrate_phase(stride, rate, phase_before, stride_before, phase)
@@ -359,7 +366,7 @@ class SetpointStream(Writable):
             if self.amplitude_factor != 1.0:
                 _scale_about_standing(block, self.amplitude_factor)
             check_setpoints(block)
-            reached |= evaluator.gaits_reached(speeds, located)
+            reached |= evaluator.gaits_reached(read, located)
             if end == n:
                 gaits_used = [g for g in self.speed_plan.gaits if g in reached]
                 self.info.update(gaits_used=gaits_used,
@@ -376,16 +383,23 @@ class SetpointStream(Writable):
             speeds[:] = self.constant
         return None if self.schedule is None else self.schedule.run_weight_at(time_s, speeds)
 
+    def _causal_reader(self):
+        """A fresh read of the controller's read speed for one pass over the samples (None: the speeds themselves)."""
+        causal = self.band_window == "causal" and self.constant is None     # a constant speed is its own read speed
+        return causal_read_speeds(self._model, self.speed_plan, self.request, self.rate_hz) if causal else None
+
     def _gaits_reached(self) -> set:
         """The gaits the samples reach, from their speeds alone (no angles)."""
         reached = set()
         size = min(CHUNK_SAMPLES, self.samples)
         time_s, speeds = np.empty(size), np.empty(size)
+        causal = self._causal_reader()
         for begin in range(0, self.samples, CHUNK_SAMPLES):
             count = min(CHUNK_SAMPLES, self.samples - begin)
             run_weight = self._speeds(begin, time_s[:count], speeds[:count])
-            located = self._evaluator.locate(speeds[:count], run_weight)
-            reached |= self._evaluator.gaits_reached(speeds[:count], located)
+            read = speeds[:count] if causal is None else causal.read(speeds[:count])
+            located = self._evaluator.locate(read, run_weight)
+            reached |= self._evaluator.gaits_reached(read, located)
         return reached
 
 

@@ -51,6 +51,11 @@ class PlanRequest:
         The leg that swings first from ``t = 0`` (not with a ``start_phase`` other than 0).
     cadence_factor, amplitude_factor : float
         In (0, 1]: the stride frequency, and the angles about the standing pose, times this.
+    band_window : {"centred", "causal"}
+        How a fast crossing of the walk -> run band changes style: ``"centred"`` (default) the run weight
+        averaged over a stride centred on each sample (`gaitdata.trajectory.transition`, which looks half a
+        stride ahead); ``"causal"`` what `GaitController` does online, the model read at the controller's
+        read speed (`gaitdata.trajectory.band_slew`) and the phase at its stride rule.
     """
 
     population: str = "adult"
@@ -67,6 +72,7 @@ class PlanRequest:
     lead: str | None = None
     cadence_factor: float = 1.0
     amplitude_factor: float = 1.0
+    band_window: str = "centred"
 
     @classmethod
     def of(cls, request: PlanRequest | None = None, /, **options: Any) -> PlanRequest:
