@@ -493,6 +493,29 @@ def test_at_8_kmh_only_the_look_ahead_and_the_filter_separate_offline_and_online
     assert np.abs(planned.phase - np.array([t.phase for t in ticks])).max() <= 2e-4      # cycles
 
 
+def test_a_causal_band_window_plans_what_the_controller_does_through_the_band(model, preset_table):
+    """CPFA planned with ``band_window="causal"``: the unfiltered controller fed its speeds within 0.05 deg throughout.
+
+    0 -> 8 km/h within 1.5 m, ending inside the 1.80 m adult's band: with the default centred window the two differ
+    by 12.9 deg (unfiltered; docs/driving.md); with the controller's own slew and stride rule offline, by 0.007 deg
+    and 1e-4 cycles (the start detector's first ticks, as band-free presets). With the 5 Hz tracker only its
+    transient stays (measured 0.26 deg, 0.11 in steady gait).
+    """
+    preset = next(p for p in presets() if p.name == "euroncap-cpfa")
+    profile, phases = preset.profile()
+    options = preset.plan_options()
+    table = preset_table(options)
+    planned = tr.plan_trajectory(model, profile, 1000.0, duration_s=phases["duration_s"], band_window="causal",
+                                 **options)
+    assert planned.plan["band_window"] == "causal"
+    for filter_hz, bound_deg in ((None, 0.05), (5.0, 1.0)):
+        controller = GaitController(table=table, speed_filter_hz=filter_hz)
+        ticks = [controller.update(DT if k else 0.0, speed_mps=float(v)) for k, v in enumerate(planned.speed_mps)]
+        assert np.abs(_angles(ticks) - planned.to_numpy()[:, 3:]).max() <= bound_deg, filter_hz
+        if filter_hz is None:
+            assert np.abs(planned.phase - np.array([t.phase for t in ticks])).max() <= 2e-4      # cycles
+
+
 @pytest.mark.parametrize("speed", [0.8, KMH[5], KMH[8], 3.0])
 def test_steady_gait_agrees_with_the_plan_within_0_05_deg(model, tables, speed):
     """At a constant speed (reset there) for 10 s: the controller within 0.05 deg of plan_trajectory."""
