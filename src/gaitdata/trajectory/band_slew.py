@@ -60,7 +60,8 @@ import numpy as np
 
 from .planner import plan_speed_grid
 
-__all__ = ["BandSlew", "CausalReadSpeeds", "causal_read_speeds", "stride_rate_at_distance", "BAND_WINDOWS", "BAND_STOP_SHARE", "PROFILE_STOP_SHARE", "BAND_EASE_SHARE", "BAND_APPROACH_MPS",
+__all__ = ["BandSlew", "CausalReadSpeeds", "causal_read_speeds", "stride_rate_at_distance", "BAND_WINDOWS",
+           "BAND_STOP_SHARE", "PROFILE_STOP_SHARE", "BAND_EASE_SHARE", "BAND_APPROACH_MPS",
            "BAND_RATE_CHANGE_MPS3", "BAND_CATCH_UP_PER_S", "BAND_EDGE_SLOPE", "SNAP_MPS"]
 
 #: The planner's ways through a fast crossing of the walk -> run band (`PlanRequest.band_window`) -> what a file says.

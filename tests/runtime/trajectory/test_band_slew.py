@@ -1,4 +1,4 @@
-"""The planner's ``band_window`` (`gaitdata.trajectory.band_slew`): the controller's read speed offline, checked, said."""
+"""The planner's ``band_window`` (`gaitdata.trajectory.band_slew`): the controller's read speed offline, checked."""
 
 from __future__ import annotations
 
@@ -49,7 +49,7 @@ def test_the_stride_rule_covers_the_carriers_distance_at_the_read_speeds_stride_
 
 
 def test_the_option_is_checked_and_said_and_far_from_the_band_changes_nothing(model):
-    """A bad ``band_window`` is refused naming it and the choices; a 5 km/h start is the default's bits, its file says how."""
+    """A bad ``band_window`` is refused with its choices; a 5 km/h start keeps the default's bits, said in the file."""
     with pytest.raises(InputValueError, match="band window 'ahead' is not known; choose one of centred, causal"):
         tr.plan_trajectory(model, 1.0, 100.0, duration_s=1.0, band_window="ahead")
     profile, _ = motion_profile(5 / 3.6, duration_s=3.0, start_distance_m=1.0, stand_before_s=0.2)
