@@ -1,6 +1,6 @@
 """Track benchmark: how `GaitController` starts, stops and stands with the carrier (issue 15 item 9).
 
-Run: ``.venv/bin/python benchmarks/track.py [--quick] [--figure docs/controller_offline_online.png]``
+Run: ``.venv/bin/python benchmarks/track.py [--quick] [--figure docs/controller_offline_online.png] [--rows ...]``
 from the repository root. One table, a row per figure, each with its target and met / MISSED
 (and why), for the adult (1.80 m) and the child (1.154 m) at 5 and 8 km/h, 1 kHz ticks:
 
@@ -19,7 +19,9 @@ from the repository root. One table, a row per figure, each with its target and 
   8 km/h), catch-up time against ruckig's (if installed);
 - offline / online: largest difference through each preset's start and stop and in its
   steady gait; for CPFA also with the planner's look-ahead window (its run weight over time) and
-  the controller's tracker each switched off, which separates the two causes at 8 km/h;
+  the controller's tracker each switched off, which separates the two causes at 8 km/h, and the
+  planner's ``band_window="causal"`` (the controller's read speed and stride rule offline) against
+  the controller with the 5 Hz tracker and unfiltered;
 - the walk -> run band (`benchmarks/track_band.py`): braking at 4 m/s^2 from 8 km/h and the start to
   8 km/h, default adult, 1.80 m adult, 1.154 m child: shoulder and knee peak velocity and acceleration,
   read at the tracked speed (before) -> with the band's slew (after), the planner's beside them;
@@ -350,7 +352,11 @@ def offline_rows(ctx: Context) -> list[Row]:
 
 
 def offline_cause_rows(ctx: Context) -> list[Row]:
-    """CPFA's offline / online difference with the planner's look-ahead window and the tracker each switched off."""
+    """CPFA's offline / online difference with the planner's look-ahead window and the tracker each switched off.
+
+    And the planner's ``band_window="causal"`` (the controller's read speed and stride rule offline) against the
+    controller with its band slew, with the 5 Hz tracker and unfiltered.
+    """
     from unittest import mock
 
     preset = next(p for p in presets() if p.name == "euroncap-cpfa")
@@ -358,24 +364,34 @@ def offline_cause_rows(ctx: Context) -> list[Row]:
     options = preset.plan_options()
     table = build_table(ctx.model, **options)
     rows = []
-    for window in (True, False):
+    both = ((5.0, True), (5.0, False), (None, True), (None, False))
+    for window, band_window, controllers in (("window", "centred", both), ("w(v)", "centred", both),
+                                             ("causal", "causal", ((5.0, True), (None, True)))):
         with mock.patch.object(trajectory.RunWeightSchedule, "run_weight_at",
-                               trajectory.RunWeightSchedule.run_weight_at if window else lambda *args: None):
+                               trajectory.RunWeightSchedule.run_weight_at if window != "w(v)" else lambda *args: None):
+            start = time.process_time()
             planned = trajectory.plan_trajectory(ctx.model, profile, 1000.0, duration_s=phases["duration_s"],
-                                                 **options)
+                                                 band_window=band_window, **options)
+            plan_cpu_s = time.process_time() - start
         time_s, steady = planned.time_s, phases["steady_s"]
         in_steady = (time_s > steady[0] + 2.0) & (time_s < steady[1] - 0.5)
-        for filter_hz, slew in ((5.0, True), (5.0, False), (None, True), (None, False)):
+        for filter_hz, slew in controllers:
             controller = GaitController(table=table, speed_filter_hz=filter_hz, band_slew=slew)
             ticks = [controller.update(DT if k else 0.0, speed_mps=float(v)) for k, v in enumerate(planned.speed_mps)]
             difference = np.abs(_angles(ticks) - planned.to_numpy()[:, 3:]).max(axis=1)
             ends, middle = difference[~in_steady].max(), difference[in_steady].max()
-            case = (f"{'window' if window else 'w(v)'}, {'5 Hz' if filter_hz else 'unfiltered'}"
+            phase = np.abs(planned.phase - np.array([t.phase for t in ticks])).max()
+            case = (f"{window}, {'5 Hz' if filter_hz else 'unfiltered'}"
                     f"{', band slew' if slew else ''}")
             met = ends <= 1.0 and middle <= 0.05
-            rows.append(Row("offline - online, CPFA, planner run weight / controller: start and stop / steady, deg",
-                            case, f"{ends:.3f} / {middle:.3f}", "<= 1 / 0.05", met,
-                            "" if met else "look-ahead window" if window else "the tracker's transient in the band"))
+            why = "" if met else "look-ahead window" if window == "window" else "the tracker's transient in the band"
+            if window == "causal":
+                met = ends <= (0.1 if filter_hz is None else 1.0)
+                why = "" if met else "the causal plan is not the online motion"
+            case += f", plan {plan_cpu_s:.3f} CPU-s"
+            rows.append(Row("offline - online, CPFA, planner run weight / controller: start and stop / steady, deg "
+                            "(phase, mcycles)", case, f"{ends:.3f} / {middle:.3f} ({1e3 * phase:.3f})",
+                            "<= 1 / 0.05" if window != "causal" else "unfiltered <= 0.1, 5 Hz <= 1", met, why))
     return rows
 
 
@@ -486,7 +502,9 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="fewer phases and shorter standstill runs")
     parser.add_argument("--figure", type=Path, help="also write the offline / online figure (PNG) here")
+    parser.add_argument("--rows", help="only these row functions, comma-separated (e.g. offline_cause_rows)")
     args = parser.parse_args(argv)
+    chosen = ROWS if not args.rows else [f for f in ROWS if f.__name__ in args.rows.split(",")]
     warnings.simplefilter("ignore")
     print("gaitdata track benchmark (GaitController, 1 kHz)")
     print(f"machine: {platform.platform()}; {os.cpu_count()} CPUs; Python {platform.python_version()}; "
@@ -494,7 +512,7 @@ def main(argv=None) -> int:
     ctx = Context(args.quick)
     missed = 0
     print(f"{'figure':<78} {'case':<32} {'value':>18}  {'target':<26} verdict")
-    for function in ROWS:
+    for function in chosen:
         for row in function(ctx):
             verdict = "met" if row.met else "MISSED"
             missed += not row.met
