@@ -9,13 +9,13 @@ from .._checks import check_positive, to_number
 from ..parameters import GAIT_CHOICES, KMH_PER_MPS, POPULATIONS
 
 __all__ = ["add_speed", "add_body_size", "add_size", "add_coefficient_file", "add_extrapolate", "add_run_length",
-           "add_shoulder_rule", "speed_from_args", "number", "real_number", "load_model", "plan_request",
-           "body_size", "run_length"]
+           "add_shoulder_rule", "add_band_window", "speed_from_args", "number", "real_number", "load_model",
+           "plan_request", "body_size", "run_length"]
 
 #: `PlanRequest` fields that every command with `add_body_size` has, and those some commands add
 #: (taken when the command has them and they were given).
 _BODY_FIELDS = ("population", "gait", "height_cm", "leg_length_m", "model_set", "extrapolate")
-_OPTIONAL_FIELDS = ("shoulder_factor", "shoulder", "method")
+_OPTIONAL_FIELDS = ("shoulder_factor", "shoulder", "method", "band_window")
 
 
 def add_speed(parser: argparse.ArgumentParser, *, required: bool = True, standing: bool = False):
@@ -103,6 +103,14 @@ def add_shoulder_rule(parser: argparse.ArgumentParser, *, default: str | None = 
                              "at t - lag; --shoulder-factor scales it about its cycle mean); paper: Yi et al. "
                              "2013's proposal, --shoulder-factor x opposite hip (default " + (default or extra)
                              + "; a model set without arm data uses paper, with a note)")
+
+
+def add_band_window(parser: argparse.ArgumentParser) -> None:
+    """Add ``--band-window centred|causal``: how a fast crossing of the walk -> run band changes style."""
+    parser.add_argument("--band-window", choices=("centred", "causal"), default="centred",
+                        help="centred (default): the change of style spread over a stride centred on the crossing "
+                             "(looks half a stride ahead); causal: what GaitController does online (its band slew "
+                             "and stride rule), so the file is the controller's motion fed these speeds unfiltered")
 
 
 def real_number(text: str) -> float:

@@ -25,6 +25,7 @@ from ..scenarios import (
 )
 from ..trajectory.output import check_csv_path
 from ._args import (
+    add_band_window,
     add_coefficient_file,
     add_extrapolate,
     add_run_length,
@@ -79,6 +80,7 @@ def add_command(subparsers) -> None:
                           "and its skeleton; needs the 'osi' extra); a FILE.mcap as MCAP (the 'mcap' extra)")
     run.add_argument("--osi-rate", metavar="HZ",
                      help="with --osi-trace: messages per second (must divide --rate; default every sample)")
+    add_band_window(run)
     add_motion_options(run, start_stop=False)
     add_output_options(run)
     run.set_defaults(func=_run)
@@ -325,6 +327,8 @@ def _run(args) -> int:
     start = time.perf_counter()
     profile, phases = preset.profile()
     request = preset.plan_request(gait=args.gait, model=model, extrapolate=args.extrapolate)
+    if args.band_window is not None:
+        request = request.replace(band_window=args.band_window)
     notes = list(preset.notes) + [note for note in (gait_note(model, preset, gait=args.gait),) if note]
     trajectory = motion.plan(model, profile, rate, duration_s=phases["duration_s"], request=request)
     for line in motion.warnings:

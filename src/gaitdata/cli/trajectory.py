@@ -16,7 +16,7 @@ from ..trajectory import (
     read_speed_profile,
 )
 from ..trajectory.output import check_csv_path
-from ._args import add_body_size, add_run_length, add_shoulder_rule, load_model, number, plan_request
+from ._args import add_band_window, add_body_size, add_run_length, add_shoulder_rule, load_model, number, plan_request
 from ._motion import Motion, add_motion_options
 from ._output import (
     add_output_options,
@@ -52,6 +52,7 @@ def add_command(subparsers) -> None:
     add_shoulder_rule(p)
     p.add_argument("--method", choices=METHODS[:2], default="template",
                    help="template warp (default) or quintic smootherstep through the extrema")
+    add_band_window(p)
     p.add_argument("--out", metavar="FILE.csv", type=Path, help="write here (atomically); default: stdout")
     add_motion_options(p)
     add_output_options(p)

@@ -65,6 +65,27 @@ def test_scenario_run_options(capsys, tmp_path):
     assert "unknown scenario 'nope'" in _one_error(capsys, "scenario", "run", "nope")
 
 
+def test_scenario_run_and_trajectory_take_the_causal_band_window(model, capsys, tmp_path):
+    """``--band-window causal``: the library's causal plan, said in the sidecar; a bad value is one usage line."""
+    out = tmp_path / "cpfa.csv"
+    status, _, err = _run(capsys, "scenario", "run", "CPFA", "--rate", "100", "--band-window", "causal",
+                          "--metadata", "sidecar", "--out", str(out))
+    assert status == 0, err
+    document = json.loads((tmp_path / "cpfa.csv.json").read_text(encoding="utf-8"))
+    assert document["plan"]["band_window"] == "causal" and document["options"]["band_window"] == "causal"
+    preset = sc.get_preset("CPFA")
+    profile, phases = preset.profile()
+    request = preset.plan_request(gait=None, model=model, extrapolate=False).replace(band_window="causal")
+    planned = tr.plan_trajectory(model, profile, 100.0, duration_s=phases["duration_s"], request=request)
+    written = np.loadtxt(out, delimiter=",", skiprows=1)
+    assert np.abs(written[:, 3:] - planned.to_numpy()[:, 3:]).max() <= 1e-6     # the CSV's 6 decimals
+    with pytest.raises(SystemExit) as usage:      # argparse's own refusal: exit 2, one line
+        main(["trajectory", "--speed", "2.2", "--duration", "1", "--rate", "10", "--band-window", "ahead"])
+    lines = [line for line in capsys.readouterr().err.splitlines() if line.strip()]
+    assert usage.value.code == 2 and len(lines) == 1 and lines[0].startswith("gaitdata: error: ")
+    assert "--band-window: invalid choice: 'ahead' (choose from 'centred', 'causal')" in lines[0]
+
+
 def test_trajectory_start_and_stop_distances(capsys, tmp_path):
     out = tmp_path / "walk.csv"
     status, _, err = _run(capsys, "trajectory", "--speed-kmh", "5", "--duration", "8", "--rate", "500",
