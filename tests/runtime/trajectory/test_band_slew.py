@@ -15,18 +15,20 @@ DT = 0.001
 KMH8 = 8 / 3.6
 
 
-def _braking() -> np.ndarray:
-    """0.4 s steady at 8 km/h, then braking at 4 m/s^2 through the default adult's band to standing."""
-    return np.concatenate([np.full(400, KMH8), np.maximum(0.0, KMH8 - 4.0 * DT * np.arange(1, 700))])
+def _history() -> np.ndarray:
+    """1 m/s (far below the band), up at 2 m/s^2 to 8 km/h, 0.4 s there, then braking at 4 m/s^2 to standing, m/s."""
+    rising = np.minimum(KMH8, 1.0 + 2.0 * DT * np.arange(1, 700))
+    return np.concatenate([np.full(200, 1.0), rising, np.full(400, KMH8),
+                           np.maximum(0.0, KMH8 - 4.0 * DT * np.arange(1, 700))])
 
 
 def test_the_offline_read_speed_is_the_controllers_bit_for_bit_read_in_any_chunks(lookup_adult):
-    """Braking through the band: `CausalReadSpeeds` gives the unfiltered controller's read speed exactly, in any chunks.
+    """Up, down through the band: `CausalReadSpeeds` is the unfiltered controller's read speed exactly, in any chunks.
 
     One definition (`BandSlew`) read tick by tick: a copy of the rule, or a state lost between the planner's
     chunks, would differ in the last bits at least.
     """
-    speeds = _braking()
+    speeds = _history()
     band = lookup_adult.info["transition_band_mps"]
     stride_s = 1.0 / lookup_adult.reader().stride_frequency_hz(float(band[1]))
     controller = GaitController(table=lookup_adult, speed_filter_hz=None)
@@ -34,7 +36,7 @@ def test_the_offline_read_speed_is_the_controllers_bit_for_bit_read_in_any_chunk
     online = np.array([controller.update(DT, speed_mps=float(v)).speed_mps for v in speeds[1:]])
     whole = CausalReadSpeeds(band, stride_s, DT).read(speeds)
     chunked = CausalReadSpeeds(band, stride_s, DT)
-    parts = np.concatenate([chunked.read(part) for part in np.split(speeds, [1, 7, 450, 451, 800])])
+    parts = np.concatenate([chunked.read(part) for part in np.split(speeds, [1, 7, 150, 450, 451, 1300, 1301, 1700])])
     assert np.array_equal(whole, parts)
     assert np.array_equal(whole[1:], online)
     assert np.abs(whole - speeds).max() > 0.01      # the slew acted (m/s): the read speed lags the braking
