@@ -211,8 +211,8 @@ def plan_trajectory(model, speed_profile, rate_hz, *, duration_s=None, stream=Fa
         Length, s. Default: the last time of the profile (required for a constant speed).
     request : PlanRequest, optional
         The plan's options (population, gait, body size, model set, extrapolation, method and
-        templates, shoulder rule and factor, start phase or leading leg, cadence and amplitude
-        factors; see `PlanRequest`); default: every default.
+        templates, shoulder rule and factor, start phase or leading leg, cadence and amplitude factors, band
+        window: ``"causal"`` is what `GaitController` does in the walk -> run band; `PlanRequest`); default: all.
     **options
         `PlanRequest`'s fields as keywords (``population="child"``, ``shoulder_factor=0.5``, ...),
         each replacing the request's.
