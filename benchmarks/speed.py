@@ -108,6 +108,11 @@ def setpoint_rows(model, repeat: int) -> list[str]:
                                             SETPOINT_RATE_HZ)),
         "varying": (lambda: trajectory.plan_trajectory(model, varying, SETPOINT_RATE_HZ),
                     lambda: setpoint_floor(model, lambda time: np.interp(time, *varying), n, SETPOINT_RATE_HZ)),
+        # the opt-in approximating shape path (`gaitdata.trajectory.shape_grid`); its grid is built by the
+        # first call and kept: `grid_build_row` says what building it costs
+        "varying, grid": (lambda: trajectory.plan_trajectory(model, varying, SETPOINT_RATE_HZ, shapes="grid"),
+                          lambda: setpoint_floor(model, lambda time: np.interp(time, *varying), n,
+                                                 SETPOINT_RATE_HZ)),
     }
     times = {(case, kind, clock): [] for case in cases for kind in ("planner", "floor") for clock in ("wall", "cpu")}
     for round_number in range(repeat):  # alternately, so that the machine's load affects both alike
@@ -122,7 +127,8 @@ def setpoint_rows(model, repeat: int) -> list[str]:
                 del result
     best = {key: min(values) for key, values in times.items()}
     rows = []
-    for case, label in (("constant", "constant 5 km/h"), ("varying", "varying 1-4.5 m/s walk/run")):
+    for case, label in (("constant", "constant 5 km/h"), ("varying", "varying 1-4.5 m/s walk/run"),
+                        ("varying, grid", "varying, shapes=grid")):
         _, peak = measure(cases[case][0], 1)
         ratio, cpu_ratio = (best[case, "planner", c] / best[case, "floor", c] for c in ("wall", "cpu"))
         # each round's planner / floor CPU time: the two ran next to each other, under about the same load
@@ -133,7 +139,24 @@ def setpoint_rows(model, repeat: int) -> list[str]:
                     f"{best[case, 'planner', 'cpu']:.3f} / {best[case, 'floor', 'cpu']:.3f} s, ratio {cpu_ratio:.2f};"
                     f" per round {statistics.median(paired):.2f} median, {paired[0]:.2f}-{paired[-1]:.2f} over "
                     f"{len(paired)})")
+    rows.append(grid_build_row(model, varying))
     return rows
+
+
+def grid_build_row(model, varying) -> str:
+    """CPU time of building the varying profile's shape grids (the cache emptied first), and their memory."""
+    from gaitdata.trajectory import shape_grid
+
+    request = trajectory.PlanRequest(shapes="grid")
+    stream = trajectory.plan_trajectory(model, varying, SETPOINT_RATE_HZ, stream=True, request=request)
+    shape_grid._grids.clear()
+    cpu = time.process_time()
+    grids = shape_grid.ShapeGrid(stream._evaluator, model, request)
+    seconds = time.process_time() - cpu
+    cells = sum(nodes - 1 for _, _, nodes, _ in grids.grids.values()) * shape_grid.PHASE_CELLS
+    return (f"{'  shape grids of the varying profile (built once, kept)':<58} build CPU {seconds:.3f} s, "
+            f"{grids.memory_bytes / 1e6:.1f} MB ({cells} cells of {shape_grid.SPEED_STEP_MPS:g} m/s x "
+            f"1/{shape_grid.PHASE_CELLS} cycle)")
 
 
 #: What ``import gaitdata`` + ``GaitModel.load()`` costs after numpy, printed by a fresh interpreter: wall and

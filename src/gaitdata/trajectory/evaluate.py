@@ -22,6 +22,7 @@ from .output import ANGLE_COLUMNS, COLUMNS, Cycle, Trajectory
 from .planner import SpeedPlan, plan_speed_grid
 from .profiles import SpeedProfile, as_speed_profile
 from .request import PlanRequest
+from .shape_grid import ShapeGrid, check_shapes, shape_grid_info
 from .transition import RunWeightSchedule
 from .writer import Writable, coefficients_record
 
@@ -283,6 +284,7 @@ class SetpointStream(Writable):
         factor = check_shoulder_factor(request.shoulder_factor)
         shoulder = request.shoulder
         check_shoulder(shoulder)
+        grid = check_shapes(request.shapes, request.method) == "grid"
         self.samples = _sample_count(duration, self.rate_hz)
         self.start_phase, lead = _start_phase(request.start_phase, request.lead)
         self.cadence_factor = _factor(request.cadence_factor, "cadence factor")
@@ -298,6 +300,8 @@ class SetpointStream(Writable):
         self.constant = path_v[0] if np.ptp(path_v) == 0 else None
         self.schedule = RunWeightSchedule(self.speed_plan, self.profile, end_s) if self.constant is None else None
         self._evaluator = PlanEvaluator(self.speed_plan, factor, shoulder)
+        # the one seam of the approximating path: only the shapes of varying chunks are read from grids
+        self._fill = ShapeGrid(self._evaluator, model, request).fill if grid else self._evaluator.fill
         self._model = model
         start, motion_notes = _start_notes(self.profile, self.constant, lead)
         rule = self._evaluator.shoulder_rule
@@ -309,6 +313,8 @@ class SetpointStream(Writable):
         self._complete = False
         if self.cadence_factor != 1.0 or self.amplitude_factor != 1.0:
             self.info.update(cadence_factor=self.cadence_factor, amplitude_factor=self.amplitude_factor)
+        if grid:
+            self.info.update(shape_grid_info())
 
     def __len__(self) -> int:
         """Number of samples."""
@@ -355,7 +361,7 @@ class SetpointStream(Writable):
             if self.cadence_factor != 1.0:
                 stride = stride * self.cadence_factor
             phase_before, stride_before = _integrate_phase(stride, rate, phase_before, stride_before, phase)
-            evaluator.fill(located, phase, block)
+            self._fill(located, phase, block)
             if self.amplitude_factor != 1.0:
                 _scale_about_standing(block, self.amplitude_factor)
             check_setpoints(block)

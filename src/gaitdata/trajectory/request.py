@@ -51,6 +51,9 @@ class PlanRequest:
         The leg that swings first from ``t = 0`` (not with a ``start_phase`` other than 0).
     cadence_factor, amplitude_factor : float
         In (0, 1]: the stride frequency, and the angles about the standing pose, times this.
+    shapes : {"exact", "grid"}
+        How the shapes are evaluated at the samples of a changing speed: exactly (default), or read
+        from (speed, phase) grids sampled once, within 0.05 deg (`gaitdata.trajectory.shape_grid`).
     """
 
     population: str = "adult"
@@ -67,6 +70,7 @@ class PlanRequest:
     lead: str | None = None
     cadence_factor: float = 1.0
     amplitude_factor: float = 1.0
+    shapes: str = "exact"
 
     @classmethod
     def of(cls, request: PlanRequest | None = None, /, **options: Any) -> PlanRequest:
