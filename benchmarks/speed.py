@@ -153,10 +153,10 @@ def grid_build_row(model, varying) -> str:
     cpu = time.process_time()
     grids = shape_grid.ShapeGrid(stream._evaluator, model, request)
     seconds = time.process_time() - cpu
-    cells = sum(nodes - 1 for _, _, nodes, _ in grids.grids.values()) * shape_grid.PHASE_CELLS
+    nodes = ", ".join(f"{gait} {grid.speeds} x {grid.weights}" for gait, grid in grids.grids.items())
     return (f"{'  shape grids of the varying profile (built once, kept)':<58} build CPU {seconds:.3f} s, "
-            f"{grids.memory_bytes / 1e6:.1f} MB ({cells} cells of {shape_grid.SPEED_STEP_MPS:g} m/s x "
-            f"1/{shape_grid.PHASE_CELLS} cycle)")
+            f"{grids.memory_bytes / 1e6:.1f} MB (speed x run-weight nodes: {nodes}; "
+            f"{shape_grid.SPEED_STEP_MPS:g} m/s x 1/{shape_grid.PHASE_CELLS} cycle)")
 
 
 #: What ``import gaitdata`` + ``GaitModel.load()`` costs after numpy, printed by a fresh interpreter: wall and

@@ -15,7 +15,7 @@ __all__ = ["add_speed", "add_body_size", "add_size", "add_coefficient_file", "ad
 #: `PlanRequest` fields that every command with `add_body_size` has, and those some commands add
 #: (taken when the command has them and they were given).
 _BODY_FIELDS = ("population", "gait", "height_cm", "leg_length_m", "model_set", "extrapolate")
-_OPTIONAL_FIELDS = ("shoulder_factor", "shoulder", "method")
+_OPTIONAL_FIELDS = ("shoulder_factor", "shoulder", "method", "shapes")
 
 
 def add_speed(parser: argparse.ArgumentParser, *, required: bool = True, standing: bool = False):

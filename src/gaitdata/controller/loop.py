@@ -580,9 +580,10 @@ def _controller_request(request, options: dict) -> PlanRequest:
     """The controller's `PlanRequest`; refuse what a controller that follows the carrier cannot do."""
     request = PlanRequest.of(request, **options)
     unsupported = [name for name, default in (("lead", None), ("cadence_factor", 1.0), ("amplitude_factor", 1.0),
-                                              ("templates", None))
+                                              ("templates", None), ("shapes", "exact"))
                    if getattr(request, name) != default]
     if unsupported:
         raise InputValueError(f"GaitController takes no {', '.join(unsupported)} (it follows the carrier from its "
-                              "start phase, with the planner's cadence and amplitude and the file's templates)")
+                              "start phase, with the planner's cadence and amplitude, the file's templates and its "
+                              "own table of the exact shapes)")
     return request

@@ -147,7 +147,7 @@ def table_request(request: PlanRequest | None, options: dict, *, what: str = "a 
     """
     request = PlanRequest.of(request, **options)
     defaults = PlanRequest()
-    unused = [name for name in ("start_phase", "lead", "cadence_factor", "amplitude_factor", "templates")
+    unused = [name for name in ("start_phase", "lead", "cadence_factor", "amplitude_factor", "templates", "shapes")
               if getattr(request, name) != getattr(defaults, name)]
     if unused:
         raise InputValueError(f"{what} takes no {', '.join(unused)} (it samples the model's own gait, with the "

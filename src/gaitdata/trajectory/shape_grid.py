@@ -34,6 +34,7 @@ from __future__ import annotations
 
 import hashlib
 from collections import OrderedDict
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -55,18 +56,26 @@ TOLERANCE_DEG = 0.05
 SPEED_STEP_MPS = 0.01
 #: Cells of the cycle per grid speed (cubic Hermite in phase in each).
 PHASE_CELLS = 64
+#: Run-weight nodes of the band's grid (0 to 1; bilinear in speed and run weight between them).
+BAND_WEIGHTS = 33
+#: How far beyond the band the band's grid reaches, m/s: the look-ahead window mixes the gaits there too
+#: (a speed changing by up to about 0.7 m/s^2 over half a stride); samples beyond it are evaluated exactly.
+BAND_MARGIN_MPS = 0.25
 #: How many grids (one per model, options and speed grid) are kept for later plans.
 CACHE_SIZE = 4
 #: Half the span of the central difference that gives a node's slope in phase, cycles.
 _SLOPE_STEP_CYCLES = 1e-6
+#: Samples read from a grid at a time: the look-ups (12 numbers a sample) stay in the processor's cache.
+_READ_SAMPLES = 1 << 14
+GAIT_DTYPE = np.float64
 #: Samples evaluated at a time while a grid is built (a few MB of the evaluator's workspace).
 _BUILD_SAMPLES = 1 << 16
 #: The grid's three curves: (row sampled at phase p, (row at p, row at p + 0.5)) of a (9, n) block.
 _CURVES = tuple((COLUMNS.index(right), (COLUMNS.index(right), COLUMNS.index(left)))
                 for right, left in (("hip_right_deg", "hip_left_deg"), ("knee_right_deg", "knee_left_deg"),
                                     ("shoulder_left_deg", "shoulder_right_deg")))
-#: Stored numbers per cell: three curves' cubic coefficients (a, b, c, d), then their steps to the next speed.
-_CELL_FLOATS = 2 * len(_CURVES) * 4
+#: Numbers per corner of a cell: the three curves' cubic coefficients (a, b, c, d).
+_CURVE_FLOATS = len(_CURVES) * 4
 
 _grids: OrderedDict = OrderedDict()
 
@@ -107,7 +116,8 @@ class ShapeGrid:
     Attributes
     ----------
     grids : dict
-        Gait (None for a one-gait plan) -> (lowest speed m/s, speed step m/s, speed nodes, (cells, 24) table).
+        Gait -> `Grid`: ``"walk"``, ``"run"`` and ``"band"`` (both gaits, by run weight) of a two-gait
+        plan, ``None`` of a one-gait plan.
     memory_bytes : int
         The tables' size, bytes.
     """
@@ -126,8 +136,8 @@ class ShapeGrid:
             while len(_grids) > CACHE_SIZE:
                 _grids.popitem(last=False)
         _grids.move_to_end(key)
-        self.grids = grids = entry[2]
-        self.memory_bytes = sum(table.nbytes for *_, table in grids.values())
+        self.grids = entry[2]
+        self.memory_bytes = sum(grid.table.nbytes for grid in self.grids.values())
         self._two_gaits = len(plan.gaits) > 1
 
     def fill(self, located: SpeedIndex, phase: np.ndarray, block: np.ndarray) -> None:
@@ -142,61 +152,177 @@ class ShapeGrid:
         cuts = np.flatnonzero(kind[1:] != kind[:-1]) + 1
         for begin, end in zip(np.concatenate([[0], cuts]), np.concatenate([cuts, [n]])):
             part = slice(int(begin), int(end))
-            if kind[begin] == _EXACT:
+            gait = _KINDS[int(kind[begin])] if self._two_gaits else None
+            if gait == "exact":
                 self.exact.fill(SpeedIndex(np.broadcast_to(located.index, (n,))[part],
                                            np.broadcast_to(located.weight, (n,))[part], run_weight[part], False,
                                            speeds[part]), phase[part], block[:, part])
             else:
-                _read(self.grids[_GAIT_OF_KIND[kind[begin]] if self._two_gaits else None], speeds[part],
-                      phase[part], block[:, part])
+                self.grids[gait].read(speeds[part], run_weight[part], phase[part], block[:, part])
 
     def _kinds(self, speeds: np.ndarray, run_weight: np.ndarray) -> np.ndarray:
-        """Per sample: 0 walking grid, 2 running grid (or the one gait's), 1 exact (both gaits, or off the grid)."""
+        """Per sample, the code in `_KINDS` of what gives its angles (a one-gait plan: 0, or 3 off its grid)."""
         if self._two_gaits:
             kind = (run_weight > 0.0).astype(np.int8) + (run_weight >= 1.0)
         else:
             kind = np.zeros(speeds.shape, dtype=np.int8)
-        for code, gait in ((0, "walk"), (2, "run")) if self._two_gaits else ((0, None),):
-            low, step, nodes, _ = self.grids[gait]
-            outside = (speeds < low) | (speeds > low + step * (nodes - 1))
-            kind[outside & (kind == code)] = _EXACT
+        for code, gait in enumerate(_KINDS[:3]) if self._two_gaits else ((0, None),):
+            grid = self.grids.get(gait)
+            if grid is None:   # a plan whose speeds never reach this gait's side of the band
+                kind[kind == code] = _EXACT
+            else:
+                kind[((speeds < grid.low_mps) | (speeds > grid.high_mps)) & (kind == code)] = _EXACT
         return kind
 
 
-_EXACT = 1
-_GAIT_OF_KIND = {0: "walk", 2: "run"}
+#: What gives a sample's angles, by code: the walking grid, the band's (0 < run weight < 1), running's, exact.
+_KINDS = ("walk", "band", "run", "exact")
+_EXACT = _KINDS.index("exact")
+
+
+@dataclass(frozen=True)
+class Grid:
+    """One grid of the three curves: nodes in speed (and run weight), `PHASE_CELLS` cubic cells in phase.
+
+    Attributes
+    ----------
+    low_mps, step_mps : float
+        The first speed node and the spacing, m/s.
+    speeds : int
+        Speed nodes.
+    weights : int
+        Run-weight nodes from 0 to 1 (1: one gait, no run-weight axis).
+    table : ndarray, shape (12, speeds x weights x PHASE_CELLS)
+        Per node (speed, run weight, phase cell) the three curves' cubic coefficients (a, b, c, d) in
+        the cell: linear in speed between nodes (bilinear in speed and run weight in the band).
+    """
+
+    low_mps: float
+    step_mps: float
+    speeds: int
+    weights: int
+    table: np.ndarray
+
+    @property
+    def high_mps(self) -> float:
+        """The last speed node, m/s."""
+        return self.low_mps + self.step_mps * (self.speeds - 1)
+
+    def read(self, speeds: np.ndarray, run_weight: np.ndarray, phase: np.ndarray, block: np.ndarray) -> None:
+        """The six angle rows of ``block`` at ``speeds`` (m/s), run weights and right-leg ``phase`` (cycles).
+
+        In parts of `_READ_SAMPLES`, whose look-ups and coefficients stay in the processor's cache.
+        """
+        for begin in range(0, phase.size, _READ_SAMPLES):
+            part = slice(begin, min(begin + _READ_SAMPLES, phase.size))
+            self._read(speeds[part], run_weight[part], phase[part], block[:, part])
+
+    def _read(self, speeds: np.ndarray, run_weight: np.ndarray, phase: np.ndarray, block: np.ndarray) -> None:
+        fraction, node = _fractions(speeds, self.low_mps, self.step_mps, self.speeds)
+        if self.weights > 1:
+            run_fraction, run_node = _fractions(run_weight, 0.0, 1.0 / (self.weights - 1), self.weights)
+            node *= self.weights
+            node += run_node
+        node *= PHASE_CELLS
+        cell = phase - np.floor(phase)
+        cell *= PHASE_CELLS
+        index = cell.astype(np.intp)
+        np.minimum(index, PHASE_CELLS - 1, out=index)
+        cell -= index          # the position in the cell; the left leg's, half a cycle on, is the same
+        for side in (0, 1):
+            if side:           # half a cycle on: the cell PHASE_CELLS / 2 further round the cycle
+                index += PHASE_CELLS // 2
+                index %= PHASE_CELLS
+            at = index + node
+            if self.weights > 1:
+                coefficients = self._bilinear(at, fraction, run_fraction)
+            else:              # linear in speed: low + fraction (high - low)
+                coefficients = self.table.take(at, axis=1, mode="clip")
+                at += self.weights * PHASE_CELLS
+                high = self.table.take(at, axis=1, mode="clip")
+                high -= coefficients
+                high *= fraction
+                coefficients += high
+            for curve, (_, targets) in enumerate(_CURVES):
+                a, b, c, d = coefficients[4 * curve:4 * curve + 4]
+                value = np.multiply(d, cell, out=block[targets[side]])
+                value += c
+                value *= cell
+                value += b
+                value *= cell
+                value += a
+
+    def _bilinear(self, at: np.ndarray, fraction: np.ndarray, run_fraction: np.ndarray) -> np.ndarray:
+        """(12, n) coefficients bilinear in speed and run weight from the four nodes about each sample."""
+        n = at.size
+        coefficients, term = np.empty((_CURVE_FLOATS, n)), np.empty((_CURVE_FLOATS, n))
+        corner = np.empty((_CURVE_FLOATS, n), dtype=self.table.dtype)
+        speed_low, weight_low = 1.0 - fraction, 1.0 - run_fraction
+        to_next_speed = self.weights * PHASE_CELLS
+        corners = ((0, speed_low * weight_low), (PHASE_CELLS, speed_low * run_fraction),
+                   (to_next_speed, fraction * weight_low), (to_next_speed + PHASE_CELLS, fraction * run_fraction))
+        for k, (step, share) in enumerate(corners):
+            self.table.take(at + step if step else at, axis=1, mode="clip", out=corner)
+            np.multiply(corner, share, out=term if k else coefficients)
+            if k:
+                coefficients += term
+        return coefficients
+
+
+def _fractions(values: np.ndarray, low: float, step: float, nodes: int) -> tuple[np.ndarray, np.ndarray]:
+    """Each value's interval (0 .. nodes - 2) of the uniform nodes ``low + k step`` and its fraction in it."""
+    position = np.subtract(values, low)
+    position *= 1.0 / step
+    node = position.astype(np.intp)
+    np.clip(node, 0, nodes - 2, out=node)
+    position -= node
+    return position, node
 
 
 def _speed_ranges(evaluator: PlanEvaluator) -> dict:
-    """Gait -> (lowest, highest) speed its grid covers, m/s: each gait up to the far end of the band."""
+    """Gait -> (lowest, highest) speed its grid covers, m/s: each gait to the far end of the band, the band's about it."""
     plan = evaluator.plan
     low, high = float(plan.grid_mps[0]), float(plan.grid_mps[-1])
     band = plan.transition_mps
     if len(plan.gaits) == 1 or band is None:
         return {None: (low, high)}
-    ranges = {"walk": (low, min(high, float(band[1]))), "run": (max(low, float(band[0])), high)}
+    ranges = {"walk": (low, min(high, float(band[1]))), "run": (max(low, float(band[0])), high),
+              "band": (max(low, float(band[0]) - BAND_MARGIN_MPS), min(high, float(band[1]) + BAND_MARGIN_MPS))}
     return {gait: (lo, hi) for gait, (lo, hi) in ranges.items() if hi > lo}
 
 
 def _build(evaluator: PlanEvaluator) -> dict:
-    """Gait -> (lowest speed m/s, speed step m/s, speed nodes, table (cells, 24)) of each gait's grid."""
+    """Gait -> `Grid` of each gait (and of the band) the plan reaches."""
     grids = {}
     for gait, (low, high) in _speed_ranges(evaluator).items():
         nodes = max(2, int(np.ceil((high - low) / SPEED_STEP_MPS)) + 1)
         speeds = np.linspace(low, high, nodes)
-        step = (high - low) / (nodes - 1) if high > low else 1.0
-        values, slopes = _sample(evaluator, gait, speeds)
-        grids[gait] = (low, step, nodes, _table(values, slopes))
+        weights = BAND_WEIGHTS if gait == "band" else 1
+        if gait is None:
+            run_weight = None
+        elif weights > 1:
+            speeds, run_weight = (grid.ravel() for grid in np.meshgrid(speeds, np.linspace(0.0, 1.0, weights),
+                                                                       indexing="ij"))
+        else:
+            run_weight = np.full(nodes, 0.0 if gait == "walk" else 1.0)
+        values, slopes = _sample(evaluator, speeds, run_weight)
+        # the band's grid in single precision (its 4 x 10^-6 deg rounding is far below the tolerance): half the memory
+        table = _table(values, slopes, np.float32 if weights > 1 else GAIT_DTYPE)
+        grids[gait] = Grid(low, (high - low) / (nodes - 1), nodes, weights, table)
     return grids
 
 
-def _sample(evaluator: PlanEvaluator, gait, speeds: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The three curves' values (deg) and slopes in phase (deg/cycle) at (speeds, cell starts): (3, S, C) each."""
+def _sample(evaluator: PlanEvaluator, speeds: np.ndarray, run_weight) -> tuple[np.ndarray, np.ndarray]:
+    """The three curves' values (deg) and slopes in phase (deg/cycle) at the points' cell starts: (3, P, C) each.
+
+    ``speeds`` (m/s) and ``run_weight`` (or None: the plan's own) are the (P,) points.
+    """
     phases = np.arange(PHASE_CELLS) / PHASE_CELLS
     offsets = np.array([-_SLOPE_STEP_CYCLES, 0.0, _SLOPE_STEP_CYCLES])
-    speed = np.repeat(speeds, offsets.size * PHASE_CELLS)
+    repeat = offsets.size * PHASE_CELLS
+    speed = np.repeat(speeds, repeat)
+    weight = None if run_weight is None else np.repeat(run_weight, repeat)
     phase = np.tile((phases[:, None] + offsets).ravel(), speeds.size)
-    weight = None if gait is None else np.full(speed.size, 0.0 if gait == "walk" else 1.0)
     block = np.empty((len(COLUMNS), speed.size))
     for begin in range(0, speed.size, _BUILD_SAMPLES):
         rows = slice(begin, min(begin + _BUILD_SAMPLES, speed.size))
@@ -206,45 +332,9 @@ def _sample(evaluator: PlanEvaluator, gait, speeds: np.ndarray) -> tuple[np.ndar
     return curves[..., 1], (curves[..., 2] - curves[..., 0]) / (2.0 * _SLOPE_STEP_CYCLES)
 
 
-def _table(values: np.ndarray, slopes: np.ndarray) -> np.ndarray:
-    """(S - 1) * C rows of 24: per cell the curves' cubic coefficients at a speed node, then the steps to the next."""
+def _table(values: np.ndarray, slopes: np.ndarray, dtype) -> np.ndarray:
+    """`Grid.table` from the curves' values and slopes (3, P, C) at the P nodes in speed (and run weight)."""
     closed = [np.concatenate([array, array[..., :1]], axis=-1) for array in (values, slopes)]  # periodic
     c1, c2, c3 = cubic_coefficients(closed[0], closed[1], np.full(PHASE_CELLS, 1.0 / PHASE_CELLS))
-    coefficients = np.stack([values, c1, c2, c3], axis=-1)           # (3, S, C, 4)
-    coefficients = coefficients.transpose(1, 2, 0, 3).reshape(values.shape[1], PHASE_CELLS, -1)  # (S, C, 12)
-    table = np.concatenate([coefficients[:-1], coefficients[1:] - coefficients[:-1]], axis=-1)
-    return np.ascontiguousarray(table.reshape(-1, _CELL_FLOATS))
-
-
-def _read(grid: tuple, speeds: np.ndarray, phase: np.ndarray, block: np.ndarray) -> None:
-    """The six angle rows of ``block`` from one gait's grid at ``speeds`` (m/s) and right-leg ``phase`` (cycles)."""
-    low, step, nodes, table = grid
-    position = np.subtract(speeds, low)
-    position *= 1.0 / step
-    node = position.astype(np.intp)
-    np.clip(node, 0, nodes - 2, out=node)
-    position -= node
-    weight = position[:, None]
-    node *= PHASE_CELLS
-    half = _CELL_FLOATS // 2
-    for side in (0, 1):
-        cell = np.add(phase, 0.5 * side)
-        cell -= np.floor(cell)
-        cell *= PHASE_CELLS
-        index = cell.astype(np.intp)
-        np.minimum(index, PHASE_CELLS - 1, out=index)
-        cell -= index
-        index += node
-        rows = table.take(index, axis=0)
-        coefficients = rows[:, half:] * weight
-        coefficients += rows[:, :half]
-        c = coefficients.reshape(-1, len(_CURVES), 4)
-        tau = cell[:, None]
-        value = c[:, :, 3] * tau
-        value += c[:, :, 2]
-        value *= tau
-        value += c[:, :, 1]
-        value *= tau
-        value += c[:, :, 0]
-        for k, (_, targets) in enumerate(_CURVES):
-            block[targets[side]] = value[:, k]
+    coefficients = np.stack([values, c1, c2, c3], axis=-1)           # (3, P, C, 4)
+    return np.ascontiguousarray(np.moveaxis(coefficients, (0, 3), (0, 1)).reshape(_CURVE_FLOATS, -1), dtype=dtype)
