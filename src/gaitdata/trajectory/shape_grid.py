@@ -1,33 +1,43 @@
 """The planner's approximating shape path: joint angles read from (speed, phase) grids (`ShapeGrid`).
 
 ``plan_trajectory(..., shapes="grid")`` (`PlanRequest.shapes`) plans as the default exact path does
-(the same speed grid, run weight through the walk -> run band, stride frequency and phase integration,
-start and stop shaping, limits, cadence and amplitude factors, checks) and replaces only the
-evaluation of the model's shapes at each sample of a varying-speed chunk:
+(the same speed grid, run weight through the walk -> run band and its look-ahead window, stride
+frequency and phase integration, start and stop shaping, limits, cadence and amplitude factors,
+checks) and replaces only the evaluation of the model's shapes at the samples of a varying-speed
+chunk. Each gait's right hip, right knee and left shoulder (the left leg and the right shoulder are
+the same curves half a cycle on) are sampled once, by the exact evaluator itself (`PlanEvaluator`:
+the same plan, shoulder rule and factor), at nodes ``SPEED_STEP_MPS`` apart in speed and at the
+starts of `PHASE_CELLS` cells of the cycle, with each value's slope in phase (a central difference
+over 1e-6 cycles). A sample's angle is then the cubic Hermite in phase of its cell
+(`hermite.cubic_coefficients`: C1 in phase), linear in speed between the two nodes about it:
 
-- each gait's right hip, right knee and left shoulder (the left leg and the right shoulder are the
-  same curves half a cycle on) are sampled once on a grid of ``SPEED_STEP_MPS`` in speed by
-  ``PHASE_CELLS`` cells of the cycle, by the exact evaluator itself (`PlanEvaluator`, the same
-  plan, shoulder rule and factor), with each value's slope in phase (a central difference over
-  ``1e-6`` cycles);
-- a sample's angle is the cubic Hermite in phase of its cell (`hermite.cubic_coefficients` of the two
-  nodes' values and slopes), linear in speed between the two speed nodes around it: one look-up of
-  24 stored numbers (three joints' four coefficients and their steps to the next speed) per leg;
-- samples where both gaits have weight (``0 < run weight < 1``: inside the band and the look-ahead
-  window about it), or outside a gait grid's speeds, are evaluated exactly, as are constant-speed
-  chunks (whose exact kernel is one periodic cubic per cycle already): the grid never blends two
-  gaits, so the band's mix of control points is the planner's own.
+- walking (run weight 0) and running (run weight 1) each from their own grid, up to the far end of
+  the band;
+- inside the band and its look-ahead window (0 < run weight < 1) from a grid of the blend itself,
+  also over `BAND_WEIGHTS` run weights (bilinear in speed and run weight): the band's mix of control
+  points is the planner's own, sampled, not a mix of the two gaits' angles (which would move the
+  extrema in time differently);
+- exactly where a grid does not reach (a band crossing faster than about 0.7 m/s^2 beyond
+  ``BAND_MARGIN_MPS``) and in constant-speed chunks (whose exact kernel is one periodic cubic per
+  cycle already: a constant speed plans the same bits either way).
 
-Error: at most `TOLERANCE_DEG` (0.05 deg) against the exact path on every joint, asserted in
-``tests/runtime/trajectory/test_shape_grid.py`` (a 1 -> 4.5 m/s walk/run profile through the band,
-a start from standing and a stop, a 1.154 m child and a 1.80 m adult, the data and the paper's
-shoulder rule) and printed by ``benchmarks/varying_routes.py``. Memory: 24 floats per grid cell,
-about 6 MB for the adult's 0 - 4.5 m/s (`ShapeGrid.memory_bytes`). The grids of the last
-`CACHE_SIZE` (model, options, speed grid) are kept, so a second plan of the same request reads
-them without building (building costs about the exact path's time for ``3 x cells`` samples).
+Error against the exact path: at most `TOLERANCE_DEG` (0.05 deg) on every joint, asserted in
+``tests/runtime/trajectory/test_shape_grid.py`` (from standing through the band to the top of the
+running domain, back and to a stop: the default adult, the 1.154 m child, a 1.80 m adult, the
+paper's shoulder rule with scaled arm, cadence and amplitude; largest 0.014 deg) and printed by
+``benchmarks/varying_routes.py`` (the 1 - 4.5 m/s profile: 0.008 deg). The angular velocity stays
+continuous; the acceleration (second differences at 1 kHz) steps at the cells and, in the band, at
+the run-weight nodes: on that profile within 600 deg/s^2 of the exact path's outside the band and
+1,200 deg/s^2 inside it (peaks 7,000 - 21,000 deg/s^2).
 
-Only the template method is gridded: the smootherstep and linear methods have corners (linear) or
-are cheap already, and are refused with ``shapes="grid"`` (`check_shapes`).
+Cost: the adult's 0 - 4.5 m/s grids hold 9.6 MB (walk 223 and run 244 speed nodes in double
+precision, the band's 66 x 33 in single precision; `ShapeGrid.memory_bytes`) and take about 0.5 s of
+CPU to build (``benchmarks/speed.py`` prints both); the grids of the last `CACHE_SIZE` (model,
+options, speed grid) are kept, so the next plan of the same request reads them without building.
+
+Only the template method is gridded: a smootherstep or linear plan with ``shapes="grid"`` is refused
+(`check_shapes`); the controller and its table (which read their own table of the exact shapes)
+refuse it too.
 """
 
 from __future__ import annotations
@@ -67,7 +77,6 @@ CACHE_SIZE = 4
 _SLOPE_STEP_CYCLES = 1e-6
 #: Samples read from a grid at a time: the look-ups (12 numbers a sample) stay in the processor's cache.
 _READ_SAMPLES = 1 << 14
-GAIT_DTYPE = np.float64
 #: Samples evaluated at a time while a grid is built (a few MB of the evaluator's workspace).
 _BUILD_SAMPLES = 1 << 16
 #: The grid's three curves: (row sampled at phase p, (row at p, row at p + 0.5)) of a (9, n) block.
@@ -182,7 +191,7 @@ _EXACT = _KINDS.index("exact")
 
 @dataclass(frozen=True)
 class Grid:
-    """One grid of the three curves: nodes in speed (and run weight), `PHASE_CELLS` cubic cells in phase.
+    """One grid of the three curves: nodes in speed (and run weight) and `PHASE_CELLS` cells of the cycle.
 
     Attributes
     ----------
@@ -193,8 +202,9 @@ class Grid:
     weights : int
         Run-weight nodes from 0 to 1 (1: one gait, no run-weight axis).
     table : ndarray, shape (12, speeds x weights x PHASE_CELLS)
-        Per node (speed, run weight, phase cell) the three curves' cubic coefficients (a, b, c, d) in
-        the cell: linear in speed between nodes (bilinear in speed and run weight in the band).
+        Per node (speed, run weight, phase cell) the three curves' cubic Hermite coefficients in the
+        cell (a + b tau + c tau^2 + d tau^3, tau the position in the cell, 0 - 1): linear in speed between
+        nodes (bilinear in speed and run weight in the band).
     """
 
     low_mps: float
@@ -223,22 +233,24 @@ class Grid:
             run_fraction, run_node = _fractions(run_weight, 0.0, 1.0 / (self.weights - 1), self.weights)
             node *= self.weights
             node += run_node
-        node *= PHASE_CELLS
+        cells = PHASE_CELLS
+        node *= cells
         cell = phase - np.floor(phase)
-        cell *= PHASE_CELLS
+        cell *= cells
         index = cell.astype(np.intp)
-        np.minimum(index, PHASE_CELLS - 1, out=index)
+        np.minimum(index, cells - 1, out=index)
         cell -= index          # the position in the cell; the left leg's, half a cycle on, is the same
         for side in (0, 1):
-            if side:           # half a cycle on: the cell PHASE_CELLS / 2 further round the cycle
-                index += PHASE_CELLS // 2
-                index %= PHASE_CELLS
+            if side:           # half a cycle on: the cell cells / 2 further round the cycle
+                index += cells // 2
+                index %= cells
             at = index + node
+            # every index lies in the table (nodes clipped to the last interval, cells below ``cells``): no check
             if self.weights > 1:
                 coefficients = self._bilinear(at, fraction, run_fraction)
             else:              # linear in speed: low + fraction (high - low)
                 coefficients = self.table.take(at, axis=1, mode="clip")
-                at += self.weights * PHASE_CELLS
+                at += cells
                 high = self.table.take(at, axis=1, mode="clip")
                 high -= coefficients
                 high *= fraction
@@ -254,9 +266,9 @@ class Grid:
 
     def _bilinear(self, at: np.ndarray, fraction: np.ndarray, run_fraction: np.ndarray) -> np.ndarray:
         """(12, n) coefficients bilinear in speed and run weight from the four nodes about each sample."""
-        n = at.size
-        coefficients, term = np.empty((_CURVE_FLOATS, n)), np.empty((_CURVE_FLOATS, n))
-        corner = np.empty((_CURVE_FLOATS, n), dtype=self.table.dtype)
+        shape = (self.table.shape[0], at.size)
+        coefficients, term = np.empty(shape), np.empty(shape)
+        corner = np.empty(shape, dtype=self.table.dtype)
         speed_low, weight_low = 1.0 - fraction, 1.0 - run_fraction
         to_next_speed = self.weights * PHASE_CELLS
         corners = ((0, speed_low * weight_low), (PHASE_CELLS, speed_low * run_fraction),
@@ -280,7 +292,7 @@ def _fractions(values: np.ndarray, low: float, step: float, nodes: int) -> tuple
 
 
 def _speed_ranges(evaluator: PlanEvaluator) -> dict:
-    """Gait -> (lowest, highest) speed its grid covers, m/s: each gait to the far end of the band, the band's about it."""
+    """Gait -> (lowest, highest) speed its grid covers, m/s: each gait to the band's far end, the band's about it."""
     plan = evaluator.plan
     low, high = float(plan.grid_mps[0]), float(plan.grid_mps[-1])
     band = plan.transition_mps
@@ -306,19 +318,19 @@ def _build(evaluator: PlanEvaluator) -> dict:
         else:
             run_weight = np.full(nodes, 0.0 if gait == "walk" else 1.0)
         values, slopes = _sample(evaluator, speeds, run_weight)
-        # the band's grid in single precision (its 4 x 10^-6 deg rounding is far below the tolerance): half the memory
-        table = _table(values, slopes, np.float32 if weights > 1 else GAIT_DTYPE)
+        # the band's grid in single precision (its 4e-6 deg rounding is far below the tolerance): half the memory
+        table = _table(values, slopes, np.float32 if weights > 1 else np.float64)
         grids[gait] = Grid(low, (high - low) / (nodes - 1), nodes, weights, table)
     return grids
 
 
 def _sample(evaluator: PlanEvaluator, speeds: np.ndarray, run_weight) -> tuple[np.ndarray, np.ndarray]:
-    """The three curves' values (deg) and slopes in phase (deg/cycle) at the points' cell starts: (3, P, C) each.
+    """The three curves' values (deg) and slopes in phase (deg/cycle) at the cell starts: (3, P, PHASE_CELLS) each.
 
     ``speeds`` (m/s) and ``run_weight`` (or None: the plan's own) are the (P,) points.
     """
     phases = np.arange(PHASE_CELLS) / PHASE_CELLS
-    offsets = np.array([-_SLOPE_STEP_CYCLES, 0.0, _SLOPE_STEP_CYCLES])
+    offsets = np.array([0.0, -_SLOPE_STEP_CYCLES, _SLOPE_STEP_CYCLES])
     repeat = offsets.size * PHASE_CELLS
     speed = np.repeat(speeds, repeat)
     weight = None if run_weight is None else np.repeat(run_weight, repeat)
@@ -329,11 +341,11 @@ def _sample(evaluator: PlanEvaluator, speeds: np.ndarray, run_weight) -> tuple[n
         located = evaluator.locate(speed[rows], None if weight is None else weight[rows])
         evaluator.fill(located, phase[rows], block[:, rows])
     curves = block[[row for row, _ in _CURVES]].reshape(len(_CURVES), speeds.size, PHASE_CELLS, offsets.size)
-    return curves[..., 1], (curves[..., 2] - curves[..., 0]) / (2.0 * _SLOPE_STEP_CYCLES)
+    return curves[..., 0], (curves[..., 2] - curves[..., 1]) / (2.0 * _SLOPE_STEP_CYCLES)
 
 
 def _table(values: np.ndarray, slopes: np.ndarray, dtype) -> np.ndarray:
-    """`Grid.table` from the curves' values and slopes (3, P, C) at the P nodes in speed (and run weight)."""
+    """`Grid.table` from the curves' values and slopes (3, P, PHASE_CELLS) at the P nodes in speed (and run weight)."""
     closed = [np.concatenate([array, array[..., :1]], axis=-1) for array in (values, slopes)]  # periodic
     c1, c2, c3 = cubic_coefficients(closed[0], closed[1], np.full(PHASE_CELLS, 1.0 / PHASE_CELLS))
     coefficients = np.stack([values, c1, c2, c3], axis=-1)           # (3, P, C, 4)
