@@ -7,6 +7,9 @@ angles, alternately, best CPU time (`time.process_time`) of ``--repeat`` rounds:
 
 - the floor: six fixed 101-point templates interpolated at the phase (no speed-dependent shape);
 - the planner: `plan_trajectory`, every sample's shape evaluated exactly at its speed;
+- the grid planner: ``plan_trajectory(..., shapes="grid")`` (`gaitdata.trajectory.shape_grid`): the planner with
+  the shapes read from (speed, phase) grids sampled once (built by a first call, not timed; its build CPU time
+  and memory are printed), and its largest difference from the planner's angles;
 - the table route: the phase as the floor's, the angles read from the controller's `LookupTable`
   (`LookupTable.angles_of`, bicubic in speed and phase, within the table's `max_error_deg` of the planner),
   i.e. what an approximating planner that samples the model once would at least pay;
@@ -15,7 +18,8 @@ angles, alternately, best CPU time (`time.process_time`) of ``--repeat`` rounds:
   error against `plan_angles` at 20,000 random points is printed beside it.
 
 Neither route is the planner's output (no look-ahead window through the walk -> run band, no start or
-stop shaping): they bound from below what a planner reading a sampled model would cost.
+stop shaping): they bound from below what a planner reading a sampled model would cost. The grid planner is
+the planner (window, shaping, checks) with only the shape evaluation approximated.
 """
 
 from __future__ import annotations
@@ -29,7 +33,8 @@ from speed import setpoint_floor
 from gaitdata import GaitModel, trajectory
 from gaitdata.controller import build_table
 from gaitdata.exports.table import max_error_deg
-from gaitdata.trajectory import plan_angles
+from gaitdata.trajectory import plan_angles, shape_grid
+from gaitdata.trajectory.output import ANGLE_COLUMNS
 
 RATE_HZ = 1000.0
 
@@ -60,8 +65,14 @@ def main() -> None:
         phase = np.cumsum(np.interp(speed, plan.grid_mps, plan.stride_frequency_hz) / RATE_HZ)
         return bilinear(speed, phase - np.floor(phase))
 
+    shape_grid._grids.clear()
+    build = time.process_time()
+    trajectory.plan_trajectory(model, varying, RATE_HZ, shapes="grid", stream=True)   # builds the grids
+    build = time.process_time() - build
+    grids = next(iter(shape_grid._grids.values()))[2]
     routes = {"floor": lambda: setpoint_floor(model, lambda t: np.interp(t, *varying), n, RATE_HZ),
               "planner": lambda: trajectory.plan_trajectory(model, varying, RATE_HZ),
+              "grid planner": lambda: trajectory.plan_trajectory(model, varying, RATE_HZ, shapes="grid"),
               "table route": table_route, "bilinear route": bilinear_route}
     cpu = {name: [] for name in routes}
     for round_number in range(args.repeat):
@@ -75,6 +86,12 @@ def main() -> None:
     for name, seconds in best.items():
         print(f"  {name:14s} {seconds:.3f} s  {seconds / best['floor']:.2f}x the floor")
     print(f"  the table's max_error_deg against the planner: {max_error_deg(table):.3f} deg")
+    exact, gridded = routes["planner"](), routes["grid planner"]()
+    error = max(float(np.abs(gridded[name] - exact[name]).max()) for name in ANGLE_COLUMNS)
+    memory = sum(grid.table.nbytes for grid in grids.values()) / 1e6
+    print(f"  the grid planner against the planner: {error:.4f} deg (tolerance {shape_grid.TOLERANCE_DEG:g}); its "
+          f"grids {memory:.1f} MB, built in {build:.3f} s CPU")
+    del exact, gridded
     rng = np.random.default_rng(0)
     speeds, phases = rng.uniform(0.0, 4.5, 20_000), rng.uniform(0.0, 1.0, 20_000)
     exact = plan_angles(table.plan, phases, speeds)
