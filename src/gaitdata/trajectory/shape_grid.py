@@ -52,7 +52,7 @@ from .._checks import check_choice
 from ..errors import InputValueError
 from .hermite import cubic_coefficients
 from .kernels import PlanEvaluator
-from .layout import SpeedIndex
+from .layout import SpeedIndex, Workspace
 from .output import COLUMNS
 
 __all__ = ["SHAPES", "TOLERANCE_DEG", "SPEED_STEP_MPS", "PHASE_CELLS", "CACHE_SIZE", "check_shapes", "ShapeGrid",
@@ -148,6 +148,7 @@ class ShapeGrid:
         self.grids = entry[2]
         self.memory_bytes = sum(grid.table.nbytes for grid in self.grids.values())
         self._two_gaits = len(plan.gaits) > 1
+        self._work = Workspace()   # this plan's own: grids are shared, their reads' arrays are not
 
     def fill(self, located: SpeedIndex, phase: np.ndarray, block: np.ndarray) -> None:
         """Write the angle rows of ``block`` (9, n) for right-leg phases ``phase`` (cycles), as `PlanEvaluator.fill`."""
@@ -167,7 +168,7 @@ class ShapeGrid:
                                            np.broadcast_to(located.weight, (n,))[part], run_weight[part], False,
                                            speeds[part]), phase[part], block[:, part])
             else:
-                self.grids[gait].read(speeds[part], run_weight[part], phase[part], block[:, part])
+                self.grids[gait].read(speeds[part], run_weight[part], phase[part], block[:, part], self._work)
 
     def _kinds(self, speeds: np.ndarray, run_weight: np.ndarray) -> np.ndarray:
         """Per sample, the code in `_KINDS` of what gives its angles (a one-gait plan: 0, or 3 off its grid)."""
@@ -218,40 +219,46 @@ class Grid:
         """The last speed node, m/s."""
         return self.low_mps + self.step_mps * (self.speeds - 1)
 
-    def read(self, speeds: np.ndarray, run_weight: np.ndarray, phase: np.ndarray, block: np.ndarray) -> None:
+    def read(self, speeds: np.ndarray, run_weight: np.ndarray, phase: np.ndarray, block: np.ndarray,
+             work: Workspace) -> None:
         """The six angle rows of ``block`` at ``speeds`` (m/s), run weights and right-leg ``phase`` (cycles).
 
-        In parts of `_READ_SAMPLES`, whose look-ups and coefficients stay in the processor's cache.
+        In parts of `_READ_SAMPLES`, whose look-ups and coefficients stay in the processor's cache, in
+        the arrays of ``work`` (reused from part to part, as the exact kernels reuse theirs).
         """
         for begin in range(0, phase.size, _READ_SAMPLES):
             part = slice(begin, min(begin + _READ_SAMPLES, phase.size))
-            self._read(speeds[part], run_weight[part], phase[part], block[:, part])
+            self._read(speeds[part], run_weight[part], phase[part], block[:, part], work)
 
-    def _read(self, speeds: np.ndarray, run_weight: np.ndarray, phase: np.ndarray, block: np.ndarray) -> None:
-        fraction, node = _fractions(speeds, self.low_mps, self.step_mps, self.speeds)
+    def _read(self, speeds: np.ndarray, run_weight: np.ndarray, phase: np.ndarray, block: np.ndarray,
+              work: Workspace) -> None:
+        n = phase.size
+        fraction, node = _fractions(speeds, self.low_mps, self.step_mps, self.speeds, work, "speed")
         if self.weights > 1:
-            run_fraction, run_node = _fractions(run_weight, 0.0, 1.0 / (self.weights - 1), self.weights)
+            run_fraction, run_node = _fractions(run_weight, 0.0, 1.0 / (self.weights - 1), self.weights, work, "run")
             node *= self.weights
             node += run_node
-        cells = PHASE_CELLS
-        node *= cells
-        cell = phase - np.floor(phase)
-        cell *= cells
-        index = cell.astype(np.intp)
-        np.minimum(index, cells - 1, out=index)
+        node *= PHASE_CELLS
+        cell = np.floor(phase, out=work.floats("grid_cell", n))
+        np.subtract(phase, cell, out=cell)
+        cell *= PHASE_CELLS
+        index = work.ints("grid_index", n)
+        np.copyto(index, cell, casting="unsafe")   # truncation: cell >= 0
+        np.minimum(index, PHASE_CELLS - 1, out=index)
         cell -= index          # the position in the cell; the left leg's, half a cycle on, is the same
+        at = work.ints("grid_at", n)
         for side in (0, 1):
-            if side:           # half a cycle on: the cell cells / 2 further round the cycle
-                index += cells // 2
-                index %= cells
-            at = index + node
-            # every index lies in the table (nodes clipped to the last interval, cells below ``cells``): no check
+            if side:           # half a cycle on: the cell PHASE_CELLS / 2 further round the cycle
+                index += PHASE_CELLS // 2
+                index %= PHASE_CELLS
+            np.add(index, node, out=at)
+            # every index lies in the table (nodes clipped to the last interval, cells below PHASE_CELLS): no check
             if self.weights > 1:
-                coefficients = self._bilinear(at, fraction, run_fraction)
+                coefficients = self._bilinear(at, fraction, run_fraction, work)
             else:              # linear in speed: low + fraction (high - low)
-                coefficients = self.table.take(at, axis=1, mode="clip")
-                at += cells
-                high = self.table.take(at, axis=1, mode="clip")
+                coefficients = self.table.take(at, axis=1, mode="clip", out=work.block("grid_low", (_CURVE_FLOATS, n)))
+                at += PHASE_CELLS
+                high = self.table.take(at, axis=1, mode="clip", out=work.block("grid_high", (_CURVE_FLOATS, n)))
                 high -= coefficients
                 high *= fraction
                 coefficients += high
@@ -264,10 +271,10 @@ class Grid:
                 value *= cell
                 value += a
 
-    def _bilinear(self, at: np.ndarray, fraction: np.ndarray, run_fraction: np.ndarray) -> np.ndarray:
+    def _bilinear(self, at: np.ndarray, fraction: np.ndarray, run_fraction: np.ndarray, work: Workspace) -> np.ndarray:
         """(12, n) coefficients bilinear in speed and run weight from the four nodes about each sample."""
-        shape = (self.table.shape[0], at.size)
-        coefficients, term = np.empty(shape), np.empty(shape)
+        shape = (_CURVE_FLOATS, at.size)
+        coefficients, term = work.block("grid_low", shape), work.block("grid_high", shape)
         corner = np.empty(shape, dtype=self.table.dtype)
         speed_low, weight_low = 1.0 - fraction, 1.0 - run_fraction
         to_next_speed = self.weights * PHASE_CELLS
@@ -281,11 +288,13 @@ class Grid:
         return coefficients
 
 
-def _fractions(values: np.ndarray, low: float, step: float, nodes: int) -> tuple[np.ndarray, np.ndarray]:
+def _fractions(values: np.ndarray, low: float, step: float, nodes: int, work: Workspace,
+               name: str) -> tuple[np.ndarray, np.ndarray]:
     """Each value's interval (0 .. nodes - 2) of the uniform nodes ``low + k step`` and its fraction in it."""
-    position = np.subtract(values, low)
+    position = np.subtract(values, low, out=work.floats(f"{name}_fraction", values.size))
     position *= 1.0 / step
-    node = position.astype(np.intp)
+    node = work.ints(f"{name}_node", values.size)
+    np.copyto(node, position, casting="unsafe")   # truncation toward 0, clipped next
     np.clip(node, 0, nodes - 2, out=node)
     position -= node
     return position, node
