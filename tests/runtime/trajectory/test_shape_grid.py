@@ -63,6 +63,16 @@ def test_the_grid_path_is_within_its_tolerance_of_the_exact_path(model, who):
     assert grid.plan["shapes"] == "grid" and grid.plan["shapes_tolerance_deg"] == shape_grid.TOLERANCE_DEG
 
 
+@pytest.mark.parametrize("options", [{"gait": "walk"}, {"model_set": "yi2013"}], ids=["walk only", "yi2013"])
+def test_a_one_gait_plan_is_within_the_tolerance_too(model, options):
+    """A plan of one gait (an explicit walk, the published set's walking) reads its one grid within `TOLERANCE_DEG`."""
+    profile = ([0.0, 3.0, 6.0], [0.0, 1.8, 0.6])
+    exact = _quiet(tr.plan_trajectory, model, profile, 250.0, **options)
+    grid = _quiet(tr.plan_trajectory, model, profile, 250.0, shapes="grid", **options)
+    error = max(float(np.abs(grid[name] - exact[name]).max()) for name in ANGLE_COLUMNS)
+    assert 1e-9 < error <= shape_grid.TOLERANCE_DEG
+
+
 def test_a_constant_speed_and_the_default_are_the_exact_path(model):
     """A constant speed plans exactly with either path; the default records no ``shapes`` (its bytes are kept)."""
     exact = tr.plan_trajectory(model, 1.4, 200.0, duration_s=2.0)
