@@ -43,6 +43,7 @@ refuse it too.
 from __future__ import annotations
 
 import hashlib
+import threading
 from collections import OrderedDict
 from dataclasses import dataclass
 
@@ -71,7 +72,8 @@ BAND_WEIGHTS = 33
 #: How far beyond the band the band's grid reaches, m/s: the look-ahead window mixes the gaits there too
 #: (a speed changing by up to about 0.7 m/s^2 over half a stride); samples beyond it are evaluated exactly.
 BAND_MARGIN_MPS = 0.25
-#: How many grids (one per model, options and speed grid) are kept for later plans.
+#: How many grids (one per model, options and speed grid) are kept for later plans (the adult's 0 - 4.5 m/s: 9.6 MB
+#: each).
 CACHE_SIZE = 4
 #: Half the span of the central difference that gives a node's slope in phase, cycles.
 _SLOPE_STEP_CYCLES = 1e-6
@@ -87,6 +89,7 @@ _CURVES = tuple((COLUMNS.index(right), (COLUMNS.index(right), COLUMNS.index(left
 _CURVE_FLOATS = len(_CURVES) * 4
 
 _grids: OrderedDict = OrderedDict()
+_LOCK = threading.Lock()
 
 
 def check_shapes(shapes, method: str) -> str:
@@ -139,12 +142,13 @@ class ShapeGrid:
                                                           if name != "templates"),
                evaluator.shoulder_factor, evaluator.shoulder_rule,
                hashlib.sha1(np.ascontiguousarray(plan.grid_mps).tobytes()).hexdigest())
-        entry = _grids.get(key)
-        if entry is None:
-            entry = _grids[key] = (model, options["templates"], _build(evaluator))
-            while len(_grids) > CACHE_SIZE:
-                _grids.popitem(last=False)
-        _grids.move_to_end(key)
+        with _LOCK:   # plans in several threads share the cache (a grid is read-only once built)
+            entry = _grids.get(key)
+            if entry is None:
+                entry = _grids[key] = (model, options["templates"], _build(evaluator))
+                while len(_grids) > CACHE_SIZE:
+                    _grids.popitem(last=False)
+            _grids.move_to_end(key)
         self.grids = entry[2]
         self.memory_bytes = sum(grid.table.nbytes for grid in self.grids.values())
         self._two_gaits = len(plan.gaits) > 1
