@@ -30,10 +30,11 @@ continuous; the acceleration (second differences at 1 kHz) steps at the cells an
 the run-weight nodes: on that profile within 600 deg/s^2 of the exact path's outside the band and
 1,200 deg/s^2 inside it (peaks 7,000 - 21,000 deg/s^2).
 
-Cost: the adult's 0 - 4.5 m/s grids hold 9.6 MB (walk 223 and run 244 speed nodes in double
-precision, the band's 66 x 33 in single precision; `ShapeGrid.memory_bytes`) and take about 0.5 s of
-CPU to build (``benchmarks/speed.py`` prints both); the grids of the last `CACHE_SIZE` (model,
-options, speed grid) are kept, so the next plan of the same request reads them without building.
+Cost: the adult's 0 - 4.5 m/s grids hold 8.1 MB in single precision (walk 223 and run 244 speed
+nodes, 1.4 MB; the band's 66 x 33 speed x run-weight nodes, 6.7 MB; `ShapeGrid.memory_bytes`; the
+1.154 m child's 7.7 MB, a 1.80 m adult's 8.3 MB) and take about 0.5 s of CPU to build
+(``benchmarks/speed.py`` prints both); the grids of the last `CACHE_SIZE` (model, options, speed grid)
+are kept, so the next plan of the same request reads them without building.
 
 Only the template method is gridded: a smootherstep or linear plan with ``shapes="grid"`` is refused
 (`check_shapes`); the controller and its table (which read their own table of the exact shapes)
@@ -53,7 +54,7 @@ from .._checks import check_choice
 from ..errors import InputValueError
 from .hermite import cubic_coefficients
 from .kernels import PlanEvaluator
-from .layout import SpeedIndex, Workspace
+from .layout import SpeedIndex
 from .output import COLUMNS
 
 __all__ = ["SHAPES", "TOLERANCE_DEG", "SPEED_STEP_MPS", "PHASE_CELLS", "CACHE_SIZE", "check_shapes", "ShapeGrid",
@@ -72,7 +73,7 @@ BAND_WEIGHTS = 33
 #: How far beyond the band the band's grid reaches, m/s: the look-ahead window mixes the gaits there too
 #: (a speed changing by up to about 0.7 m/s^2 over half a stride); samples beyond it are evaluated exactly.
 BAND_MARGIN_MPS = 0.25
-#: How many grids (one per model, options and speed grid) are kept for later plans (the adult's 0 - 4.5 m/s: 9.6 MB
+#: How many grids (one per model, options and speed grid) are kept for later plans (the adult's 0 - 4.5 m/s: 8.1 MB
 #: each).
 CACHE_SIZE = 4
 #: Half the span of the central difference that gives a node's slope in phase, cycles.
@@ -152,7 +153,7 @@ class ShapeGrid:
         self.grids = entry[2]
         self.memory_bytes = sum(grid.table.nbytes for grid in self.grids.values())
         self._two_gaits = len(plan.gaits) > 1
-        self._work = Workspace()   # this plan's own: grids are shared, their reads' arrays are not
+        self._work = Scratch()   # this plan's own: grids are shared, their reads' arrays are not
 
     def fill(self, located: SpeedIndex, phase: np.ndarray, block: np.ndarray) -> None:
         """Write the angle rows of ``block`` (9, n) for right-leg phases ``phase`` (cycles), as `PlanEvaluator.fill`."""
@@ -224,7 +225,7 @@ class Grid:
         return self.low_mps + self.step_mps * (self.speeds - 1)
 
     def read(self, speeds: np.ndarray, run_weight: np.ndarray, phase: np.ndarray, block: np.ndarray,
-             work: Workspace) -> None:
+             work: Scratch) -> None:
         """The six angle rows of ``block`` at ``speeds`` (m/s), run weights and right-leg ``phase`` (cycles).
 
         In parts of `_READ_SAMPLES`, whose look-ups and coefficients stay in the processor's cache, in
@@ -235,7 +236,7 @@ class Grid:
             self._read(speeds[part], run_weight[part], phase[part], block[:, part], work)
 
     def _read(self, speeds: np.ndarray, run_weight: np.ndarray, phase: np.ndarray, block: np.ndarray,
-              work: Workspace) -> None:
+              work: Scratch) -> None:
         n = phase.size
         fraction, node = _fractions(speeds, self.low_mps, self.step_mps, self.speeds, work, "speed")
         if self.weights > 1:
@@ -243,14 +244,17 @@ class Grid:
             node *= self.weights
             node += run_node
         node *= PHASE_CELLS
-        cell = np.floor(phase, out=work.floats("grid_cell", n))
-        np.subtract(phase, cell, out=cell)
-        cell *= PHASE_CELLS
-        index = work.ints("grid_index", n)
-        np.copyto(index, cell, casting="unsafe")   # truncation: cell >= 0
+        position = np.floor(phase, out=work.get("phase_floor", n, np.float64))
+        np.subtract(phase, position, out=position)
+        position *= PHASE_CELLS
+        index = work.get("cell", n, np.intp)
+        np.copyto(index, position, casting="unsafe")   # truncation: position >= 0
         np.minimum(index, PHASE_CELLS - 1, out=index)
-        cell -= index          # the position in the cell; the left leg's, half a cycle on, is the same
-        at = work.ints("grid_at", n)
+        position -= index
+        # the position in the cell (single precision, as the tables); the left leg's, half a cycle on, is the same
+        cell = work.get("tau", n)
+        np.copyto(cell, position, casting="same_kind")
+        at = work.get("at", n, np.intp)
         for side in (0, 1):
             if side:           # half a cycle on: the cell PHASE_CELLS / 2 further round the cycle
                 index += PHASE_CELLS // 2
@@ -260,48 +264,65 @@ class Grid:
             if self.weights > 1:
                 coefficients = self._bilinear(at, fraction, run_fraction, work)
             else:              # linear in speed: low + fraction (high - low)
-                coefficients = self.table.take(at, axis=1, mode="clip", out=work.block("grid_low", (_CURVE_FLOATS, n)))
+                coefficients = self.table.take(at, axis=1, mode="clip", out=work.get("low", (_CURVE_FLOATS, n)))
                 at += PHASE_CELLS
-                high = self.table.take(at, axis=1, mode="clip", out=work.block("grid_high", (_CURVE_FLOATS, n)))
+                high = self.table.take(at, axis=1, mode="clip", out=work.get("high", (_CURVE_FLOATS, n)))
                 high -= coefficients
                 high *= fraction
                 coefficients += high
+            value = work.get("value", n)
             for curve, (_, targets) in enumerate(_CURVES):
                 a, b, c, d = coefficients[4 * curve:4 * curve + 4]
-                value = np.multiply(d, cell, out=block[targets[side]])
+                np.multiply(d, cell, out=value)
                 value += c
                 value *= cell
                 value += b
                 value *= cell
-                value += a
+                np.add(value, a, out=block[targets[side]])
 
-    def _bilinear(self, at: np.ndarray, fraction: np.ndarray, run_fraction: np.ndarray, work: Workspace) -> np.ndarray:
+    def _bilinear(self, at: np.ndarray, fraction: np.ndarray, run_fraction: np.ndarray, work: Scratch) -> np.ndarray:
         """(12, n) coefficients bilinear in speed and run weight from the four nodes about each sample."""
         shape = (_CURVE_FLOATS, at.size)
-        coefficients, term = work.block("grid_low", shape), work.block("grid_high", shape)
-        corner = np.empty(shape, dtype=self.table.dtype)
+        coefficients, term = work.get("low", shape), work.get("high", shape)
         speed_low, weight_low = 1.0 - fraction, 1.0 - run_fraction
         to_next_speed = self.weights * PHASE_CELLS
         corners = ((0, speed_low * weight_low), (PHASE_CELLS, speed_low * run_fraction),
                    (to_next_speed, fraction * weight_low), (to_next_speed + PHASE_CELLS, fraction * run_fraction))
         for k, (step, share) in enumerate(corners):
-            self.table.take(at + step if step else at, axis=1, mode="clip", out=corner)
-            np.multiply(corner, share, out=term if k else coefficients)
+            corner = self.table.take(at + step if step else at, axis=1, mode="clip", out=term if k else coefficients)
+            corner *= share
             if k:
                 coefficients += term
         return coefficients
 
 
-def _fractions(values: np.ndarray, low: float, step: float, nodes: int, work: Workspace,
+class Scratch:
+    """Arrays the grid reads of one plan write into, by name, reused from part to part (`Grid.read`)."""
+
+    def __init__(self) -> None:
+        self._arrays: dict = {}
+
+    def get(self, name: str, shape, dtype=np.float32) -> np.ndarray:
+        """A C-contiguous array of ``shape`` (an int or a tuple) and ``dtype`` (contents undefined)."""
+        size = int(np.prod(shape))
+        array = self._arrays.get((name, dtype))
+        if array is None or array.size < size:
+            array = self._arrays[name, dtype] = np.empty(max(size, _READ_SAMPLES), dtype=dtype)
+        return array[:size].reshape(shape)
+
+
+def _fractions(values: np.ndarray, low: float, step: float, nodes: int, work: Scratch,
                name: str) -> tuple[np.ndarray, np.ndarray]:
     """Each value's interval (0 .. nodes - 2) of the uniform nodes ``low + k step`` and its fraction in it."""
-    position = np.subtract(values, low, out=work.floats(f"{name}_fraction", values.size))
+    position = np.subtract(values, low, out=work.get(f"{name}_position", values.size, np.float64))
     position *= 1.0 / step
-    node = work.ints(f"{name}_node", values.size)
+    node = work.get(f"{name}_node", values.size, np.intp)
     np.copyto(node, position, casting="unsafe")   # truncation toward 0, clipped next
     np.clip(node, 0, nodes - 2, out=node)
     position -= node
-    return position, node
+    fraction = work.get(f"{name}_fraction", values.size)
+    np.copyto(fraction, position, casting="same_kind")
+    return fraction, node
 
 
 def _speed_ranges(evaluator: PlanEvaluator) -> dict:
@@ -331,8 +352,9 @@ def _build(evaluator: PlanEvaluator) -> dict:
         else:
             run_weight = np.full(nodes, 0.0 if gait == "walk" else 1.0)
         values, slopes = _sample(evaluator, speeds, run_weight)
-        # the band's grid in single precision (its 4e-6 deg rounding is far below the tolerance): half the memory
-        table = _table(values, slopes, np.float32 if weights > 1 else np.float64)
+        # in single precision (a 70 deg angle rounds to 4e-6 deg, far below the tolerance): half the memory and
+        # twice the numbers per vector instruction of the reads
+        table = _table(values, slopes, np.float32)
         grids[gait] = Grid(low, (high - low) / (nodes - 1), nodes, weights, table)
     return grids
 
