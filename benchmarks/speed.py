@@ -15,7 +15,10 @@ which sees NumPy's allocations, i.e. the peak of memory allocated by the call):
    CPU times (`time.process_time`, which does not count the waits for a core) beside it, with the
    median and range of each round's own planner / floor CPU ratio (the two run next to each other,
    in alternating order; on a loaded machine ``--repeat 7`` or more steadies both figures). The
-   floor's time includes planning its stride-frequency table and templates (about 20 ms);
+   floor's time includes planning its stride-frequency table and templates (about 20 ms). The varying
+   profile again with ``shapes="grid"`` (`gaitdata.trajectory.shape_grid`: the shapes read from grids
+   sampled once, within 0.05 deg of the exact path; the grids built by the first call and kept), and
+   what building its grids costs (CPU time, the cache emptied first) and holds (MB);
 3. one scalar ``params`` call (mean over many calls);
 4. start-up, each in fresh interpreters, alternately with ``python -c "import numpy"`` (the floor
    any numpy program pays; best of ``--repeat`` x 3 runs): ``gaitdata params --speed 1.39`` in this
