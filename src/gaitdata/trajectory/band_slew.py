@@ -61,6 +61,7 @@ import numpy as np
 from .planner import plan_speed_grid
 
 __all__ = ["BandSlew", "CausalReadSpeeds", "causal_read_speeds", "stride_rate_at_distance", "BAND_WINDOWS",
+           "band_window_info",
            "BAND_STOP_SHARE", "PROFILE_STOP_SHARE", "BAND_EASE_SHARE", "BAND_APPROACH_MPS",
            "BAND_RATE_CHANGE_MPS3", "BAND_CATCH_UP_PER_S", "BAND_EDGE_SLOPE", "SNAP_MPS"]
 
@@ -220,6 +221,11 @@ class CausalReadSpeeds:
         self._last_mps: float | None = None
         self._rate_mps2 = 0.0
 
+    def fresh(self) -> CausalReadSpeeds:
+        """The same read from the first sample again (no state carried)."""
+        slew = self._slew
+        return CausalReadSpeeds((slew.low_mps, slew.high_mps), slew.stride_s, self.dt_s)
+
     def read(self, shape_mps: np.ndarray) -> np.ndarray:
         """The read speeds (m/s) of the next samples of shape speed ``shape_mps`` (m/s, a 1-d array)."""
         out = np.array(shape_mps, dtype=float)
@@ -251,15 +257,26 @@ class CausalReadSpeeds:
         return out
 
 
-def causal_read_speeds(model, plan, request, rate_hz: float) -> CausalReadSpeeds | None:
-    """The controller's read speed over the samples at ``rate_hz`` (Hz) of a `SpeedPlan`; None where it has no band.
+def band_window_info(band_window: str) -> dict:
+    """What a trajectory's plan says of its band window (`BAND_WINDOWS`): nothing for the default ``"centred"``."""
+    if band_window == "centred":
+        return {}
+    return {"band_window": band_window, "band_window_rule": BAND_WINDOWS[band_window]}
+
+
+def causal_read_speeds(model, plan, request, rate_hz: float, constant: bool = False) -> CausalReadSpeeds | None:
+    """The controller's read speed over the samples at ``rate_hz`` (Hz) of a `SpeedPlan`; None: the speeds themselves.
+
+    None for a request whose ``band_window`` is not ``"causal"``, for a plan without a band and for samples at one
+    speed (``constant``): that is its own read speed (no lag arises), so no call per sample is spent on it. Each
+    pass over the samples reads with its own `CausalReadSpeeds.fresh` copy.
 
     The crossing's time is one stride at the band's top, as the controller takes it from its table (which covers
     every speed): where the plan's grid stops below the band's top (a run that ends inside the band, CPFA's 1.80 m
     adult), the request's grid is planned at that speed (`plan_speed_grid`, ``request`` a `PlanRequest`).
     """
     band = plan.transition_mps
-    if band is None or not plan.gait_pct:
+    if request.band_window != "causal" or constant or band is None or not plan.gait_pct:
         return None
     if plan.grid_mps[-1] < band[1]:
         with warnings.catch_warnings():     # only its stride frequency is read: the run's own plan said the rest

@@ -15,7 +15,7 @@ import numpy as np
 from .._checks import check_choice, check_positive, plain, to_number
 from ..errors import InputValueError
 from .arm import SHOULDER_RULE_TEXT, check_shoulder, fallback_note
-from .band_slew import BAND_WINDOWS, causal_read_speeds, stride_rate_at_distance
+from .band_slew import BAND_WINDOWS, band_window_info, causal_read_speeds, stride_rate_at_distance
 from .control_points import JOINT_RANGE_DEG, STANDING_POSE_DEG
 from .grid import merge_intervals
 from .kernels import PlanEvaluator
@@ -23,6 +23,7 @@ from .output import ANGLE_COLUMNS, COLUMNS, Cycle, Trajectory
 from .planner import SpeedPlan, plan_speed_grid
 from .profiles import SpeedProfile, as_speed_profile
 from .request import PlanRequest
+from .shape_grid import ShapeGrid, check_shapes, shape_grid_info
 from .transition import RunWeightSchedule
 from .writer import Writable, coefficients_record
 
@@ -284,6 +285,7 @@ class SetpointStream(Writable):
         factor = check_shoulder_factor(request.shoulder_factor)
         shoulder = request.shoulder
         check_shoulder(shoulder)
+        grid = check_shapes(request.shapes, request.method) == "grid"
         self.samples = _sample_count(duration, self.rate_hz)
         self.start_phase, lead = _start_phase(request.start_phase, request.lead)
         self.cadence_factor = _factor(request.cadence_factor, "cadence factor")
@@ -301,19 +303,22 @@ class SetpointStream(Writable):
         centred = self.constant is None and self.band_window == "centred"
         self.schedule = RunWeightSchedule(self.speed_plan, self.profile, end_s) if centred else None
         self._evaluator = PlanEvaluator(self.speed_plan, factor, shoulder)
+        self._causal = causal_read_speeds(model, self.speed_plan, request, self.rate_hz, self.constant is not None)
+        # the one seam of the approximating path: only the shapes of varying chunks are read from grids
+        self._fill = ShapeGrid(self._evaluator, model, request).fill if grid else self._evaluator.fill
         self._model = model
         start, motion_notes = _start_notes(self.profile, self.constant, lead)
         rule = self._evaluator.shoulder_rule
         self.info = dict(self.speed_plan.info, gaits_used=[], notes=[], rate_hz=self.rate_hz, duration_s=duration,
                          shoulder_factor=factor, shoulder=shoulder, shoulder_rule=SHOULDER_RULE_TEXT[rule],
-                         start_phase=self.start_phase, lead=lead, start=start,
+                         start_phase=self.start_phase, lead=lead, start=start, **band_window_info(self.band_window),
                          motion_notes=motion_notes, coefficients=coefficients_record(model))
         self._shoulder_notes = [fallback_note(self.info)] if rule != shoulder else []
         self._complete = False
         if self.cadence_factor != 1.0 or self.amplitude_factor != 1.0:
             self.info.update(cadence_factor=self.cadence_factor, amplitude_factor=self.amplitude_factor)
-        if self.band_window != "centred":
-            self.info.update(band_window=self.band_window, band_window_rule=BAND_WINDOWS[self.band_window])
+        if grid:
+            self.info.update(shape_grid_info())
 
     def __len__(self) -> int:
         """Number of samples."""
@@ -350,7 +355,7 @@ class SetpointStream(Writable):
         buffer = np.empty((len(COLUMNS), min(CHUNK_SAMPLES, n))) if out is None else None
         phase_before, stride_before = self.start_phase, None
         reached = set()
-        causal = self._causal_reader()
+        causal = None if self._causal is None else self._causal.fresh()    # one pass's read
         for begin in range(0, n, CHUNK_SAMPLES):
             end = min(begin + CHUNK_SAMPLES, n)
             block = out[:, begin:end] if out is not None else buffer[:, :end - begin]
@@ -362,7 +367,7 @@ class SetpointStream(Writable):
             if self.cadence_factor != 1.0:
                 stride = stride * self.cadence_factor
             phase_before, stride_before = _integrate_phase(stride, rate, phase_before, stride_before, phase)
-            evaluator.fill(located, phase, block)
+            self._fill(located, phase, block)
             if self.amplitude_factor != 1.0:
                 _scale_about_standing(block, self.amplitude_factor)
             check_setpoints(block)
@@ -383,22 +388,17 @@ class SetpointStream(Writable):
             speeds[:] = self.constant
         return None if self.schedule is None else self.schedule.run_weight_at(time_s, speeds)
 
-    def _causal_reader(self):
-        """A fresh read of the controller's read speed for one pass over the samples (None: the speeds themselves)."""
-        causal = self.band_window == "causal" and self.constant is None     # a constant speed is its own read speed
-        return causal_read_speeds(self._model, self.speed_plan, self.request, self.rate_hz) if causal else None
-
     def _gaits_reached(self) -> set:
         """The gaits the samples reach, from their speeds alone (no angles)."""
         reached = set()
         size = min(CHUNK_SAMPLES, self.samples)
         time_s, speeds = np.empty(size), np.empty(size)
-        causal = self._causal_reader()
+        causal = None if self._causal is None else self._causal.fresh()    # one pass's read
         for begin in range(0, self.samples, CHUNK_SAMPLES):
             count = min(CHUNK_SAMPLES, self.samples - begin)
             run_weight = self._speeds(begin, time_s[:count], speeds[:count])
-            read = speeds[:count] if causal is None else causal.read(speeds[:count])
-            located = self._evaluator.locate(read, run_weight)
+            located = self._evaluator.locate(read := speeds[:count] if causal is None else causal.read(speeds[:count]),
+                                             run_weight)
             reached |= self._evaluator.gaits_reached(read, located)
         return reached
 
