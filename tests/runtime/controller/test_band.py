@@ -24,13 +24,31 @@ SHOULDERS, KNEES = [4, 5], [2, 3]
 VELOCITY_BOUND, ACCEL_BOUND = 1.5, 5.0
 
 
-@pytest.fixture(scope="module")
-def tables(model, run_once, lookup_adult, lookup_child, compact_adult, compact_child, compact_adult_180cm):
-    lookup_180 = run_once("lookup-adult-180cm", lambda directory: build_table(model, population="adult",
-                                                                              height_cm=180.0))
-    return {("adult", "lookup"): lookup_adult, ("child", "lookup"): lookup_child,
-            ("adult", "compact"): compact_adult, ("child", "compact"): compact_child,
-            ("adult 1.80 m", "lookup"): lookup_180, ("adult 1.80 m", "compact"): compact_adult_180cm}
+#: The tables of `tables`, by key: the session's fixtures (tests/runtime/conftest.py, `lookup_adult_180cm` here).
+TABLE_FIXTURES = {("adult", "lookup"): "lookup_adult", ("child", "lookup"): "lookup_child",
+                  ("adult", "compact"): "compact_adult", ("child", "compact"): "compact_child",
+                  ("adult 1.80 m", "lookup"): "lookup_adult_180cm", ("adult 1.80 m", "compact"): "compact_adult_180cm"}
+
+
+@pytest.fixture(scope="session")
+def lookup_adult_180cm(model, run_once):
+    """The lookup table of the 1.80 m adult (the presets' adult mannequin), once per run."""
+    return run_once("lookup-adult-180cm", lambda directory: build_table(model, population="adult", height_cm=180.0))
+
+
+@pytest.fixture
+def tables(request):
+    """``tables[population, kind]``: the session's table (`TABLE_FIXTURES`), set up when a test first reads it.
+
+    Only what a test reads is built: the wheel's run on the oldest numpy runs one of these tests alone, and paid for
+    all six tables (~4 CPU-s) where it reads one.
+    """
+
+    class Tables:
+        def __getitem__(self, key):
+            return request.getfixturevalue(TABLE_FIXTURES[key])
+
+    return Tables()
 
 
 def _braking() -> np.ndarray:
