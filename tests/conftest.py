@@ -3,7 +3,8 @@
 - ``repo_copy``: a throw-away copy of the repository's data for tamper tests; ``model``,
   ``coefficients_path``: the packaged coefficient file.
 - ``run_once``: build something expensive (the report, the wheel) once per test run, shared by
-  every pytest-xdist worker (a file lock; the result is pickled beside what was built).
+  every pytest-xdist worker (a file lock; the result is pickled beside what was built); ``table_once``: a
+  controller table of the packaged model so.
 - Hypothesis profiles: ``ci`` (the default: derandomized, so that a run never fails at random;
   no example database, so that workers write nothing) and ``fuzz`` (random, and
   ``GAITDATA_FUZZ_EXAMPLES`` examples; ``benchmarks/fuzz.py`` runs it). ``GAITDATA_HYPOTHESIS_PROFILE``
@@ -310,6 +311,22 @@ def run_once(tmp_path_factory):
                 return _built_once(directory, make)
             finally:
                 fcntl.flock(lock, fcntl.LOCK_UN)
+
+    return once
+
+
+@pytest.fixture(scope="session")
+def table_once(model, run_once):
+    """``table_once(builder, **options)``: ``builder(model, **options)`` of the packaged model once per test run.
+
+    ``builder`` is `gaitdata.controller.build_table` or `build_compact_table`; the build is named by the builder and
+    the options (`run_once`), so the runtime tests' tables (tests/runtime/conftest.py) and the report build's tables
+    of the presets' mannequins (tests/pipeline/report/conftest.py) are one build, in whichever worker asks first.
+    """
+
+    def once(builder, **options):
+        name = "-".join([builder.__name__, *(f"{key}={value}" for key, value in sorted(options.items()))])
+        return run_once(name, lambda directory: builder(model, **options))
 
     return once
 

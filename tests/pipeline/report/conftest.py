@@ -8,6 +8,7 @@ headless Chromium.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from html.parser import HTMLParser
 
@@ -16,16 +17,42 @@ import pytest
 from gaitdata.pipeline.report import reproduce
 
 
+def _shared_tables(real, packaged, table_once):
+    """``real`` (`build_table` or `build_compact_table`) reading a table of the packaged model from `table_once`.
+
+    The report's tables of the presets' mannequins (`gaitdata.pipeline.report.layout`) are the runtime tests' tables
+    of the same options (tests/runtime/conftest.py): built from the coefficients the report exported, whose content
+    is the packaged file's, they differ only in the record of the file they came from (``info["coefficients"]``, its
+    path), which is made the build's, as the real build makes it. Another content, or options of another kind, build.
+    """
+    from gaitdata.trajectory.writer import coefficients_record
+
+    def built(model, **options):
+        if model.content_sha256 != packaged.content_sha256 or not set(options) <= {"population", "height_cm"}:
+            return real(model, **options)
+        table = table_once(real, **options)
+        return dataclasses.replace(table, info={**table.info, "coefficients": coefficients_record(model)})
+
+    return built
+
+
 @pytest.fixture(scope="session")
-def build(run_once):
-    """Run every notebook once into a temporary build directory (once per test run, for every worker)."""
+def build(run_once, model, table_once):
+    """Run every notebook once into a temporary build directory (once per test run, for every worker).
+
+    Its four controller tables are the runtime tests' (`_shared_tables`: ~5 CPU-s built once, not twice).
+    """
+    from gaitdata import controller
 
     def make(root):
         lines: list[str] = []
-        # validation=False: the leave-one-out validation has tests of its own (tests/pipeline/test_validation*.py);
-        # test_index.py runs its section on one data set
-        result = reproduce.run_notebooks(build_dir=root / "build", export_to=root / "coefficients.json",
-                                         validation=False, echo=lines.append)
+        with pytest.MonkeyPatch.context() as patch:
+            for name in ("build_table", "build_compact_table"):
+                patch.setattr(controller, name, _shared_tables(getattr(controller, name), model, table_once))
+            # validation=False: the leave-one-out validation has tests of its own (tests/pipeline/test_validation*.py);
+            # test_index.py runs its section on one data set
+            result = reproduce.run_notebooks(build_dir=root / "build", export_to=root / "coefficients.json",
+                                             validation=False, echo=lines.append)
         result.lines = lines
         return result
 

@@ -31,9 +31,9 @@ TABLE_FIXTURES = {("adult", "lookup"): "lookup_adult", ("child", "lookup"): "loo
 
 
 @pytest.fixture(scope="session")
-def lookup_adult_180cm(model, run_once):
-    """The lookup table of the 1.80 m adult (the presets' adult mannequin), once per run."""
-    return run_once("lookup-adult-180cm", lambda directory: build_table(model, population="adult", height_cm=180.0))
+def lookup_adult_180cm(table_once):
+    """The lookup table of the 1.80 m adult (the presets' adult mannequin; the report's table of it too)."""
+    return table_once(build_table, population="adult", height_cm=180.0)
 
 
 @pytest.fixture
