@@ -25,8 +25,44 @@ def chromium():
         pytest.fail(f"the browser test needs Chromium: {exc}")
 
 
+class _SharedSession:
+    """The module's Chromium session as `browser.check_report` gets it: every call but ``quit`` is the session's."""
+
+    def __init__(self, driver):
+        self._driver = driver
+
+    def __getattr__(self, name):
+        return getattr(self._driver, name)
+
+    def quit(self):
+        """Kept open: the module's `session` quits it once, at the module's end."""
+
+
 @pytest.fixture(scope="module")
-def reports(build, chromium):
+def session(chromium):
+    """One Chromium session for the module's checks and the explorer (`browser._driver`), quit at the module's end.
+
+    `browser.check_report` opens a session of its own per call: its pages are loaded each from a blank page with
+    the view applied and the logs dropped (`browser._check_page`), so a session shared by the calls checks what
+    sessions of their own would; each start was ~2.5 CPU-s (Chromium's processes), four in this module.
+    """
+    import shutil
+    import tempfile
+    from pathlib import Path
+
+    profile = Path(tempfile.mkdtemp(prefix="gaitdata-browser-test-"))
+    driver = browser._driver(profile)
+    try:
+        with pytest.MonkeyPatch.context() as patch:
+            patch.setattr(browser, "_driver", lambda profile: _SharedSession(driver))
+            yield driver
+    finally:
+        driver.quit()
+        shutil.rmtree(profile, ignore_errors=True)
+
+
+@pytest.fixture(scope="module")
+def reports(build, session):
     # No screenshots of the shared build: what is checked of them (a PNG per screen view at its width, the page
     # printed as a PDF, the height cap) does not depend on the pages, and test_screenshots_are_written checks it on
     # a small build; they were ~15 of the ~57 CPU-s Chromium spent here. Every page is still laid out and checked
@@ -73,7 +109,7 @@ def _png_size(data: bytes) -> tuple[int, int]:
     return int.from_bytes(data[16:20], "big"), int.from_bytes(data[20:24], "big")
 
 
-def test_screenshots_are_written(tmp_path, chromium):
+def test_screenshots_are_written(tmp_path, session):
     """A full-page PNG per screen view at its width (the whole page, at most `SCREENSHOT_MAX_HEIGHT_PX` tall), and
     the page printed on A4 as a PDF, for every page, under ``<build>/screenshots/<view>/`` by default.
 
@@ -109,7 +145,7 @@ def test_screenshots_are_written(tmp_path, chromium):
             assert heights == [browser.SCREENSHOT_MAX_HEIGHT_PX] * 2, heights
 
 
-def test_the_check_finds_broken_pages(tmp_path, chromium):
+def test_the_check_finds_broken_pages(tmp_path, session):
     """A missing file, a missing anchor, a broken image, a script from the network, a console error, a page
     wider than the window, an image without alt text, unreadable grey text and a machine path are each reported;
     a page that is fine at 1280 px but wider than a phone, or cut on paper, is reported for that view only.
@@ -183,17 +219,12 @@ def _shown(driver) -> dict:
 
 
 @pytest.fixture(scope="module")
-def explorer_page(build, chromium):
-    import shutil
-    import tempfile
-    from pathlib import Path
-
-    profile = Path(tempfile.mkdtemp(prefix="gaitdata-explorer-test-"))
-    driver = browser._driver(profile)
-    driver.get((build.build_dir / "explorer.html").resolve().as_uri())
-    yield driver
-    driver.quit()
-    shutil.rmtree(profile, ignore_errors=True)
+def explorer_page(build, session):
+    """The explorer in the module's session, in the window as Chromium opens it (the checks' view emulation cleared)."""
+    session.execute_cdp_cmd("Emulation.clearDeviceMetricsOverride", {})
+    session.execute_cdp_cmd("Emulation.setEmulatedMedia", {"media": ""})
+    session.get((build.build_dir / "explorer.html").resolve().as_uri())
+    return session
 
 
 def _bounds(build, page_tables) -> dict:
