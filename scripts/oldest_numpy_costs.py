@@ -72,12 +72,36 @@ def shared_fixtures(item: pytest.Item, requested=()) -> list[str]:
     return sorted(keys)
 
 
+#: The plugin's instance of this process (None: not loaded, or not measuring).
+_COSTS = None
+
+
+def record_once(name: str, cpu_s: float) -> None:
+    """A thing built once per test run and shared by every worker (tests/conftest.py's ``run_once(name, ...)``).
+
+    Called by ``run_once`` with the CPU seconds of the call: the build, or reading what another worker (or an
+    earlier test) built. Called in a test (not in a shared fixture's setup, whose cost holds it already), it is a
+    shared cost of its own, ``once|<name>`` (the largest recorded: the build), which the test needs, and not the
+    test's own: a test that read another's build looked cheap, and the wheel's serial run paid the build (the
+    run checks' tables, `built_once`: 0.3 CPU-s measured, 2.1 paid).
+    """
+    costs = _COSTS
+    if costs is None or costs.fixture_depth:
+        return
+    key = f"once|{name}"
+    costs.onces.add(key)
+    costs.in_fixtures += cpu_s
+    _write({"kind": "fixture", "key": key, "cpu_s": round(cpu_s, 4)})
+
+
 class _Costs:
     """The seconds of the test running now, and of the shared fixtures set up inside it."""
 
     def __init__(self) -> None:
         self.in_fixtures = 0.0
         self.requested: list[str] = []
+        self.onces: set[str] = set()
+        self.fixture_depth = 0
 
     @pytest.hookimpl(wrapper=True)
     def pytest_fixture_setup(self, fixturedef, request):
@@ -85,9 +109,11 @@ class _Costs:
         if fixturedef.scope == "function":
             return (yield)
         start = cpu_seconds()
+        self.fixture_depth += 1
         try:
             return (yield)
         finally:
+            self.fixture_depth -= 1
             spent = cpu_seconds() - start
             self.in_fixtures += spent
             index = request.param_index if hasattr(request, "param") else None
@@ -103,13 +129,14 @@ class _Costs:
 
     @pytest.hookimpl(wrapper=True)
     def pytest_runtest_protocol(self, item, nextitem):
-        self.in_fixtures, self.requested, start = 0.0, [], cpu_seconds()
+        self.in_fixtures, self.requested, self.onces, start = 0.0, [], set(), cpu_seconds()
         try:
             return (yield)
         finally:
             spent = cpu_seconds() - start - self.in_fixtures
             _write({"kind": "test", "test": item.nodeid, "cpu_s": round(max(spent, 0.0), 4),
-                    "file": item.nodeid.split("::", 1)[0], "fixtures": shared_fixtures(item, self.requested)})
+                    "file": item.nodeid.split("::", 1)[0],
+                    "fixtures": sorted({*shared_fixtures(item, self.requested), *self.onces})})
 
     @pytest.hookimpl(wrapper=True)
     def pytest_make_collect_report(self, collector):
@@ -123,5 +150,7 @@ class _Costs:
 
 
 def pytest_configure(config):
+    global _COSTS
     if os.environ.get(ENV):
-        config.pluginmanager.register(_Costs(), "oldest-numpy-costs")
+        _COSTS = _Costs()
+        config.pluginmanager.register(_COSTS, "oldest-numpy-costs")

@@ -307,10 +307,12 @@ def run_once(tmp_path_factory):
         directory = root / f"once-{name}"
         with open(root / f"once-{name}.lock", "a") as lock:
             fcntl.flock(lock, fcntl.LOCK_EX)
+            start = sum(_cpu_seconds())
             try:
                 return _built_once(directory, make)
             finally:
                 fcntl.flock(lock, fcntl.LOCK_UN)
+                _record_once(name, sum(_cpu_seconds()) - start)
 
     return once
 
@@ -329,6 +331,13 @@ def table_once(model, run_once):
         return run_once(name, lambda directory: builder(model, **options))
 
     return once
+
+
+def _record_once(name: str, cpu_s: float) -> None:
+    """Tell the selection's cost plugin (scripts/oldest_numpy_costs.py, when it measures) what ``run_once`` cost."""
+    costs = sys.modules.get("oldest_numpy_costs")
+    if costs is not None:
+        costs.record_once(name, cpu_s)
 
 
 def _built_once(directory: Path, make):

@@ -381,6 +381,37 @@ def test_the_selection_costs_count_a_shared_fixture_once_and_apart(tmp_path):
     assert costs.needs["test_probe.py::test_third"] == {key, "file|test_probe.py"}
 
 
+def test_the_selection_costs_count_a_run_once_build_in_a_test_as_shared(tmp_path):
+    """A ``run_once`` build in a test (`oldest_numpy_costs.record_once`) is a shared cost: its build, needed by readers.
+
+    The test that builds pays its own seconds only; the test that reads the build (cheap in the measurement) needs
+    it all the same; a ``run_once`` inside a shared fixture's setup is the fixture's cost, not recorded again.
+    """
+    (tmp_path / "pytest.ini").write_text("[pytest]\n", encoding="utf-8")
+    (tmp_path / "conftest.py").write_text(
+        "import oldest_numpy_costs\nCLOCK = [0.0]\noldest_numpy_costs.cpu_seconds = lambda: CLOCK[0]\n",
+        encoding="utf-8")
+    (tmp_path / "test_probe.py").write_text(
+        "import pytest\nimport oldest_numpy_costs as costs\nfrom conftest import CLOCK\n\n"
+        "def once(name, seconds):\n    CLOCK[0] += seconds\n    costs.record_once(name, seconds)\n\n"
+        "@pytest.fixture(scope='module')\ndef built():\n    once('inside', 3.0)\n\n"
+        "def test_builds():\n    CLOCK[0] += 1.0\n    once('table', 4.0)\n\n"
+        "def test_reads(built):\n    CLOCK[0] += 0.5\n    once('table', 0.25)\n", encoding="utf-8")
+    env = {**os.environ, "PYTHONPATH": str(REPO / "scripts"), "GAITDATA_SELECTION_COSTS": str(tmp_path)}
+    others = [a for name in ("xdist", "anyio", "hypothesispytest", "pytest_cov", "platformdirs")
+              for a in ("-p", f"no:{name}")]
+    run = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", *others,
+                          "-p", _SELECTION_SCRIPT.COSTS_PLUGIN, "test_probe.py"],
+                         cwd=tmp_path, env=env, capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0, run.stdout + run.stderr
+    costs = _SELECTION_SCRIPT.read_costs(tmp_path)
+    assert costs.own == {"test_probe.py::test_builds": 1.0, "test_probe.py::test_reads": 0.5}
+    assert costs.shared["once|table"] == 4.0 and "once|inside" not in costs.shared
+    assert costs.shared["module|test_probe.py|built|"] == 3.0
+    assert "once|table" in costs.needs["test_probe.py::test_builds"] & costs.needs["test_probe.py::test_reads"]
+    assert costs.of(["test_probe.py::test_reads"]) == 0.5 + 4.0 + 3.0
+
+
 def test_the_oldest_numpy_selection_is_of_in_process_runtime_tests():
     """Every chosen test is a runtime test outside `OLDEST_NUMPY_LEAVES_OUT`, named once."""
     tests = json.loads(SELECTION.read_text(encoding="utf-8"))["tests"]
