@@ -19,8 +19,8 @@
   seconds of its own process and of the processes it started and waited for (the CLI, kernels, the
   wheel's venvs) and the wall seconds, tab-separated, to ``FILE`` -- where a whole run's CPU goes
   (``--durations`` gives wall time, which waits and a loaded machine inflate). Not counted: processes that
-  a started process leaves to the system rather than waiting for them -- Chromium's renderers (about 40 CPU-s
-  of tests/pipeline/report/test_browser.py's 100, none of it in the log); a run under a child subreaper
+  a started process leaves to the system rather than waiting for them -- Chromium's renderers (about 50 CPU-s
+  of tests/pipeline/report/test_browser.py's ~110, none of it in the log); a run under a child subreaper
   (``prctl(PR_SET_CHILD_SUBREAPER)``, then wait for every child) counts them.
 - Scheduling (pytest-xdist, ``--dist loadgroup`` in pyproject.toml): the tests of one file run on
   one worker (their module fixtures are built once), the tests that share the report build run
