@@ -3,7 +3,8 @@
 - ``repo_copy``: a throw-away copy of the repository's data for tamper tests; ``model``,
   ``coefficients_path``: the packaged coefficient file.
 - ``run_once``: build something expensive (the report, the wheel) once per test run, shared by
-  every pytest-xdist worker (a file lock; the result is pickled beside what was built).
+  every pytest-xdist worker (a file lock; the result is pickled beside what was built); ``table_once``: a
+  controller table of the packaged model so.
 - Hypothesis profiles: ``ci`` (the default: derandomized, so that a run never fails at random;
   no example database, so that workers write nothing) and ``fuzz`` (random, and
   ``GAITDATA_FUZZ_EXAMPLES`` examples; ``benchmarks/fuzz.py`` runs it). ``GAITDATA_HYPOTHESIS_PROFILE``
@@ -17,7 +18,10 @@
 - ``GAITDATA_TEST_CPU=FILE``: each worker appends, per test and phase (setup, call, teardown), the CPU
   seconds of its own process and of the processes it started and waited for (the CLI, kernels, the
   wheel's venvs) and the wall seconds, tab-separated, to ``FILE`` -- where a whole run's CPU goes
-  (``--durations`` gives wall time, which waits and a loaded machine inflate).
+  (``--durations`` gives wall time, which waits and a loaded machine inflate). Not counted: processes that
+  a started process leaves to the system rather than waiting for them -- Chromium's renderers (about 50 CPU-s
+  of tests/pipeline/report/test_browser.py's ~110, none of it in the log); a run under a child subreaper
+  (``prctl(PR_SET_CHILD_SUBREAPER)``, then wait for every child) counts them.
 - Scheduling (pytest-xdist, ``--dist loadgroup`` in pyproject.toml): the tests of one file run on
   one worker (their module fixtures are built once), the tests that share the report build run
   on one worker, and the longest groups start first (`LONG_FIRST`), so that two workers finish
@@ -306,12 +310,37 @@ def run_once(tmp_path_factory):
         directory = root / f"once-{name}"
         with open(root / f"once-{name}.lock", "a") as lock:
             fcntl.flock(lock, fcntl.LOCK_EX)
+            start = sum(_cpu_seconds())
             try:
                 return _built_once(directory, make)
             finally:
                 fcntl.flock(lock, fcntl.LOCK_UN)
+                _record_once(name, sum(_cpu_seconds()) - start)
 
     return once
+
+
+@pytest.fixture(scope="session")
+def table_once(model, run_once):
+    """``table_once(builder, **options)``: ``builder(model, **options)`` of the packaged model once per test run.
+
+    ``builder`` is `gaitdata.controller.build_table` or `build_compact_table`; the build is named by the builder and
+    the options (`run_once`), so the runtime tests' tables (tests/runtime/conftest.py) and the report build's tables
+    of the presets' mannequins (tests/pipeline/report/conftest.py) are one build, in whichever worker asks first.
+    """
+
+    def once(builder, **options):
+        name = "-".join([builder.__name__, *(f"{key}={value}" for key, value in sorted(options.items()))])
+        return run_once(name, lambda directory: builder(model, **options))
+
+    return once
+
+
+def _record_once(name: str, cpu_s: float) -> None:
+    """Tell the selection's cost plugin (scripts/oldest_numpy_costs.py, when it measures) what ``run_once`` cost."""
+    costs = sys.modules.get("oldest_numpy_costs")
+    if costs is not None:
+        costs.record_once(name, cpu_s)
 
 
 def _built_once(directory: Path, make):
