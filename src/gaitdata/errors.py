@@ -24,6 +24,7 @@ __all__ = [
     "NotebookExecutionError",
     "GaitDataWarning",
     "ExtrapolationWarning",
+    "SafeStopWarning",
     "one_line_warning",
     "use_one_line_warnings",
 ]
@@ -114,6 +115,10 @@ class GaitDataWarning(UserWarning):
 
 class ExtrapolationWarning(GaitDataWarning):
     """A value was computed outside the speed domain of the data behind its fit."""
+
+
+class SafeStopWarning(GaitDataWarning):
+    """No safe stop from a state lets the swing end while the amplitude is kept (`SafeStop.amplitude_kept_pct`)."""
 
 
 def one_line_warning(message: Warning | str, category: type[Warning], filename: str, lineno: int,

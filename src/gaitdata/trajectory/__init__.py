@@ -222,7 +222,7 @@ from .shapes import (
     smootherstep,
 )
 from .sizing import PHASES, SIZING_RATE_HZ, MotorSizing, motor_sizing
-from .stop import SafeStop, default_stop_limits, plan_safe_stop, safe_stop_at
+from .stop import SafeStop, SafeStopWarning, default_stop_limits, plan_safe_stop, safe_stop_at
 from .transition import RunWeightSchedule
 from .writer import PHASE_DEFINITION, JointMap, OutputOptions, read_joint_map, read_npz
 
@@ -232,7 +232,8 @@ __all__ = [
     "Cycle", "SetpointStream", "check_setpoints", "LEADS", "MAX_SHOULDER_FACTOR", "SHOULDER_RULES", "JOINT_RANGE_DEG",
     # Speed profiles, starts and stops
     "SpeedProfile", "read_speed_profile", "as_speed_profile", "ramp_profile", "motion_profile", "s_curve_seconds",
-    "MAX_ACCEL_MPS2", "check_profile", "plan_safe_stop", "safe_stop_at", "SafeStop", "default_stop_limits",
+    "MAX_ACCEL_MPS2", "check_profile", "plan_safe_stop", "safe_stop_at", "SafeStop", "SafeStopWarning",
+    "default_stop_limits",
     # Motors: requirements of samples, sizing at its own rate, limits that act
     "motor_requirements", "motor_requirements_vs_speed", "MotorReport", "MOTOR_JOINTS", "Table", "joint_limits",
     "motor_sizing", "MotorSizing", "SIZING_RATE_HZ", "PHASES", "fit_to_limits", "LimitFit", "LIMIT_BY",

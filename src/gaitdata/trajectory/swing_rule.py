@@ -14,7 +14,7 @@ import warnings
 
 import numpy as np
 
-from ..errors import GaitDataWarning
+from ..errors import SafeStopWarning
 from ..parameters import JOINT_EXTREMA
 from .planner import lerp
 from .scurves import held_level_mps
@@ -98,10 +98,6 @@ def held_amplitude_kept(plan, v0: float, a0: float) -> float:
     """
     amplitude = standing_amplitude(np.array([max(held_level_mps(v0, a0), 0.0), v0]), plan.lowest_speed_mps)
     return float(amplitude[0] / amplitude[1])
-
-
-class SafeStopWarning(GaitDataWarning):
-    """No safe stop from a state lets the swing end while the amplitude is kept (`SafeStop.amplitude_kept_pct`)."""
 
 
 def warn_unfinished(v0: float, a0: float, kept_pct: float | None) -> None:

@@ -16,9 +16,9 @@ import pytest
 from gaitdata import trajectory as tr
 from gaitdata.controller import GaitController
 from gaitdata.errors import InputValueError
+from gaitdata.trajectory import SafeStopWarning
 from gaitdata.trajectory.scurves import easing_s
 from gaitdata.trajectory.shapes import blend_weight
-from gaitdata.trajectory.stop import SafeStopWarning
 
 DT = 0.001
 
