@@ -64,8 +64,10 @@ TARGETS = {
     "document.py": [_RT + "test_document.py", _RT + "test_model.py"],
     "results.py": [_RT + "test_model.py"],
     "extrapolation.py": [_RT + "test_model.py"],
-    "trajectory/stop.py": [_TR + "test_stop.py", _TR + "test_sizing_limits_stop.py"],
-    "trajectory/scurves.py": [_TR + "test_profiles.py", _TR + "test_smooth_motion.py"],
+    "trajectory/stop.py": [_TR + "test_stop.py", _TR + "test_sizing_limits_stop.py", _TR + "test_stop_held.py",
+                           _TR + "test_stop_limits.py"],
+    "trajectory/scurves.py": [_TR + "test_profiles.py", _TR + "test_smooth_motion.py", _TR + "test_stop.py",
+                              _TR + "test_stop_held.py", _RT + "controller/test_stop_shape.py"],
     "trajectory/profiles.py": [_TR + "test_profiles.py", _TR + "test_smooth_motion.py"],
     "trajectory/grid.py": [_TR + "test_grid.py", _TR + "test_planner.py", _TR + "test_guards.py"],
     "trajectory/planner.py": [_TR + "test_planner.py", _TR + "test_guards.py"],
@@ -89,6 +91,19 @@ TARGETS = {
     "controller/tracker.py": [_RT + "test_controller_track.py"],
     "controller/standstill.py": [_RT + "controller/test_standstill.py", _RT + "test_controller_track.py"],
     "controller/limits.py": [_RT + "controller/test_limits.py", _RT + "test_controller_track.py"],
+    "controller/band.py": [_RT + "controller/test_band.py", _RT + "test_controller.py",
+                           _RT + "test_controller_feedforward.py"],
+    "controller/kept.py": [_RT + "controller/test_kept.py", _RT + "controller/test_table_angles.py",
+                           _RT + "controller/test_compact_small.py"],
+    "controller/phase_cubics.py": [_RT + "controller/test_table_angles.py", _RT + "exports/test_table.py",
+                                   _RT + "controller/test_compact_small.py"],
+    "controller/loop.py": [_RT + "test_controller.py", _RT + "test_controller_feedforward.py",
+                           _RT + "controller/test_stop_shape.py", _RT + "controller/test_loop_options.py",
+                           _RT + "controller/test_limits.py", _RT + "controller/test_motion_rates.py",
+                           _RT + "test_controller_resume.py", _RT + "test_controller_request.py",
+                           _RT + "test_controller_drive.py"],
+    "exports/table.py": [_RT + "exports/test_table.py", _RT + "exports/test_c_table.py"],
+    "exports/c_controller.py": [_RT + "exports/test_c_controller.py"],
 }
 #: Operator swaps: an operator -> the one a slip gives.
 SWAPS = {
@@ -525,8 +540,9 @@ def main(argv=None) -> int:
     print(f"{len(chosen)} mutations (seed {args.seed}{', rerun of ' + args.rerun if args.rerun else ''})", flush=True)
     with tempfile.TemporaryDirectory(prefix="gaitdata-mutation-") as scratch:
         sources = [_scratch(Path(scratch), n) for n in range(max(args.jobs, 1))]
-        # every module's test files, whatever the sample: one map (one cache entry) serves every run
-        tests = sorted({t for files in TARGETS.values() for t in files if (REPO / t).is_file()})
+        # the test files of the sampled modules only (each file's map is cached alone, so a later run
+        # over other modules traces only what it adds)
+        tests = sorted({t for module in {m.module for m in chosen} for t in TARGETS[module] if (REPO / t).is_file()})
         covered = coverage_map(tests, sources[0], Path(args.coverage_map) if args.coverage_map else None, args.jobs)
         if args.trace_only:
             return 0
