@@ -89,7 +89,7 @@ TARGETS = {
     "trajectory/motors.py": [_TR + "test_motors.py"],
     "trajectory/limits.py": [_TR + "test_sizing_limits_stop.py"],
     "trajectory/request.py": [_TR + "test_request.py"],
-    "controller/tracker.py": [_RT + "test_controller_track.py"],
+    "controller/tracker.py": [_RT + "controller/test_tracker.py", _RT + "test_controller_track.py"],
     "controller/standstill.py": [_RT + "controller/test_standstill.py", _RT + "test_controller_track.py"],
     "controller/limits.py": [_RT + "controller/test_limits.py", _RT + "test_controller_track.py"],
     "controller/band.py": [_RT + "controller/test_band.py", _RT + "test_controller.py",

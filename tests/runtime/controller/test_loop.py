@@ -4,7 +4,10 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from gaitdata.controller import GaitController
+from gaitdata.trajectory.scurves import stop_profile
 
 DT = 0.001
 
@@ -18,3 +21,25 @@ def test_the_phase_is_whole_cycles_and_a_fraction_in_0_1_at_every_tick(lookup_ad
         assert 0.0 <= controller.phase_fraction < 1.0
         assert tick.phase == controller.phase_cycles + controller.phase_fraction
     assert controller.phase_cycles >= 2 and math.floor(tick.phase) == controller.phase_cycles
+
+
+def test_a_held_stop_without_input_reads_the_held_stop_profiles_speed_at_every_tick(lookup_adult):
+    """From 0.9 m/s at -0.5 m/s^2, `stop(stop_time_s=3, hold_s=0.4)` with no input: the shape speed is the profile's.
+
+    The carrier taken to follow the profile, each tick's shape speed is the lower of the tracked speed and
+    `stop_profile`'s held stop (easing, hold, S-curve): within the tracker's lag of it (measured at most 6.8 mm/s, in
+    the 0.07 s easing; a wrong piece of the profile is off by up to its 0.89 m/s held level), then 0 and standing.
+    """
+    controller = GaitController(table=lookup_adult)
+    controller.reset(speed_mps=1.4)
+    for k in range(1, 2001):
+        tick = controller.update(DT, speed_mps=1.4 if k <= 1000 else 1.4 - 0.5 * DT * (k - 1000))
+    v0, a0 = tick.speed_mps, controller.acceleration_mps2
+    controller.stop(stop_time_s=3.0, hold_s=0.4)
+    profile = stop_profile(v0, a0, 3.0, hold_s=0.4)
+    assert profile.speed_mps[1] > 0.8            # the held level: the pieces' end speeds are not all 0
+    speeds = [controller.update(DT).speed_mps for _ in range(3200)]
+    expected = profile.speed_at(DT * np.arange(1, 3201))
+    gap = np.abs(np.array(speeds) - expected)
+    assert gap.max() < 0.01
+    assert speeds[-1] == 0.0 and controller.standing
