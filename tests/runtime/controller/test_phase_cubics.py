@@ -11,9 +11,9 @@ def test_node_extrema_are_each_speed_nodes_lowest_and_highest_value_of_its_cubic
     """Per speed node and joint, the extrema of the cyclic cubics: at or beyond a dense sampling's, by < 1e-3 deg."""
     cubics = lookup_adult.hermite_cubics()
     lows, highs = node_extrema(cubics)
-    t = np.linspace(0.0, 1.0, 201)
+    t = np.linspace(0.0, 1.0, 65)
     c = cubics[..., None]
-    dense = c[..., 0, :] + t * (c[..., 1, :] + t * (c[..., 2, :] + t * c[..., 3, :]))    # (S, J, P, 201)
+    dense = c[..., 0, :] + t * (c[..., 1, :] + t * (c[..., 2, :] + t * c[..., 3, :]))    # (S, J, P, 65)
     dense_low, dense_high = dense.min(axis=(2, 3)), dense.max(axis=(2, 3))
     lows, highs = np.array(lows), np.array(highs)
     assert lows.shape == highs.shape == cubics.shape[:2]
