@@ -273,10 +273,14 @@ durations, failed = {}, []
 class Contexts:
     @pytest.hookimpl(hookwrapper=True)
     def pytest_runtest_protocol(self, item, nextitem):
-        cov.switch_context(item.nodeid)
         start = time.perf_counter()
         yield
         durations[item.nodeid] = time.perf_counter() - start
+    @pytest.hookimpl(hookwrapper=True)
+    def pytest_runtest_setup(self, item):
+        cov.switch_context(item.nodeid + "::<setup>")   # a fixture made here may serve the file's later tests
+        yield
+        cov.switch_context(item.nodeid)
     def pytest_runtest_logreport(self, report):
         if report.failed:
             failed.append(report.nodeid)
@@ -293,7 +297,7 @@ json.dump({"code": int(code), "durations": durations, "failed": failed, "lines":
 
 def _digest(tests: list[str]) -> str:
     """A hash of the package's sources and the test files (the coverage map's cache key)."""
-    h = hashlib.sha256()
+    h = hashlib.sha256(_MAP_FORMAT.encode())
     conftests = sorted((REPO / "tests").rglob("conftest.py"))
     for path in sorted(PACKAGE.rglob("*.py")) + [REPO / t for t in tests] + conftests:
         h.update(str(path.relative_to(REPO)).encode() + b"\0" + path.read_bytes())
@@ -364,13 +368,21 @@ def coverage_map(tests: list[str], source: Path, cached: Path | None = None, job
 #: The context of the lines a test file runs before its first test (collecting it: module-level code of
 #: what it imports), after the file's name.
 IMPORTING = "::<import>"
+#: The context of the lines a test's set-up runs (its fixtures), after the test's id: a module- or session-scoped
+#: fixture is made in the set-up of the first test that asks for it and then serves the file's later tests
+#: (a C controller compiled once, compared by every test after), so such a line selects every test of the file.
+SETUP = "::<setup>"
+#: The coverage map's format (part of its cache key): 2 since set-up contexts (`SETUP`).
+_MAP_FORMAT = "2"
 
 
 def selected_tests(mutation: Mutation, covered: dict) -> list[str]:
     """The tests of the module's files that execute the mutated statement, fastest first ([] if none).
 
-    A statement run while a file was collected (a table made when a module is imported) counts as
-    executed by every test of that file.
+    A statement run while a file was collected (a table made when a module is imported), or in a test's
+    set-up (a fixture, which a module- or session-scoped one then hands to the file's later tests: before,
+    only the first was run, and a C controller built in a fixture and compared by every later test was
+    never compared), counts as executed by every test of that file.
     """
     files = tuple(TARGETS[mutation.module])
     failed = set(covered["failed"])
@@ -384,6 +396,7 @@ def selected_tests(mutation: Mutation, covered: dict) -> list[str]:
     else:
         contexts = {c for n in range(mutation.first, mutation.last + 1) for c in lines.get(str(n), [])}
         imported = {c[:-len(IMPORTING)] for c in contexts if c.endswith(IMPORTING)}
+        imported |= {c.split("::")[0] for c in contexts if c.endswith(SETUP)}
         chosen = (contexts & set(ours)) | {t for t in ours if t.split("::")[0] in imported}
     return sorted(chosen, key=lambda t: (durations[t], t))
 
