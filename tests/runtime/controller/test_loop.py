@@ -43,3 +43,18 @@ def test_a_held_stop_without_input_reads_the_held_stop_profiles_speed_at_every_t
     gap = np.abs(np.array(speeds) - expected)
     assert gap.max() < 0.01
     assert speeds[-1] == 0.0 and controller.standing
+
+
+def test_a_start_from_a_noisy_standstill_eases_the_shape_speed_in_over_0_1_s(lookup_adult):
+    """Unfiltered, after 0.5 s of speed noise (sigma 0.02 m/s) then 2 m/s^2: the shape speed is the measured one times
+    the smoothstep of the time since the start over 0.1 s (`START_BLEND_S`), and the measured one from 0.1 s on.
+    """
+    rng = np.random.default_rng(1)
+    controller = GaitController(table=lookup_adult, speed_filter_hz=None)
+    speeds = np.concatenate([rng.normal(0.0, 0.02, 500), np.minimum(1.2, 2.0 * DT * np.arange(1, 600))])
+    ticks = [controller.update(DT, speed_mps=float(v)) for v in speeds]
+    first = next(k for k in range(500, speeds.size) if ticks[k].speed_mps > 0.0)
+    ratios = np.array([t.speed_mps / t.measured_speed_mps for t in ticks[first:first + 150]])
+    x = np.arange(1, 100) / 100.0
+    assert np.abs(ratios[:99] - (3.0 * x * x - 2.0 * x ** 3)).max() < 1e-9
+    assert (ratios[99:] == 1.0).all()
