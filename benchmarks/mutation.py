@@ -105,7 +105,8 @@ TARGETS = {
                            _RT + "controller/test_limits.py", _RT + "controller/test_motion_rates.py",
                            _RT + "test_controller_resume.py", _RT + "test_controller_request.py",
                            _RT + "test_controller_drive.py"],
-    "exports/table.py": [_RT + "exports/test_table.py", _RT + "exports/test_c_table.py"],
+    "exports/table.py": [_RT + "exports/test_table.py", _RT + "exports/test_c_table.py",
+                         _RT + "controller/test_table_angles.py"],
     "exports/c_controller.py": [_RT + "exports/test_c_controller.py"],
 }
 #: Operator swaps: an operator -> the one a slip gives.

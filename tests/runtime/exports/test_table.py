@@ -195,3 +195,18 @@ def test_the_lookup_and_compact_tables_share_one_metadata_layout(table, compact_
         assert metadata["options"] == {"x": 1} and metadata["angles"].startswith("hip = thigh to the vertical")
     assert lookup["phase"] == compact["phase"] and lookup["coefficients"] == compact["coefficients"]
     assert "interpolation" in lookup and "rule" in compact and "max_error_deg" not in compact["plan"]
+
+
+def test_the_error_is_checked_at_every_phase_interval_middle_of_every_speed_node_and_speed_interval_middle(table):
+    """`check_points` (where `max_error_deg` and the metadata's ``max_error_checked`` say): for each speed node and
+    each middle of two nodes, the phases (k + 1/2) / P, k < P (with the planner's angles at each).
+    """
+    speeds, phases, exact = table_module.check_points(table)
+    points, nodes = table.phase_points, table.speeds_mps
+    middles = (nodes[1:] + nodes[:-1]) / 2.0
+    assert speeds.shape == phases.shape == ((2 * nodes.size - 1) * points,)
+    assert np.array_equal(speeds.reshape(-1, points)[:, 0], np.concatenate([nodes, middles]))
+    assert (speeds.reshape(-1, points) == speeds.reshape(-1, points)[:, :1]).all()
+    middles_of_intervals = (np.arange(points) + 0.5) / points
+    assert np.array_equal(phases.reshape(-1, points), np.tile(middles_of_intervals, (2 * nodes.size - 1, 1)))
+    assert all(values.shape == speeds.shape for values in exact.values())
