@@ -58,3 +58,11 @@ def test_a_start_from_a_noisy_standstill_eases_the_shape_speed_in_over_0_1_s(loo
     x = np.arange(1, 100) / 100.0
     assert np.abs(ratios[:99] - (3.0 * x * x - 2.0 * x ** 3)).max() < 1e-9
     assert (ratios[99:] == 1.0).all()
+
+
+def test_a_reset_gives_setpoints_neither_limited_nor_clipped(lookup_adult):
+    """`reset` at rest and moving, with motor limits: its setpoints say no limit acted and no speed was clipped."""
+    controller = GaitController(table=lookup_adult, max_velocity_dps=300.0, max_accel_dps2=5000.0)
+    for speed in (0.0, 1.4):
+        tick = controller.reset(speed_mps=speed)
+        assert not tick.limited and not tick.clipped and tick.speed_mps == speed

@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
-from gaitdata.trajectory import plan_safe_stop, safe_stop_at, stride_frequency_hz
+from gaitdata.trajectory import plan_safe_stop, plan_trajectory, safe_stop_at, stride_frequency_hz
+from gaitdata.trajectory.scurves import shortest_stop_s, stop_profile
+from gaitdata.trajectory.shapes import blend_weight
 
 
 def test_the_swing_left_at_the_command_falls_at_the_stride_frequency_between_samples(model):
@@ -26,3 +29,26 @@ def test_a_safe_stop_from_standing_is_no_stop(model):
     angles = stop.trajectory.angles_deg
     assert stop.trajectory.time_s.size >= 2 and all((values == values[0]).all() for values in angles.values())
     assert (stop.trajectory.speed_mps == 0.0).all()
+
+
+def _amplitude_at_swing_end(model, trajectory, end_phase: float) -> float:
+    """The standing amplitude (the planner's blend of speed / lowest walking speed) where the phase reaches
+    ``end_phase``, as a share of the first sample's; 0 if the trajectory ends first.
+    """
+    lowest = model.speed_domain_mps(population="adult", gait="walk")[0]
+    amplitude = np.where(trajectory.speed_mps < lowest, blend_weight(trajectory.speed_mps / lowest), 1.0)
+    reached = int(np.searchsorted(trajectory.phase, end_phase))
+    return float(amplitude[reached] / amplitude[0]) if reached < amplitude.size else 0.0
+
+
+@pytest.mark.parametrize("phase", [0.1, 0.6])
+def test_a_stop_from_slow_walking_is_the_shortest_whose_swing_ends_at_the_amplitude_kept(model, phase):
+    """From 0.9 m/s (where the swing, not the limits, sets the length): the stop is met, its swinging leg ends its
+    swing at >= 90 % of the amplitude, and the search's previous length (1 / 1.25 of it) would end it below.
+    """
+    stop = plan_safe_stop(model, speed_mps=0.9, phase=phase, rate_hz=1000.0)
+    assert stop.ok and len(stop.swing) == 1 and stop.stop_time_s > 1.2 * shortest_stop_s(0.9)
+    end = phase + next(iter(stop.swing.values()))
+    assert _amplitude_at_swing_end(model, stop.trajectory, end) >= 0.9 - 2e-3
+    shorter = plan_trajectory(model, stop_profile(0.9, 0.0, stop.stop_time_s / 1.25), 1000.0, start_phase=phase)
+    assert _amplitude_at_swing_end(model, shorter, end) < 0.9
