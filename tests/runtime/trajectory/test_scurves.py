@@ -3,8 +3,18 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
-from gaitdata.trajectory.scurves import motion_profile, ramp_profile
+from gaitdata.trajectory.profiles import MAX_ACCEL_MPS2
+from gaitdata.trajectory.scurves import (
+    easing_s,
+    falling_easing_fits,
+    held_level_mps,
+    held_stop_fits,
+    motion_profile,
+    ramp_profile,
+    stop_profile,
+)
 
 
 def test_a_ramp_by_default_stands_half_a_second_then_holds_its_speed_two_seconds():
@@ -19,3 +29,19 @@ def test_a_motion_profile_with_a_start_and_a_stop_stands_neither_before_nor_afte
     profile, phases = motion_profile(1.2, duration_s=6.0, start_distance_m=1.0, stop_distance_m=1.5)
     assert phases["start_s"][0] == 0.0 and phases["stop_s"][1] == 6.0
     assert profile.time_s[-1] == 6.0 and profile.speed_mps[0] == 0.0 and profile.speed_mps[1] == 1.2
+
+
+@pytest.mark.parametrize("hold_s", [0.0, 0.3])
+def test_an_eased_or_held_stop_fits_where_its_s_curve_keeps_within_the_largest_acceleration(hold_s):
+    """From 2 m/s at -2 m/s^2: the eased (or held) stop fits at the length where the S-curve after the easing (and
+    the hold) peaks at 90 % of `MAX_ACCEL_MPS2`, not where it would peak at 110 % (the profile's own peak says which).
+    """
+    v0, a0 = 2.0, -2.0
+    tau = easing_s(-a0)
+    level = held_level_mps(v0, a0) if hold_s else v0 + 0.5 * a0 * tau
+    fits = held_stop_fits if hold_s else falling_easing_fits
+    for share, expected in ((0.9, True), (1.1, False)):
+        length = tau + hold_s + 1.5 * level / (share * MAX_ACCEL_MPS2)
+        profile = stop_profile(v0, a0, length, eased=True, hold_s=hold_s)
+        assert (profile.peak_acceleration()[0] <= MAX_ACCEL_MPS2) == expected
+        assert (fits(v0, a0, length, hold_s) if hold_s else fits(v0, a0, length)) == expected
