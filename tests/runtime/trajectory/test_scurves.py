@@ -45,3 +45,13 @@ def test_an_eased_or_held_stop_fits_where_its_s_curve_keeps_within_the_largest_a
         profile = stop_profile(v0, a0, length, eased=True, hold_s=hold_s)
         assert (profile.peak_acceleration()[0] <= MAX_ACCEL_MPS2) == expected
         assert (fits(v0, a0, length, hold_s) if hold_s else fits(v0, a0, length)) == expected
+
+
+def test_a_motion_profiles_phases_follow_each_other_over_its_duration():
+    """Standing 0.5 s, a start over 1 m, steady, a stop over 1.5 m, standing 0.5 s: each phase begins where the one
+    before ends, and the standing after the stop fills the duration.
+    """
+    _, phases = motion_profile(1.2, duration_s=8.0, start_distance_m=1.0, stop_distance_m=1.5, stand_before_s=0.5,
+                               stand_after_s=0.5)
+    assert phases["start_s"][0] == 0.5 and phases["steady_s"][0] == phases["start_s"][1]
+    assert phases["steady_s"][1] == phases["stop_s"][0] and phases["stop_s"][1] == pytest.approx(7.5, abs=1e-12)
