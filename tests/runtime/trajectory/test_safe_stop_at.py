@@ -52,3 +52,12 @@ def test_a_stop_from_slow_walking_is_the_shortest_whose_swing_ends_at_the_amplit
     assert _amplitude_at_swing_end(model, stop.trajectory, end) >= 0.9 - 2e-3
     shorter = plan_trajectory(model, stop_profile(0.9, 0.0, stop.stop_time_s / 1.25), 1000.0, start_phase=phase)
     assert _amplitude_at_swing_end(model, shorter, end) < 0.9
+
+
+def test_a_fall_too_steep_to_ease_off_is_searched_only_up_to_the_cubics_bound(model):
+    """From (0.3 m/s, -3 m/s^2), which cannot ease off: the search ends at the last length within 3 v0 / -a0 = 0.3 s
+    (0.2, 0.25 s), and the note names that as the longest stop searched (not a length beyond the cubic's bound).
+    """
+    stop = plan_safe_stop(model, speed_mps=0.3, acceleration_mps2=-3.0, phase=0.0, rate_hz=200.0)
+    assert not stop.ok and stop.stop_time_s == pytest.approx(0.25)
+    assert "NOT met even by a 0.25 s stop" in stop.note
