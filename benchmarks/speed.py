@@ -15,7 +15,10 @@ which sees NumPy's allocations, i.e. the peak of memory allocated by the call):
    CPU times (`time.process_time`, which does not count the waits for a core) beside it, with the
    median and range of each round's own planner / floor CPU ratio (the two run next to each other,
    in alternating order; on a loaded machine ``--repeat 7`` or more steadies both figures). The
-   floor's time includes planning its stride-frequency table and templates (about 20 ms);
+   floor's time includes planning its stride-frequency table and templates (about 20 ms). The varying
+   profile again with ``shapes="grid"`` (`gaitdata.trajectory.shape_grid`: the shapes read from grids
+   sampled once, within 0.05 deg of the exact path; the grids built by the first call and kept), and
+   what building its grids costs (CPU time, the cache emptied first) and holds (MB);
 3. one scalar ``params`` call (mean over many calls);
 4. start-up, each in fresh interpreters, alternately with ``python -c "import numpy"`` (the floor
    any numpy program pays; best of ``--repeat`` x 3 runs): ``gaitdata params --speed 1.39`` in this
@@ -108,6 +111,11 @@ def setpoint_rows(model, repeat: int) -> list[str]:
                                             SETPOINT_RATE_HZ)),
         "varying": (lambda: trajectory.plan_trajectory(model, varying, SETPOINT_RATE_HZ),
                     lambda: setpoint_floor(model, lambda time: np.interp(time, *varying), n, SETPOINT_RATE_HZ)),
+        # the opt-in approximating shape path (`gaitdata.trajectory.shape_grid`); its grid is built by the
+        # first call and kept: `grid_build_row` says what building it costs
+        "varying, grid": (lambda: trajectory.plan_trajectory(model, varying, SETPOINT_RATE_HZ, shapes="grid"),
+                          lambda: setpoint_floor(model, lambda time: np.interp(time, *varying), n,
+                                                 SETPOINT_RATE_HZ)),
     }
     times = {(case, kind, clock): [] for case in cases for kind in ("planner", "floor") for clock in ("wall", "cpu")}
     for round_number in range(repeat):  # alternately, so that the machine's load affects both alike
@@ -122,7 +130,8 @@ def setpoint_rows(model, repeat: int) -> list[str]:
                 del result
     best = {key: min(values) for key, values in times.items()}
     rows = []
-    for case, label in (("constant", "constant 5 km/h"), ("varying", "varying 1-4.5 m/s walk/run")):
+    for case, label in (("constant", "constant 5 km/h"), ("varying", "varying 1-4.5 m/s walk/run"),
+                        ("varying, grid", "varying, shapes=grid")):
         _, peak = measure(cases[case][0], 1)
         ratio, cpu_ratio = (best[case, "planner", c] / best[case, "floor", c] for c in ("wall", "cpu"))
         # each round's planner / floor CPU time: the two ran next to each other, under about the same load
@@ -133,7 +142,24 @@ def setpoint_rows(model, repeat: int) -> list[str]:
                     f"{best[case, 'planner', 'cpu']:.3f} / {best[case, 'floor', 'cpu']:.3f} s, ratio {cpu_ratio:.2f};"
                     f" per round {statistics.median(paired):.2f} median, {paired[0]:.2f}-{paired[-1]:.2f} over "
                     f"{len(paired)})")
+    rows.append(grid_build_row(model, varying))
     return rows
+
+
+def grid_build_row(model, varying) -> str:
+    """CPU time of building the varying profile's shape grids (the cache emptied first), and their memory."""
+    from gaitdata.trajectory import shape_grid
+
+    request = trajectory.PlanRequest(shapes="grid")
+    stream = trajectory.plan_trajectory(model, varying, SETPOINT_RATE_HZ, stream=True, request=request)
+    shape_grid._grids.clear()
+    cpu = time.process_time()
+    grids = shape_grid.ShapeGrid(stream._evaluator, model, request)
+    seconds = time.process_time() - cpu
+    nodes = ", ".join(f"{gait} {grid.speeds} x {grid.weights}" for gait, grid in grids.grids.items())
+    return (f"{'  shape grids of the varying profile (built once, kept)':<58} build CPU {seconds:.3f} s, "
+            f"{grids.memory_bytes / 1e6:.1f} MB (speed x run-weight nodes: {nodes}; "
+            f"{shape_grid.SPEED_STEP_MPS:g} m/s x 1/{shape_grid.PHASE_CELLS} cycle)")
 
 
 #: What ``import gaitdata`` + ``GaitModel.load()`` costs after numpy, printed by a fresh interpreter: wall and
