@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 
 from gaitdata.controller import GaitController
 from gaitdata.trajectory.scurves import stop_profile
@@ -66,3 +67,20 @@ def test_a_reset_gives_setpoints_neither_limited_nor_clipped(lookup_adult):
     for speed in (0.0, 1.4):
         tick = controller.reset(speed_mps=speed)
         assert not tick.limited and not tick.clipped and tick.speed_mps == speed
+
+
+@pytest.mark.parametrize("limits", [{}, {"emergency_velocity_dps": 120.0, "emergency_accel_dps2": 3000.0}])
+def test_an_emergency_stand_keeps_to_the_emergency_limits_and_reaches_the_standing_pose(lookup_adult, limits):
+    """Walking at 1.4 m/s, `emergency_stop("stand")`: with emergency limits no joint moves faster than their velocity
+    (a tick's change); without, the stand is made (any motion); both end at the standing pose.
+    """
+    controller = GaitController(table=lookup_adult, **limits)
+    controller.reset(speed_mps=1.4)
+    for _ in range(500):
+        controller.update(DT, speed_mps=1.4)
+    controller.emergency_stop("stand")
+    angles = np.array([controller.update(DT).angles_deg for _ in range(2500)])
+    pose = np.array(controller.reset().angles_deg)
+    assert np.abs(angles[-1] - pose).max() < 1e-9
+    if limits:
+        assert np.abs(np.diff(angles, axis=0)).max() / DT <= 120.0 * (1.0 + 1e-9)
