@@ -84,3 +84,18 @@ def test_an_emergency_stand_keeps_to_the_emergency_limits_and_reaches_the_standi
     assert np.abs(angles[-1] - pose).max() < 1e-9
     if limits:
         assert np.abs(np.diff(angles, axis=0)).max() / DT <= 120.0 * (1.0 + 1e-9)
+
+
+def test_the_filter_frequency_is_said_as_given_and_a_reset_moving_has_the_steady_gaits_feed_forward(lookup_adult):
+    """`speed_filter_hz` reads back the Hz given; `reset(speed_mps=1.4, phase=p)` gives the velocities and
+    accelerations (deg/s, deg/s^2) that 2 s of steady walking at 1.4 m/s reach at phase p (within 1e-6 of their scale).
+    """
+    walking = GaitController(table=lookup_adult, speed_filter_hz=5.0)
+    assert walking.speed_filter_hz == pytest.approx(5.0, rel=1e-12)
+    walking.reset(speed_mps=1.4)
+    for _ in range(2000):
+        tick = walking.update(DT, speed_mps=1.4)
+    reset = GaitController(table=lookup_adult).reset(speed_mps=1.4, phase=tick.phase)
+    for name in ("velocity_dps", "accel_dps2"):
+        steady, given = np.array(getattr(tick, name)), np.array(getattr(reset, name))
+        assert np.abs(given - steady).max() <= 1e-6 * np.abs(steady).max(), name
