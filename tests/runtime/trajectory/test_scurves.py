@@ -59,6 +59,7 @@ def test_a_motion_profiles_phases_follow_each_other_over_its_duration():
 
 def test_eased_is_ignored_for_a_stop_from_a_steady_speed():
     """``stop_profile(v0, 0, T, eased=True)`` is the S-curve from the steady speed (its rows: the command, 0 at T,
-    standing): nothing to ease off."""
+    standing): nothing to ease off.
+    """
     profile = stop_profile(1.0, 0.0, 2.0, eased=True)
     assert np.array_equal(profile.time_s, [0.0, 2.0, 2.5]) and np.array_equal(profile.speed_mps, [1.0, 0.0, 0.0])
