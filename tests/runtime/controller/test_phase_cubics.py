@@ -19,3 +19,10 @@ def test_node_extrema_are_each_speed_nodes_lowest_and_highest_value_of_its_cubic
     assert lows.shape == highs.shape == cubics.shape[:2]
     assert (lows <= dense_low).all() and (lows >= dense_low - 1e-3).all()
     assert (highs >= dense_high).all() and (highs <= dense_high + 1e-3).all()
+
+
+def test_node_extrema_of_a_quadratic_piece_take_its_vertex():
+    """A phase interval whose cubic term is 0 (``t - t^2``): its highest value is the vertex's 0.25, its lowest 0."""
+    cubics = np.array([0.0, 1.0, -1.0, 0.0]).reshape(1, 1, 1, 4)
+    lows, highs = node_extrema(cubics)
+    assert lows == [[0.0]] and highs == [[0.25]]
