@@ -15,6 +15,7 @@ import numpy as np
 from .._checks import check_choice, check_positive, plain, to_number
 from ..errors import InputValueError
 from .arm import SHOULDER_RULE_TEXT, check_shoulder, fallback_note
+from .band_slew import BAND_WINDOWS, band_window_info, causal_read_speeds, stride_rate_at_distance
 from .control_points import JOINT_RANGE_DEG, STANDING_POSE_DEG
 from .grid import merge_intervals
 from .kernels import PlanEvaluator
@@ -26,7 +27,7 @@ from .shape_grid import ShapeGrid, check_shapes, shape_grid_info
 from .transition import RunWeightSchedule
 from .writer import Writable, coefficients_record
 
-__all__ = ["MAX_SAMPLES", "CHUNK_SAMPLES", "MAX_SHOULDER_FACTOR", "LEADS", "check_shoulder_factor",
+__all__ = ["MAX_SAMPLES", "CHUNK_SAMPLES", "MAX_SHOULDER_FACTOR", "LEADS", "BAND_WINDOWS", "check_shoulder_factor",
            "check_setpoints", "plan_angles", "fill_in_chunks", "plan_trajectory", "SetpointStream",
            "stride_frequency_hz", "plan_cycle", "speed_plan_for", "PlanRequest"]
 
@@ -211,8 +212,8 @@ def plan_trajectory(model, speed_profile, rate_hz, *, duration_s=None, stream=Fa
         Length, s. Default: the last time of the profile (required for a constant speed).
     request : PlanRequest, optional
         The plan's options (population, gait, body size, model set, extrapolation, method and
-        templates, shoulder rule and factor, start phase or leading leg, cadence and amplitude
-        factors; see `PlanRequest`); default: every default.
+        templates, shoulder rule and factor, start phase or leading leg, cadence and amplitude factors, band
+        window: ``"causal"`` is what `GaitController` does in the walk -> run band; `PlanRequest`); default: all.
     **options
         `PlanRequest`'s fields as keywords (``population="child"``, ``shoulder_factor=0.5``, ...),
         each replacing the request's.
@@ -298,8 +299,11 @@ class SetpointStream(Writable):
             _check_covers(speed_plan, path_v, intervals)
         self.speed_plan = speed_plan
         self.constant = path_v[0] if np.ptp(path_v) == 0 else None
-        self.schedule = RunWeightSchedule(self.speed_plan, self.profile, end_s) if self.constant is None else None
+        self.band_window = check_choice("band window", request.band_window, tuple(BAND_WINDOWS))
+        centred = self.constant is None and self.band_window == "centred"
+        self.schedule = RunWeightSchedule(self.speed_plan, self.profile, end_s) if centred else None
         self._evaluator = PlanEvaluator(self.speed_plan, factor, shoulder)
+        self._causal = causal_read_speeds(model, self.speed_plan, request, self.rate_hz, self.constant is not None)
         # the one seam of the approximating path: only the shapes of varying chunks are read from grids
         self._fill = ShapeGrid(self._evaluator, model, request).fill if grid else self._evaluator.fill
         self._model = model
@@ -307,7 +311,7 @@ class SetpointStream(Writable):
         rule = self._evaluator.shoulder_rule
         self.info = dict(self.speed_plan.info, gaits_used=[], notes=[], rate_hz=self.rate_hz, duration_s=duration,
                          shoulder_factor=factor, shoulder=shoulder, shoulder_rule=SHOULDER_RULE_TEXT[rule],
-                         start_phase=self.start_phase, lead=lead, start=start,
+                         start_phase=self.start_phase, lead=lead, start=start, **band_window_info(self.band_window),
                          motion_notes=motion_notes, coefficients=coefficients_record(model))
         self._shoulder_notes = [fallback_note(self.info)] if rule != shoulder else []
         self._complete = False
@@ -351,13 +355,15 @@ class SetpointStream(Writable):
         buffer = np.empty((len(COLUMNS), min(CHUNK_SAMPLES, n))) if out is None else None
         phase_before, stride_before = self.start_phase, None
         reached = set()
+        causal = None if self._causal is None else self._causal.fresh()    # one pass's read
         for begin in range(0, n, CHUNK_SAMPLES):
             end = min(begin + CHUNK_SAMPLES, n)
             block = out[:, begin:end] if out is not None else buffer[:, :end - begin]
             time_s, phase, speeds = block[0], block[1], block[2]
             run_weight = self._speeds(begin, time_s, speeds)
-            located = evaluator.locate(speeds, run_weight)
-            stride = evaluator.stride_frequency_hz(located)
+            read = speeds if causal is None else causal.read(speeds)    # the speed the model is read at
+            located = evaluator.locate(read, run_weight)
+            stride = stride_rate_at_distance(evaluator.stride_frequency_hz(located), speeds, read)
             if self.cadence_factor != 1.0:
                 stride = stride * self.cadence_factor
             phase_before, stride_before = _integrate_phase(stride, rate, phase_before, stride_before, phase)
@@ -365,7 +371,7 @@ class SetpointStream(Writable):
             if self.amplitude_factor != 1.0:
                 _scale_about_standing(block, self.amplitude_factor)
             check_setpoints(block)
-            reached |= evaluator.gaits_reached(speeds, located)
+            reached |= evaluator.gaits_reached(read, located)
             if end == n:
                 gaits_used = [g for g in self.speed_plan.gaits if g in reached]
                 self.info.update(gaits_used=gaits_used,
@@ -387,11 +393,13 @@ class SetpointStream(Writable):
         reached = set()
         size = min(CHUNK_SAMPLES, self.samples)
         time_s, speeds = np.empty(size), np.empty(size)
+        causal = None if self._causal is None else self._causal.fresh()    # one pass's read
         for begin in range(0, self.samples, CHUNK_SAMPLES):
             count = min(CHUNK_SAMPLES, self.samples - begin)
             run_weight = self._speeds(begin, time_s[:count], speeds[:count])
-            located = self._evaluator.locate(speeds[:count], run_weight)
-            reached |= self._evaluator.gaits_reached(speeds[:count], located)
+            located = self._evaluator.locate(read := speeds[:count] if causal is None else causal.read(speeds[:count]),
+                                             run_weight)
+            reached |= self._evaluator.gaits_reached(read, located)
         return reached
 
 

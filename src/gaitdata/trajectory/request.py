@@ -54,6 +54,11 @@ class PlanRequest:
     shapes : {"exact", "grid"}
         How the shapes are evaluated at the samples of a changing speed: exactly (default), or read
         from (speed, phase) grids sampled once, within 0.05 deg (`gaitdata.trajectory.shape_grid`).
+    band_window : {"centred", "causal"}
+        How a fast crossing of the walk -> run band changes style: ``"centred"`` (default) the run weight
+        averaged over a stride centred on each sample (`gaitdata.trajectory.transition`, which looks half a
+        stride ahead); ``"causal"`` what `GaitController` does online, the model read at the controller's
+        read speed (`gaitdata.trajectory.band_slew`) and the phase at its stride rule.
     """
 
     population: str = "adult"
@@ -71,6 +76,7 @@ class PlanRequest:
     cadence_factor: float = 1.0
     amplitude_factor: float = 1.0
     shapes: str = "exact"
+    band_window: str = "centred"
 
     @classmethod
     def of(cls, request: PlanRequest | None = None, /, **options: Any) -> PlanRequest:
