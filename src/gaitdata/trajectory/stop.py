@@ -304,13 +304,8 @@ def _finite(value, name: str, unit: str) -> float:
 
 
 def _phase_at(model, profile: SpeedProfile, t_s: float, request: PlanRequest, plan) -> float:
-    """The right-leg phase (cycles) the run reaches at ``t_s``: integrated at 4 kHz up to there.
-
-    The stream's last two samples bracket ``t_s`` (its samples are at k / rate, k < samples), so the phase is
-    interpolated between them (with ``ceil(t_s rate)`` samples the last lay before ``t_s``: the phase of up to
-    0.25 ms earlier).
-    """
-    samples = int(math.floor(t_s * SIZING_RATE_HZ)) + 2
+    """The right-leg phase (cycles) the run reaches at ``t_s``: integrated at 4 kHz, between the samples around it."""
+    samples = int(math.floor(t_s * SIZING_RATE_HZ)) + 2     # at k / rate, k < samples: the last two bracket t_s
     stream = SetpointStream(model, profile, SIZING_RATE_HZ, duration_s=samples / SIZING_RATE_HZ, request=request,
                             speed_plan=plan)
     last = None
