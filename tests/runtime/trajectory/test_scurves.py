@@ -63,3 +63,9 @@ def test_eased_is_ignored_for_a_stop_from_a_steady_speed():
     """
     profile = stop_profile(1.0, 0.0, 2.0, eased=True)
     assert np.array_equal(profile.time_s, [0.0, 2.0, 2.5]) and np.array_equal(profile.speed_mps, [1.0, 0.0, 0.0])
+
+
+def test_a_motion_profile_may_hold_its_speed_for_less_than_a_second():
+    """A start over 1 m at 2 m/s (1 s), 0.4 s steady, a stop over 1 m (1 s): made, steady from 1 s to 1.4 s."""
+    _, phases = motion_profile(2.0, duration_s=2.4, start_distance_m=1.0, stop_distance_m=1.0)
+    assert phases["steady_s"] == pytest.approx((1.0, 1.4), abs=1e-12)
