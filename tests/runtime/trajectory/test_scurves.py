@@ -13,6 +13,7 @@ from gaitdata.trajectory.scurves import (
     held_stop_fits,
     motion_profile,
     ramp_profile,
+    shortest_stop_s,
     stop_profile,
 )
 
@@ -69,3 +70,10 @@ def test_a_motion_profile_may_hold_its_speed_for_less_than_a_second():
     """A start over 1 m at 2 m/s (1 s), 0.4 s steady, a stop over 1 m (1 s): made, steady from 1 s to 1.4 s."""
     _, phases = motion_profile(2.0, duration_s=2.4, start_distance_m=1.0, stop_distance_m=1.0)
     assert phases["steady_s"] == pytest.approx((1.0, 1.4), abs=1e-12)
+
+
+def test_the_shortest_stop_from_a_fast_run_peaks_at_the_largest_acceleration():
+    """From 5 m/s (steady): the shortest stop's S-curve peaks within `MAX_ACCEL_MPS2`, one 1 % shorter beyond it."""
+    length = shortest_stop_s(5.0)
+    assert stop_profile(5.0, 0.0, length).peak_acceleration()[0] <= MAX_ACCEL_MPS2
+    assert stop_profile(5.0, 0.0, 0.99 * length).peak_acceleration()[0] > MAX_ACCEL_MPS2
