@@ -64,8 +64,11 @@ TARGETS = {
     "document.py": [_RT + "test_document.py", _RT + "test_model.py"],
     "results.py": [_RT + "test_model.py"],
     "extrapolation.py": [_RT + "test_model.py"],
-    "trajectory/stop.py": [_TR + "test_stop.py", _TR + "test_sizing_limits_stop.py"],
-    "trajectory/scurves.py": [_TR + "test_profiles.py", _TR + "test_smooth_motion.py"],
+    "trajectory/stop.py": [_TR + "test_safe_stop_at.py", _TR + "test_stop.py", _TR + "test_sizing_limits_stop.py",
+                           _TR + "test_stop_held.py", _TR + "test_stop_limits.py"],
+    "trajectory/scurves.py": [_TR + "test_scurves.py", _TR + "test_profiles.py", _TR + "test_smooth_motion.py",
+                              _TR + "test_stop.py",
+                              _TR + "test_stop_held.py", _RT + "controller/test_stop_shape.py"],
     "trajectory/profiles.py": [_TR + "test_profiles.py", _TR + "test_smooth_motion.py"],
     "trajectory/grid.py": [_TR + "test_grid.py", _TR + "test_planner.py", _TR + "test_guards.py"],
     "trajectory/planner.py": [_TR + "test_planner.py", _TR + "test_guards.py"],
@@ -86,9 +89,28 @@ TARGETS = {
     "trajectory/motors.py": [_TR + "test_motors.py"],
     "trajectory/limits.py": [_TR + "test_sizing_limits_stop.py"],
     "trajectory/request.py": [_TR + "test_request.py"],
-    "controller/tracker.py": [_RT + "test_controller_track.py"],
+    "controller/tracker.py": [_RT + "controller/test_tracker.py", _RT + "test_controller_track.py"],
     "controller/standstill.py": [_RT + "controller/test_standstill.py", _RT + "test_controller_track.py"],
     "controller/limits.py": [_RT + "controller/test_limits.py", _RT + "test_controller_track.py"],
+    "controller/band.py": [_RT + "controller/test_band.py", _RT + "test_controller.py",
+                           _RT + "test_controller_feedforward.py"],
+    "trajectory/band_slew.py": [_RT + "controller/test_band.py", _TR + "test_band_slew.py", _RT + "test_controller.py",
+                                _RT + "test_controller_feedforward.py"],
+    "trajectory/swing_rule.py": [_TR + "test_safe_stop_at.py", _TR + "test_stop.py", _TR + "test_stop_held.py"],
+    "controller/kept.py": [_RT + "controller/test_kept.py", _RT + "controller/test_table_angles.py",
+                           _RT + "controller/test_compact_small.py"],
+    "controller/phase_cubics.py": [_RT + "controller/test_phase_cubics.py", _RT + "controller/test_table_angles.py",
+                                   _RT + "exports/test_table.py",
+                                   _RT + "controller/test_compact_small.py"],
+    "controller/loop.py": [_RT + "controller/test_loop.py", _RT + "test_controller.py",
+                           _RT + "test_controller_feedforward.py",
+                           _RT + "controller/test_stop_shape.py", _RT + "controller/test_loop_options.py",
+                           _RT + "controller/test_limits.py", _RT + "controller/test_motion_rates.py",
+                           _RT + "test_controller_resume.py", _RT + "test_controller_request.py",
+                           _RT + "test_controller_drive.py"],
+    "exports/table.py": [_RT + "exports/test_table.py", _RT + "exports/test_c_table.py",
+                         _RT + "controller/test_table_angles.py"],
+    "exports/c_controller.py": [_RT + "exports/test_c_controller.py"],
 }
 #: Operator swaps: an operator -> the one a slip gives.
 SWAPS = {
@@ -255,10 +277,14 @@ durations, failed = {}, []
 class Contexts:
     @pytest.hookimpl(hookwrapper=True)
     def pytest_runtest_protocol(self, item, nextitem):
-        cov.switch_context(item.nodeid)
         start = time.perf_counter()
         yield
         durations[item.nodeid] = time.perf_counter() - start
+    @pytest.hookimpl(hookwrapper=True)
+    def pytest_runtest_setup(self, item):
+        cov.switch_context(item.nodeid + "::<setup>")   # a fixture made here may serve the file's later tests
+        yield
+        cov.switch_context(item.nodeid)
     def pytest_runtest_logreport(self, report):
         if report.failed:
             failed.append(report.nodeid)
@@ -275,7 +301,7 @@ json.dump({"code": int(code), "durations": durations, "failed": failed, "lines":
 
 def _digest(tests: list[str]) -> str:
     """A hash of the package's sources and the test files (the coverage map's cache key)."""
-    h = hashlib.sha256()
+    h = hashlib.sha256(_MAP_FORMAT.encode())
     conftests = sorted((REPO / "tests").rglob("conftest.py"))
     for path in sorted(PACKAGE.rglob("*.py")) + [REPO / t for t in tests] + conftests:
         h.update(str(path.relative_to(REPO)).encode() + b"\0" + path.read_bytes())
@@ -346,13 +372,21 @@ def coverage_map(tests: list[str], source: Path, cached: Path | None = None, job
 #: The context of the lines a test file runs before its first test (collecting it: module-level code of
 #: what it imports), after the file's name.
 IMPORTING = "::<import>"
+#: The context of the lines a test's set-up runs (its fixtures), after the test's id: a module- or session-scoped
+#: fixture is made in the set-up of the first test that asks for it and then serves the file's later tests
+#: (a C controller compiled once, compared by every test after), so such a line selects every test of the file.
+SETUP = "::<setup>"
+#: The coverage map's format (part of its cache key): 2 since set-up contexts (`SETUP`).
+_MAP_FORMAT = "2"
 
 
 def selected_tests(mutation: Mutation, covered: dict) -> list[str]:
     """The tests of the module's files that execute the mutated statement, fastest first ([] if none).
 
-    A statement run while a file was collected (a table made when a module is imported) counts as
-    executed by every test of that file.
+    A statement run while a file was collected (a table made when a module is imported), or in a test's
+    set-up (a fixture, which a module- or session-scoped one then hands to the file's later tests: before,
+    only the first was run, and a C controller built in a fixture and compared by every later test was
+    never compared), counts as executed by every test of that file.
     """
     files = tuple(TARGETS[mutation.module])
     failed = set(covered["failed"])
@@ -366,6 +400,7 @@ def selected_tests(mutation: Mutation, covered: dict) -> list[str]:
     else:
         contexts = {c for n in range(mutation.first, mutation.last + 1) for c in lines.get(str(n), [])}
         imported = {c[:-len(IMPORTING)] for c in contexts if c.endswith(IMPORTING)}
+        imported |= {c.split("::")[0] for c in contexts if c.endswith(SETUP)}
         chosen = (contexts & set(ours)) | {t for t in ours if t.split("::")[0] in imported}
     return sorted(chosen, key=lambda t: (durations[t], t))
 
@@ -525,8 +560,9 @@ def main(argv=None) -> int:
     print(f"{len(chosen)} mutations (seed {args.seed}{', rerun of ' + args.rerun if args.rerun else ''})", flush=True)
     with tempfile.TemporaryDirectory(prefix="gaitdata-mutation-") as scratch:
         sources = [_scratch(Path(scratch), n) for n in range(max(args.jobs, 1))]
-        # every module's test files, whatever the sample: one map (one cache entry) serves every run
-        tests = sorted({t for files in TARGETS.values() for t in files if (REPO / t).is_file()})
+        # the test files of the sampled modules only (each file's map is cached alone, so a later run
+        # over other modules traces only what it adds)
+        tests = sorted({t for module in {m.module for m in chosen} for t in TARGETS[module] if (REPO / t).is_file()})
         covered = coverage_map(tests, sources[0], Path(args.coverage_map) if args.coverage_map else None, args.jobs)
         if args.trace_only:
             return 0
