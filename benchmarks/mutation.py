@@ -65,7 +65,8 @@ TARGETS = {
     "results.py": [_RT + "test_model.py"],
     "extrapolation.py": [_RT + "test_model.py"],
     "trajectory/stop.py": [_TR + "test_safe_stop_at.py", _TR + "test_stop.py", _TR + "test_sizing_limits_stop.py",
-                           _TR + "test_stop_held.py", _TR + "test_stop_limits.py"],
+                           _TR + "test_stop_held.py", _TR + "test_stop_limits.py", _TR + "test_stop_floor.py",
+                           _TR + "test_stop_floor_mutants.py"],
     "trajectory/scurves.py": [_TR + "test_scurves.py", _TR + "test_profiles.py", _TR + "test_smooth_motion.py",
                               _TR + "test_stop.py",
                               _TR + "test_stop_held.py", _RT + "controller/test_stop_shape.py"],
@@ -95,8 +96,10 @@ TARGETS = {
     "controller/band.py": [_RT + "controller/test_band.py", _RT + "test_controller.py",
                            _RT + "test_controller_feedforward.py"],
     "trajectory/band_slew.py": [_RT + "controller/test_band.py", _TR + "test_band_slew.py", _RT + "test_controller.py",
-                                _RT + "test_controller_feedforward.py"],
-    "trajectory/swing_rule.py": [_TR + "test_safe_stop_at.py", _TR + "test_stop.py", _TR + "test_stop_held.py"],
+                                _RT + "test_controller_feedforward.py", _TR + "test_band_slew_mutants.py"],
+    "trajectory/swing_rule.py": [_TR + "test_safe_stop_at.py", _TR + "test_stop.py", _TR + "test_stop_held.py",
+                                 _TR + "test_stop_floor.py", _TR + "test_stop_floor_mutants.py"],
+    "trajectory/shape_grid.py": [_TR + "test_shape_grid.py", _TR + "test_shape_grid_mutants.py"],
     "controller/kept.py": [_RT + "controller/test_kept.py", _RT + "controller/test_table_angles.py",
                            _RT + "controller/test_compact_small.py"],
     "controller/phase_cubics.py": [_RT + "controller/test_phase_cubics.py", _RT + "controller/test_table_angles.py",
@@ -445,7 +448,29 @@ def _sample(args) -> list[Mutation]:
         return [m for m in pool if m.identity in wanted]
     modules = args.module or sorted(TARGETS)
     pool = [m for module in modules if (PACKAGE / module).is_file() for m in mutations(module)]
+    if args.within:
+        pool = [m for m in pool if m.line in _lines_within(m.module, args.within)]
+    if args.changed_since:
+        pool = [m for m in pool if _lines_changed(m.module, args.changed_since) & set(range(m.first, m.last + 1))]
     return pool if not args.sample else random.Random(args.seed).sample(pool, min(args.sample, len(pool)))
+
+
+def _lines_within(module: str, names: list[str]) -> set[int]:
+    """The lines of the functions and classes called one of ``names`` (at any depth) in a module."""
+    tree = ast.parse((PACKAGE / module).read_text(encoding="utf-8"))
+    return {line for node in ast.walk(tree)
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)) and node.name in names
+            for line in range(node.lineno, node.end_lineno + 1)}
+
+
+def _lines_changed(module: str, revision: str) -> set[int]:
+    """The module's lines (as they are in the checkout) added or changed since git ``revision`` (git diff -U0)."""
+    done = subprocess.run(["git", "diff", "-U0", revision, "--", str(PACKAGE / module)], cwd=REPO,
+                          capture_output=True, text=True, check=True)
+    lines = set()
+    for start, count in re.findall(r"^@@ -\S+ \+(\d+)(?:,(\d+))? @@", done.stdout, flags=re.MULTILINE):
+        lines.update(range(int(start), int(start) + (int(count) if count else 1)))
+    return lines
 
 
 def _summary(results: list[dict]) -> None:
@@ -507,6 +532,10 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("--coverage-map", help="a coverage map traced before (build/mutation-coverage/*.json)")
     parser.add_argument("--trace-only", action="store_true", help="only trace the tests (fill the cache) and stop")
     parser.add_argument("--skip", action="append", default=[], help="leave out the mutations of this --json")
+    parser.add_argument("--within", action="append", metavar="NAME",
+                        help="only mutations inside the function or class NAME (repeatable; e.g. a module's new parts)")
+    parser.add_argument("--changed-since", metavar="REV",
+                        help="only mutations of statements touching a line added or changed since git REV")
     parser.add_argument("--combine", nargs="+", metavar="JSON", help="only summarise these results together "
                         "(--json files, their .partial lines or a printed .log; a mutation's first result counts; "
                         "listed equivalents applied as listed now)")
