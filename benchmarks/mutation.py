@@ -110,7 +110,7 @@ TARGETS = {
                            _RT + "controller/test_stop_shape.py", _RT + "controller/test_loop_options.py",
                            _RT + "controller/test_limits.py", _RT + "controller/test_motion_rates.py",
                            _RT + "test_controller_resume.py", _RT + "test_controller_request.py",
-                           _RT + "test_controller_drive.py"],
+                           _RT + "test_controller_drive.py", _RT + "controller/test_loop_range.py"],
     "exports/table.py": [_RT + "exports/test_table.py", _RT + "exports/test_c_table.py",
                          _RT + "controller/test_table_angles.py"],
     "exports/c_controller.py": [_RT + "exports/test_c_controller.py"],

@@ -6,7 +6,12 @@ import numpy as np
 import pytest
 
 from gaitdata.controller import GaitController
-from gaitdata.trajectory.band_slew import CausalReadSpeeds, causal_read_speeds, stride_rate_at_distance
+from gaitdata.trajectory.band_slew import (
+    BAND_APPROACH_MPS,
+    CausalReadSpeeds,
+    causal_read_speeds,
+    stride_rate_at_distance,
+)
 from gaitdata.trajectory.planner import plan_speed_grid
 from gaitdata.trajectory.request import PlanRequest
 
@@ -30,6 +35,16 @@ def _histories(band) -> dict:
                                                np.full(300, high + 1.0),
                                                _ramp(high + 1.0, middle, 9.0), np.full(300, middle),
                                                _ramp(middle, 0.5, 2.0), _ramp(0.5, middle, 8.0)]),
+        # braking at 12 m/s^2 from far above with no lag: the approach's cap binds at the first sample near the band
+        "braking hard from far above": np.concatenate([np.full(100, high + 1.0), _ramp(high + 1.0, middle, 12.0),
+                                                       np.full(100, middle), _ramp(middle, high + 1.0, 12.0),
+                                                       np.full(20, high + 1.0), _ramp(high + 1.0, 0.0, 12.0)]),
+
+        # samples exactly at the near region's edges (BAND_APPROACH_MPS from the band), from far and back
+        "at the edges": np.concatenate([[1.0], _ramp(1.0, low - BAND_APPROACH_MPS, 2.0), [low - BAND_APPROACH_MPS],
+                                        _ramp(low - BAND_APPROACH_MPS, high + 1.0, 2.0),
+                                        _ramp(high + 1.0, high + BAND_APPROACH_MPS, 2.0),
+                                        _ramp(high + BAND_APPROACH_MPS, high + 1.0, 2.0)]),
     }
 
 
@@ -40,7 +55,8 @@ def band_and_stride(lookup_adult):
     return band, 1.0 / lookup_adult.reader().stride_frequency_hz(float(band[1]))
 
 
-@pytest.mark.parametrize("name", ["from inside the band", "fast from far below"])
+@pytest.mark.parametrize("name", ["from inside the band", "fast from far below", "braking hard from far above",
+                                  "at the edges"])
 def test_the_offline_read_is_the_controllers_from_inside_the_band_and_after_a_fast_entry(lookup_adult,
                                                                                          band_and_stride, name):
     """Bit for bit the unfiltered controller's read speed, whole or chunked, from inside the band or a fast entry."""
@@ -55,7 +71,7 @@ def test_the_offline_read_is_the_controllers_from_inside_the_band_and_after_a_fa
     parts = np.concatenate([chunked.read(part) for part in np.split(speeds, [c for c in cuts if c < speeds.size])])
     assert whole[0] == speeds[0] and np.array_equal(whole[1:], online)
     assert np.array_equal(whole, parts)
-    assert np.abs(whole - speeds).max() > 0.01      # the slew acted (m/s)
+    assert name == "at the edges" or np.abs(whole - speeds).max() > 0.01      # the slew acted (m/s)
 
 
 def _plan(model, top_mps: float):
@@ -78,6 +94,11 @@ def test_the_causal_read_is_made_only_for_a_causal_request_through_a_band(model,
     inside = causal_read_speeds(model, _plan(model, 0.5 * (band[0] + band[1])), PlanRequest(band_window="causal"),
                                 500.0)
     assert np.abs(inside.read(speeds) - expected).max() < 1e-6
+    # a plan whose grid passes the band's top between two nodes: its own stride there (linear between them)
+    coarse = plan_speed_grid(model, [0.0, 3.0], **PlanRequest().grid_options())
+    stride_hz = float(np.interp(band[1], coarse.grid_mps, coarse.stride_frequency_hz))
+    read = causal_read_speeds(model, coarse, PlanRequest(band_window="causal"), 500.0)
+    assert np.array_equal(read.read(speeds), CausalReadSpeeds(band, 1.0 / stride_hz, 1.0 / 500.0).read(speeds))
 
 
 def test_a_read_speed_of_zero_leaves_the_stride_frequency_and_a_slow_lag_scales_it():
