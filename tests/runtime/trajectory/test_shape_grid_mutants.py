@@ -57,10 +57,10 @@ def test_a_fast_crossing_reads_each_gaits_grid_and_is_exact_beyond_the_bands(mod
 def test_at_a_node_and_a_cells_start_the_grid_is_the_exact_shape_in_single_precision(model):
     """At each grid's speed nodes and the cells' starts the grid's angle is the evaluator's, to float32 rounding."""
     _, grids = _grid_plan(model, ([0.0, 4.0], [0.0, 3.5]), 50.0)
-    phase = np.tile(np.arange(shape_grid.PHASE_CELLS) / shape_grid.PHASE_CELLS, 3)
+    phase = np.tile(np.arange(shape_grid.PHASE_CELLS) / shape_grid.PHASE_CELLS, 4)
     for gait, weight in (("walk", 0.0), ("run", 1.0)):
         grid = grids.grids[gait]
-        speeds = np.repeat(grid.low_mps + grid.step_mps * np.array([1, grid.speeds // 2, grid.speeds - 2]),
+        speeds = np.repeat(grid.low_mps + grid.step_mps * np.array([0, 1, grid.speeds // 2, grid.speeds - 2]),
                            shape_grid.PHASE_CELLS)
         located = grids.exact.locate(speeds, np.full(speeds.size, weight))
         read, expected = np.empty((len(COLUMNS), speeds.size)), np.empty((len(COLUMNS), speeds.size))
@@ -68,3 +68,20 @@ def test_at_a_node_and_a_cells_start_the_grid_is_the_exact_shape_in_single_preci
         grids.exact.fill(located, phase, expected)
         rows = [COLUMNS.index(name) for name in ANGLE_COLUMNS]
         assert np.abs(read[rows] - expected[rows]).max() < 2e-5, gait      # deg (a 100 deg angle rounds to 4e-6)
+
+
+def test_the_last_four_requests_grids_are_kept_and_a_fifth_evicts_the_oldest(model):
+    """Four requests (shoulder factors) then the first again: its grids are read, not built; four more evict them."""
+    profile = ([0.0, 1.0], [1.0, 1.3])
+
+    def grids(factor: float):
+        return tr.plan_trajectory(model, profile, 50.0, shapes="grid", shoulder_factor=factor, stream=True) \
+            ._fill.__self__.grids
+
+    first = grids(0.31)
+    for factor in (0.32, 0.33, 0.34):
+        grids(factor)
+    assert grids(0.31) is first                 # kept among the last CACHE_SIZE (and now the newest)
+    for factor in (0.35, 0.36, 0.37, 0.38):
+        grids(factor)
+    assert grids(0.31) is not first             # evicted by CACHE_SIZE newer requests, built again
