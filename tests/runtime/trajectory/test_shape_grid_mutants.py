@@ -56,7 +56,7 @@ def test_a_fast_crossing_reads_each_gaits_grid_and_is_exact_beyond_the_bands(mod
 
 def test_at_a_node_and_a_cells_start_the_grid_is_the_exact_shape_in_single_precision(model):
     """At each grid's speed nodes and the cells' starts the grid's angle is the evaluator's, to float32 rounding."""
-    _, grids = _grid_plan(model, ([0.0, 4.0], [0.0, 3.5]), 50.0)
+    _, grids = _grid_plan(model, ([0.0, 4.0], [0.0, 3.4]), 50.0)      # its own grids (the cache keys the speed grid)
     phase = np.tile(np.arange(shape_grid.PHASE_CELLS) / shape_grid.PHASE_CELLS, 4)
     for gait, weight in (("walk", 0.0), ("run", 1.0)):
         grid = grids.grids[gait]
