@@ -344,22 +344,13 @@ def test_the_oldest_numpy_selection_is_the_cheapest_cover_where_the_greedy_one_i
     assert _SELECTION_SCRIPT.choose(per_test, costs, {1, 2})[0] == ["first"]
 
 
-def test_the_selection_costs_count_a_shared_fixture_once_and_apart(tmp_path):
-    """scripts/oldest_numpy_costs.py: a module fixture's setup is its own cost, not its first test's; all need it.
-
-    The probe's clock is the plugin's: the fixture advances it by 5 s, each test by 1 s or 2 s, so the
-    recorded seconds are exact.
-    """
+def _probe_costs(tmp_path, probe: str):
+    """Run a probe test file (its clock the conftest's ``CLOCK``) under the costs plugin alone; read its costs."""
     (tmp_path / "pytest.ini").write_text("[pytest]\n", encoding="utf-8")
     (tmp_path / "conftest.py").write_text(
         "import oldest_numpy_costs\nCLOCK = [0.0]\noldest_numpy_costs.cpu_seconds = lambda: CLOCK[0]\n",
         encoding="utf-8")
-    (tmp_path / "test_probe.py").write_text(
-        "import pytest\nfrom conftest import CLOCK\n\n"
-        "@pytest.fixture(scope='module')\ndef slow():\n    CLOCK[0] += 5.0\n\n"
-        "def test_first(slow):\n    CLOCK[0] += 1.0\n\n"
-        "def test_second(slow, tmp_path):\n    CLOCK[0] += 2.0\n\n"
-        "def test_third(request):\n    request.getfixturevalue('slow')\n    CLOCK[0] += 0.5\n", encoding="utf-8")
+    (tmp_path / "test_probe.py").write_text(probe, encoding="utf-8")
     env = {**os.environ, "PYTHONPATH": str(REPO / "scripts"), "GAITDATA_SELECTION_COSTS": str(tmp_path)}
     # the probe needs pytest and the plugin alone: no other installed plugin is loaded (anyio's imports trio)
     others = [a for name in ("xdist", "anyio", "hypothesispytest", "pytest_cov", "platformdirs")
@@ -368,7 +359,21 @@ def test_the_selection_costs_count_a_shared_fixture_once_and_apart(tmp_path):
                           "-p", _SELECTION_SCRIPT.COSTS_PLUGIN, "test_probe.py"],
                          cwd=tmp_path, env=env, capture_output=True, text=True, timeout=120)
     assert run.returncode == 0, run.stdout + run.stderr
-    costs = _SELECTION_SCRIPT.read_costs(tmp_path)
+    return _SELECTION_SCRIPT.read_costs(tmp_path)
+
+
+def test_the_selection_costs_count_a_shared_fixture_once_and_apart(tmp_path):
+    """scripts/oldest_numpy_costs.py: a module fixture's setup is its own cost, not its first test's; all need it.
+
+    The probe's clock is the plugin's: the fixture advances it by 5 s, each test by 1 s or 2 s, so the
+    recorded seconds are exact.
+    """
+    costs = _probe_costs(tmp_path,
+        "import pytest\nfrom conftest import CLOCK\n\n"
+        "@pytest.fixture(scope='module')\ndef slow():\n    CLOCK[0] += 5.0\n\n"
+        "def test_first(slow):\n    CLOCK[0] += 1.0\n\n"
+        "def test_second(slow, tmp_path):\n    CLOCK[0] += 2.0\n\n"
+        "def test_third(request):\n    request.getfixturevalue('slow')\n    CLOCK[0] += 0.5\n")
     key = "module|test_probe.py|slow|"
     assert costs.own == {"test_probe.py::test_first": 1.0, "test_probe.py::test_second": 2.0,
                          "test_probe.py::test_third": 0.5}
@@ -387,24 +392,12 @@ def test_the_selection_costs_count_a_run_once_build_in_a_test_as_shared(tmp_path
     The test that builds pays its own seconds only; the test that reads the build (cheap in the measurement) needs
     it all the same; a ``run_once`` inside a shared fixture's setup is the fixture's cost, not recorded again.
     """
-    (tmp_path / "pytest.ini").write_text("[pytest]\n", encoding="utf-8")
-    (tmp_path / "conftest.py").write_text(
-        "import oldest_numpy_costs\nCLOCK = [0.0]\noldest_numpy_costs.cpu_seconds = lambda: CLOCK[0]\n",
-        encoding="utf-8")
-    (tmp_path / "test_probe.py").write_text(
+    costs = _probe_costs(tmp_path,
         "import pytest\nimport oldest_numpy_costs as costs\nfrom conftest import CLOCK\n\n"
         "def once(name, seconds):\n    CLOCK[0] += seconds\n    costs.record_once(name, seconds)\n\n"
         "@pytest.fixture(scope='module')\ndef built():\n    once('inside', 3.0)\n\n"
         "def test_builds():\n    CLOCK[0] += 1.0\n    once('table', 4.0)\n\n"
-        "def test_reads(built):\n    CLOCK[0] += 0.5\n    once('table', 0.25)\n", encoding="utf-8")
-    env = {**os.environ, "PYTHONPATH": str(REPO / "scripts"), "GAITDATA_SELECTION_COSTS": str(tmp_path)}
-    others = [a for name in ("xdist", "anyio", "hypothesispytest", "pytest_cov", "platformdirs")
-              for a in ("-p", f"no:{name}")]
-    run = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", *others,
-                          "-p", _SELECTION_SCRIPT.COSTS_PLUGIN, "test_probe.py"],
-                         cwd=tmp_path, env=env, capture_output=True, text=True, timeout=120)
-    assert run.returncode == 0, run.stdout + run.stderr
-    costs = _SELECTION_SCRIPT.read_costs(tmp_path)
+        "def test_reads(built):\n    CLOCK[0] += 0.5\n    once('table', 0.25)\n")
     assert costs.own == {"test_probe.py::test_builds": 1.0, "test_probe.py::test_reads": 0.5}
     assert costs.shared["once|table"] == 4.0 and "once|inside" not in costs.shared
     assert costs.shared["module|test_probe.py|built|"] == 3.0
