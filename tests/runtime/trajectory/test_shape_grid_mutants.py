@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 import warnings
 
 import numpy as np
@@ -85,3 +86,29 @@ def test_the_last_four_requests_grids_are_kept_and_a_fifth_evicts_the_oldest(mod
     for factor in (0.35, 0.36, 0.37, 0.38):
         grids(factor)
     assert grids(0.31) is not first             # evicted by CACHE_SIZE newer requests, built again
+
+
+def test_two_people_on_the_same_speed_grid_each_read_their_own_grids(model):
+    """A 1.50 m and a 1.90 m adult walking 1.0 -> 1.3 m/s share the plan's speed grid, not its grids: each within
+    `TOLERANCE_DEG` of its own exact path (the cache is keyed by the request's options too, not the speeds alone).
+    """
+    profile = ([0.0, 1.0], [1.0, 1.3])
+    plans = {}
+    for height_cm in (150.0, 190.0):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            exact = tr.plan_trajectory(model, profile, 100.0, height_cm=height_cm)
+            grid = tr.plan_trajectory(model, profile, 100.0, height_cm=height_cm, shapes="grid", stream=True)
+        plans[height_cm] = grid._fill.__self__
+        read = grid.collect()
+        assert max(float(np.abs(read[name] - exact[name]).max()) for name in ANGLE_COLUMNS) <= shape_grid.TOLERANCE_DEG
+    short, tall = plans[150.0], plans[190.0]
+    assert np.array_equal(short.exact.plan.grid_mps, tall.exact.plan.grid_mps)
+    assert short.grids is not tall.grids
+
+
+def test_the_tolerance_a_file_records_is_the_one_the_documentation_states():
+    """`TOLERANCE_DEG`, which a grid plan's file records, is the figure the module's documentation gives a reader."""
+    stated = re.search(r"at most `TOLERANCE_DEG` \(([0-9.]+) deg\)", shape_grid.__doc__)
+    assert stated and float(stated[1]) == shape_grid.TOLERANCE_DEG
+    assert shape_grid.shape_grid_info()["shapes_tolerance_deg"] == shape_grid.TOLERANCE_DEG
