@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import pytest
 
 from gaitdata import trajectory as tr
+from gaitdata.trajectory import SafeStopWarning
 from gaitdata.trajectory.shapes import blend_weight
 
 
@@ -38,3 +41,13 @@ def test_a_met_eased_stop_keeps_what_its_own_setpoints_keep(model):
     kept = 100.0 * amplitude[: reached + 1].min() / amplitude[0]
     assert stop.amplitude_kept_pct == pytest.approx(kept, abs=0.3)
     assert stop.amplitude_kept_pct == pytest.approx(91.8, abs=0.05)
+
+
+def test_the_warning_names_the_rule_and_the_note_the_command_time(model):
+    """From 0.1 m/s at -2 m/s^2 (no stop keeps the swing) the warning names the 90 % rule; the note says t = 0."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        stop = tr.plan_safe_stop(model, speed_mps=0.1, acceleration_mps2=-2.0, phase=0.0, rate_hz=50)
+    (said,) = [w for w in caught if issubclass(w.category, SafeStopWarning)]
+    assert "standing amplitude is >= 90 % of its value at the command" in str(said.message)
+    assert stop.note.startswith("safe stop at t = 0.000 s: standing after 0.200 s")
