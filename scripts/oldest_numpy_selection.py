@@ -19,7 +19,9 @@ the check survives edits elsewhere in the file). It keeps the file's ``lines_onl
 lines that run in the checkout only, where pandas, jsonschema and the pipeline are installed
 (``to_frame``, ``validate``'s schema check, the pipeline's commands, the checkout's data/fitted path),
 which the outer run executes on the lock's numpy; it chooses no test for those (`outside_the_wheel`).
-A module's import-time lines count as executed by every test that runs its functions (`with_imports`).
+A module's import-time lines count as executed by every test that runs its functions (`with_imports`);
+a line that a test ran only because earlier tests filled a cache is credited to the test that runs it from
+any state (`RUN_ALONE_BY`, `credited_alone`).
 It prints the chosen tests that add the most CPU seconds and the lines only they execute (`dearest`):
 where a small test of the same lines would pay most.
 
@@ -217,6 +219,38 @@ def with_imports(per_test: dict[str, set], executed: dict[str, set], source_root
     return out
 
 
+#: Lines that a test may run in the measurement only because earlier tests of its worker left a process-wide state
+#: (a cache filled to its bound), an accident of order the wheel's run of the chosen tests alone would not repeat:
+#: credited to the named test alone, which runs them from any state (module -> line text -> test id).
+RUN_ALONE_BY = {
+    "gaitdata/trajectory/shape_grid.py": {
+        "_grids.popitem(last=False)":
+            "tests/runtime/trajectory/test_shape_grid.py::test_the_grids_are_kept_for_the_next_plan_and_bounded",
+    },
+}
+
+
+def credited_alone(per_test: dict[str, set], source_root: Path, run_alone_by: dict | None = None) -> dict[str, set]:
+    """``per_test`` with each `RUN_ALONE_BY` line taken from every test but the one named (which must exist).
+
+    A listed text must be one executable line of its module and its test one of ``per_test``: else a
+    `SystemExit` naming it (the list went stale with an edit).
+    """
+    run_alone_by = RUN_ALONE_BY if run_alone_by is None else run_alone_by
+    out = {test: set(lines) for test, lines in per_test.items()}
+    for module, texts in run_alone_by.items():
+        source = (source_root / Path(module).relative_to("gaitdata")).read_text(encoding="utf-8").splitlines()
+        for text, owner in texts.items():
+            numbers = [n for n, line in enumerate(source, start=1) if line.strip() == text]
+            if len(numbers) != 1 or owner not in out:
+                raise SystemExit(f"RUN_ALONE_BY is stale: {module} line {text!r} ({len(numbers)} found), "
+                                 f"test {owner} ({'found' if owner in out else 'not measured'})")
+            for test, lines in out.items():
+                if test != owner:
+                    lines.discard((module, numbers[0]))
+    return out
+
+
 #: Seconds added to each test's own cost in the choice: a test that costs nothing measurable still
 #: costs its report, so that of two covers otherwise equal the one of fewer tests wins.
 PER_TEST_S = 0.002
@@ -378,6 +412,7 @@ def main(argv: list[str] | None = None) -> int:
     # the choice is among the runtime tests (a test outside tests/runtime/ would not be run there)
     per_test = {t: lines for t, lines in per_test.items() if t.startswith("tests/runtime/")}
     per_test = with_imports(per_test, executed, REPO / "src" / "gaitdata")
+    per_test = credited_alone(per_test, REPO / "src" / "gaitdata")
     kept = _previous().get("lines_only_outside_the_wheel", {})
     wanted = set().union(*per_test.values()) - outside_the_wheel(kept, REPO / "src" / "gaitdata")
     chosen, search = choose(per_test, costs, wanted)

@@ -344,6 +344,27 @@ def test_the_oldest_numpy_selection_is_the_cheapest_cover_where_the_greedy_one_i
     assert _SELECTION_SCRIPT.choose(per_test, costs, {1, 2})[0] == ["first"]
 
 
+def test_a_line_run_by_the_accident_of_order_is_credited_to_its_own_test_alone(tmp_path):
+    """`credited_alone`: a `RUN_ALONE_BY` line counts for its named test only; a stale entry stops the choice."""
+    (tmp_path / "m.py").write_text("x = 1\ncache.popitem()\ny = 2\n", encoding="utf-8")
+    per_test = {"a": {("gaitdata/m.py", 2), ("gaitdata/m.py", 3)}, "b": {("gaitdata/m.py", 2)}}
+    listed = {"gaitdata/m.py": {"cache.popitem()": "b"}}
+    credited = _SELECTION_SCRIPT.credited_alone(per_test, tmp_path, listed)
+    assert credited == {"a": {("gaitdata/m.py", 3)}, "b": {("gaitdata/m.py", 2)}}
+    assert per_test["a"] == {("gaitdata/m.py", 2), ("gaitdata/m.py", 3)}      # the measurement is left as it was
+    for stale in ({"gaitdata/m.py": {"cache.clear()": "b"}}, {"gaitdata/m.py": {"cache.popitem()": "c"}}):
+        with pytest.raises(SystemExit, match="RUN_ALONE_BY is stale"):
+            _SELECTION_SCRIPT.credited_alone(per_test, tmp_path, stale)
+    # the packaged list names lines and tests that exist
+    owners = {owner for texts in _SELECTION_SCRIPT.RUN_ALONE_BY.values() for owner in texts.values()}
+    for module, texts in _SELECTION_SCRIPT.RUN_ALONE_BY.items():
+        source = (REPO / "src" / module).read_text(encoding="utf-8").splitlines()
+        assert all(sum(line.strip() == text for line in source) == 1 for text in texts), module
+    for owner in owners:
+        path, name = owner.split("::")
+        assert f"def {name}(" in (REPO / path).read_text(encoding="utf-8"), owner
+
+
 def _probe_costs(tmp_path, probe: str):
     """Run a probe test file (its clock the conftest's ``CLOCK``) under the costs plugin alone; read its costs."""
     (tmp_path / "pytest.ini").write_text("[pytest]\n", encoding="utf-8")
