@@ -6,8 +6,10 @@ from), the speed and its tolerance, the start and stop distances and the phases'
 parameters at the steady speed (`gaitdata.GaitModel.params` with the preset's body and gait),
 the motor peaks over the whole run per joint, the checks of the run, and every note (the
 protocols' words against the model's gait, gaitdata's choices, caveats), and the commands that
-print or plan it (`preset_commands`; the report test runs each). Static HTML, no script; the
-page's shell and style are `gaitdata.pipeline.report.layout`'s.
+print or plan it (`preset_commands`; the report test runs each), and how the offline file compares
+with what `GaitController` does on the track (`gaitdata.controller.offline.preset_offline_online`,
+both band windows, the controller's default 5 Hz tracker, at the page's `OFFLINE_RATE_HZ`). Static
+HTML, no script; the page's shell and style are `gaitdata.pipeline.report.layout`'s.
 """
 
 from __future__ import annotations
@@ -18,7 +20,8 @@ from pathlib import Path
 
 from . import layout
 
-__all__ = ["PAGE_NAME", "STEADY_PARAMETERS", "FIGURE_DIR", "preset_commands", "write_presets"]
+__all__ = ["PAGE_NAME", "STEADY_PARAMETERS", "FIGURE_DIR", "OFFLINE_RATE_HZ", "OFFLINE_TARGET_DEG", "preset_commands",
+           "offline_rows", "write_presets"]
 
 PAGE_NAME = "presets.html"
 _E = html.escape
@@ -85,10 +88,44 @@ def _params_command(model, preset) -> list[str]:
     return command + (["--gait", options["gait"]] if options["gait"] != "auto" else [])
 
 
-def preset_commands(model, preset) -> list[list[str]]:
-    """The commands the page prints for a preset, as argument lists of ``gaitdata`` (each is run by a test)."""
-    commands = [["scenario", "show", preset.name], ["scenario", "run", preset.name, "--out", f"{preset.name}.csv"]]
+def preset_commands(model, preset, *, offline=()) -> list[list[str]]:
+    """The commands the page prints for a preset, as argument lists of ``gaitdata`` (each is run by a test).
+
+    With the preset's offline - online figures (``offline``: `preset_offline_online`'s results) where
+    the causal band window brings the file to the controller's motion (`causal_matters`), also the
+    run with ``--band-window causal``.
+    """
+    name = preset.name
+    commands = [["scenario", "show", name], ["scenario", "run", name, "--out", f"{name}.csv"]]
+    if causal_matters(offline):
+        commands.append(["scenario", "run", name, "--band-window", "causal", "--out", f"{name}-causal.csv"])
     return commands + ([_params_command(model, preset)] if preset.moving else [])
+
+
+#: The rate of the page's offline - online comparison, Hz: the page's own plan (its figure's), so that only the
+#: controller runs and the causal plans where they differ are added to the build (the track's 1 kHz:
+#: ``benchmarks/track.py --rows offline_rows``).
+OFFLINE_RATE_HZ = 200.0
+#: Offline within this of online through start and stop, deg: the track benchmark's target (``offline_rows``).
+OFFLINE_TARGET_DEG = 1.0
+
+
+def causal_matters(offline) -> bool:
+    """Whether the default (centred) file misses `OFFLINE_TARGET_DEG` and the causal one is nearer the controller."""
+    by_window = {r.band_window: r for r in offline}
+    centred, causal = by_window.get("centred"), by_window.get("causal")
+    return (centred is not None and causal is not None and causal.same_plan_as is None
+            and centred.start_stop_deg > OFFLINE_TARGET_DEG and causal.start_stop_deg < centred.start_stop_deg)
+
+
+def offline_rows(offline) -> list[list[str]]:
+    """The page's rows of `preset_offline_online`'s results: band window, start and stop, steady (deg), phase."""
+    rows = []
+    for r in offline:
+        window = r.band_window + ("" if r.same_plan_as is None else f" (the {r.same_plan_as} plan: the run stays "
+                                                                    "below the walk -> run band)")
+        rows.append([window, f"{r.start_stop_deg:.3f}", f"{r.steady_deg:.3f}", f"{1e3 * r.phase_cycles:.3f}"])
+    return rows
 
 
 def _interval(params, name: str) -> str:
@@ -147,12 +184,46 @@ def _figure(build: Path, preset, report) -> str:
             + (f"<p>Figure check: </p><ul>{problems}</ul>" if problems else ""))
 
 
-def _commands(model, preset) -> str:
-    items = "".join(f"<li><code>gaitdata {_E(' '.join(c))}</code></li>" for c in preset_commands(model, preset))
+def _commands(model, preset, offline) -> str:
+    items = "".join(f"<li><code>gaitdata {_E(' '.join(c))}</code></li>"
+                    for c in preset_commands(model, preset, offline=offline))
     return f"<ul>{items}</ul>"
 
 
-def _preset_section(model, preset, build: Path) -> list[str]:
+def _offline(model, preset, report, tables: dict) -> list:
+    """`preset_offline_online` on the page's own (centred) plan; the controller's table once per distinct request."""
+    from ...controller import build_table
+    from ...controller.offline import preset_offline_online
+
+    if not preset.moving:
+        return []
+    request = preset.plan_request(model=model)
+    if request not in tables:
+        tables[request] = build_table(model, request=request)
+    return preset_offline_online(model, preset, rate_hz=OFFLINE_RATE_HZ, table=tables[request],
+                                 plans={"centred": report["trajectory"]})
+
+
+def _offline_html(preset, offline) -> str:
+    if not offline:
+        return ""
+    name = preset.name
+    intro = ("<p><b>Offline against online</b>: the largest angle difference (deg, any joint) between the file "
+             "<code>gaitdata scenario run</code> writes and what <code>GaitController</code> sets on the track, fed "
+             "this preset's speed profile (its default 5 Hz speed tracker and band slew, built for the same body, "
+             f"gait and arms), through standing, start and stop, and in the steady gait, at {OFFLINE_RATE_HZ:g} Hz "
+             "(the page's rate; a controller on the track ticks at 1 kHz, where figures inside the walk -> run band "
+             "differ by a few tenths of a degree). Both band windows of the planner: the default "
+             "<code>centred</code> looks half a stride ahead, <code>causal</code> plans the controller's motion.")
+    if causal_matters(offline):
+        intro += (f" Here the default file misses the controller by more than {OFFLINE_TARGET_DEG:g} deg: to "
+                  f"compare a run on the track with a file, plan it with <code>gaitdata scenario run {_E(name)} "
+                  f"--band-window causal --out {_E(name)}-causal.csv</code>.")
+    return intro + "</p>" + _table(["band window", "start and stop, deg", "steady gait, deg", "phase, mcycles"],
+                                   offline_rows(offline), label=f"{name}: offline against online", fit=True)
+
+
+def _preset_section(model, preset, build: Path, tables: dict) -> list[str]:
     import warnings
 
     from ...errors import ExtrapolationWarning
@@ -160,14 +231,15 @@ def _preset_section(model, preset, build: Path) -> list[str]:
 
     with warnings.catch_warnings():  # the notes say where a value is extrapolated
         warnings.simplefilter("ignore", ExtrapolationWarning)
-        report = scenario_report(model, preset.name, rate_hz=200)
+        report = scenario_report(model, preset.name, rate_hz=OFFLINE_RATE_HZ)
         gait, steady = _steady(model, preset)
+        offline = _offline(model, preset, report, tables)
     aliases = ", ".join(preset.aliases)
     name = preset.name
     return [
         f"<h2 id='{_E(name)}'>{_E(name)} ({_E(aliases)})</h2>",
         _table(["item", "value"], _facts(preset, report["phases"]), label=f"{name}: the preset", fit=True),
-        "<p><b>Commands</b> (each prints or plans what this section shows):</p>" + _commands(model, preset),
+        "<p><b>Commands</b> (each prints or plans what this section shows):</p>" + _commands(model, preset, offline),
         f"<p><b>At the steady speed</b> (gait: {_E(gait)}): every parameter "
         "<code>gaitdata params</code> gives for the motion planned there, with its 95 % prediction interval for a "
         "new person where the refit has one, and where it comes from.</p>"
@@ -178,6 +250,7 @@ def _preset_section(model, preset, build: Path) -> list[str]:
         "<code>gaitdata scenario</code>):</p>",
         _table(["joint", *(f"{label}, {unit}" for _, label, unit in _MOTOR_COLUMNS)], _motors(report["sizing"]),
                label=f"{name}: motor peaks"),
+        _offline_html(preset, offline),
         "<details><summary>checks of the run</summary>" + _table(["check", "value"], _checks(report["checks"]),
                                                                  label=f"{name}: checks", fit=True)
         + "</details>",
@@ -202,8 +275,9 @@ def write_presets(build: Path, model, *, facts=None, files=()) -> Path:
                                                        for p in chosen) + "</ol></nav>",
              _table(["preset", "protocol code", "target", "height, m", "speed, km/h", "start distance, m",
                      "stop distance, m"], rows, label="every preset")]
+    tables: dict = {}  # the controller's tables, by request (presets share bodies)
     for preset in chosen:
-        parts += _preset_section(model, preset, build)
+        parts += _preset_section(model, preset, build, tables)
     path = Path(build) / PAGE_NAME
     facts = facts or layout.about(model)
     path.write_text(layout.page("gaitdata: the scenario presets (Euro NCAP, FMVSS No. 127)", parts, facts=facts,
