@@ -18,7 +18,8 @@ from the repository root. One table, a row per figure, each with its target and 
 - limiter: envelope excursion (300 deg/s, 4,000 deg/s^2 at 5 km/h; the run's own peaks at
   8 km/h), catch-up time against ruckig's (if installed);
 - offline / online: largest difference through each preset's start and stop and in its
-  steady gait; for CPFA also with the planner's look-ahead window (its run weight over time) and
+  steady gait, each band window, the preset's own gait (`preset_offline_online`, as the report's
+  presets page); for CPFA (gait ``auto``) also with the planner's look-ahead window (its run weight over time) and
   the controller's tracker each switched off, which separates the two causes at 8 km/h, and the
   planner's ``band_window="causal"`` (the controller's read speed and stride rule offline) against
   the controller with the 5 Hz tracker and unfiltered;
@@ -53,6 +54,7 @@ sys.path.insert(0, str(ROOT / "src"))
 from gaitdata import GaitModel, trajectory  # noqa: E402
 from gaitdata.controller import GaitController, build_table  # noqa: E402
 from gaitdata.controller.limits import follow  # noqa: E402
+from gaitdata.controller.offline import offline_online, preset_offline_online  # noqa: E402
 from gaitdata.scenarios import presets  # noqa: E402
 from gaitdata.trajectory.scurves import motion_profile  # noqa: E402
 
@@ -327,27 +329,21 @@ def _ruckig_rows() -> list[Row]:
 
 
 def offline_rows(ctx: Context) -> list[Row]:
+    """Each moving preset's file (``gaitdata scenario run``, both band windows) against the controller, at 1 kHz.
+
+    `gaitdata.controller.offline.preset_offline_online`, the function the report's presets page prints (at 200 Hz).
+    """
     rows = []
-    model = ctx.model
     for preset in presets():
         if not preset.moving:
             continue
-        profile, phases = preset.profile()
-        options = preset.plan_options()
-        table = build_table(model, **options)
-        planned = trajectory.plan_trajectory(model, profile, 1000.0, duration_s=phases["duration_s"], **options)
-        controller = GaitController(table=table)
-        ticks = [controller.update(DT if k else 0.0, speed_mps=float(v)) for k, v in enumerate(planned.speed_mps)]
-        difference = np.abs(_angles(ticks) - planned.to_numpy()[:, 3:]).max(axis=1)
-        time_s, steady = planned.time_s, phases["steady_s"]
-        # (steady: from 2 s after the start to 0.5 s before the stop, beyond the planner's look-ahead of half a stride)
-        in_steady = (time_s > steady[0] + 2.0) & (time_s < steady[1] - 0.5)
-        ends, middle = difference[~in_steady].max(), difference[in_steady].max()
-        band = table.plan.transition_mps
-        looks_ahead = bool(band) and preset.speed_mps >= band[0]
-        why = "the planner looks ahead across the walk -> run band (docs/driving.md)" if looks_ahead else ""
-        rows.append(Row("offline - online: start and stop / steady, deg", preset.name, f"{ends:.3f} / {middle:.3f}",
-                        "<= 1 / 0.05", ends <= 1.0 and middle <= 0.05, why))
+        for r in preset_offline_online(ctx.model, preset, rate_hz=1000.0):
+            met = r.start_stop_deg <= 1.0 and r.steady_deg <= 0.05
+            why = "" if met else ("the planner looks ahead across the walk -> run band (docs/driving.md)"
+                                  if r.band_window == "centred" else "the causal plan is not the online motion")
+            same = f" (= {r.same_plan_as})" if r.same_plan_as else ""
+            rows.append(Row("offline - online: start and stop / steady, deg", f"{preset.name}, {r.band_window}{same}",
+                            f"{r.start_stop_deg:.3f} / {r.steady_deg:.3f}", "<= 1 / 0.05", met, why))
     return rows
 
 
@@ -355,7 +351,8 @@ def offline_cause_rows(ctx: Context) -> list[Row]:
     """CPFA's offline / online difference with the planner's look-ahead window and the tracker each switched off.
 
     And the planner's ``band_window="causal"`` (the controller's read speed and stride rule offline) against the
-    controller with its band slew, with the 5 Hz tracker and unfiltered.
+    controller with its band slew, with the 5 Hz tracker and unfiltered. With the gait ``auto`` (the band's
+    blend), not the preset's own (``run`` at CPFA's Froude number: `offline_rows`).
     """
     from unittest import mock
 
@@ -373,14 +370,10 @@ def offline_cause_rows(ctx: Context) -> list[Row]:
             planned = trajectory.plan_trajectory(ctx.model, profile, 1000.0, duration_s=phases["duration_s"],
                                                  band_window=band_window, **options)
             plan_cpu_s = time.process_time() - start
-        time_s, steady = planned.time_s, phases["steady_s"]
-        in_steady = (time_s > steady[0] + 2.0) & (time_s < steady[1] - 0.5)
         for filter_hz, slew in controllers:
             controller = GaitController(table=table, speed_filter_hz=filter_hz, band_slew=slew)
-            ticks = [controller.update(DT if k else 0.0, speed_mps=float(v)) for k, v in enumerate(planned.speed_mps)]
-            difference = np.abs(_angles(ticks) - planned.to_numpy()[:, 3:]).max(axis=1)
-            ends, middle = difference[~in_steady].max(), difference[in_steady].max()
-            phase = np.abs(planned.phase - np.array([t.phase for t in ticks])).max()
+            r = offline_online(planned, controller, steady_s=phases["steady_s"], band_window=band_window)
+            ends, middle = r.start_stop_deg, r.steady_deg
             case = (f"{window}, {'5 Hz' if filter_hz else 'unfiltered'}"
                     f"{', band slew' if slew else ''}")
             met = ends <= 1.0 and middle <= 0.05
@@ -390,7 +383,7 @@ def offline_cause_rows(ctx: Context) -> list[Row]:
                 why = "" if met else "the causal plan is not the online motion"
             case += f", plan {plan_cpu_s:.3f} CPU-s"
             rows.append(Row("offline - online, CPFA, planner run weight / controller: start and stop / steady, deg "
-                            "(phase, mcycles)", case, f"{ends:.3f} / {middle:.3f} ({1e3 * phase:.3f})",
+                            "(phase, mcycles)", case, f"{ends:.3f} / {middle:.3f} ({1e3 * r.phase_cycles:.3f})",
                             "<= 1 / 0.05" if window != "causal" else "unfiltered <= 0.1, 5 Hz <= 1", met, why))
     return rows
 

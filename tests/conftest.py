@@ -33,7 +33,9 @@ from __future__ import annotations
 import ast
 import fcntl
 import functools
+import hashlib
 import importlib.util
+import inspect
 import os
 import pickle
 import re
@@ -334,6 +336,41 @@ def table_once(model, run_once):
         return run_once(name, lambda directory: builder(model, **options))
 
     return once
+
+
+@pytest.fixture(scope="session")
+def built_once(run_once):
+    """``built_once(build)``: ``build`` (`build_table`, `build_compact_table`) making each distinct table once per run.
+
+    A table is known by its builder, the model's content hash and its inputs as the builder reads them: the
+    `PlanRequest` of ``request`` and the field keywords (``PlanRequest.of``, a frozen dataclass of plain values, by
+    its repr) and every other argument with its default, so ``build_table(model, **options)`` and
+    ``GaitController``'s ``build_table(model, request=..., phase_points=...)`` of the same options are one table.
+    The same inputs build the same table (the export's determinism), so a later call reads the first one's
+    (`run_once`, shared by every worker), and a worker keeps what it read (a default table's pickle is 5 MB, 0.2
+    CPU-s to read; no test changes a table). What it does not repeat is a build's warnings: patch it in only where
+    no test counts them.
+    """
+    from gaitdata.trajectory.request import PlanRequest
+
+    kept = {}
+
+    def wrap(real):
+        signature = inspect.signature(real)
+
+        def built(model, **keywords):
+            bound = signature.bind(model, **keywords)
+            bound.apply_defaults()
+            arguments = {name: value for name, value in bound.arguments.items() if name != "model"}
+            fields = arguments.pop(next(name for name, p in signature.parameters.items() if p.kind is p.VAR_KEYWORD))
+            request = PlanRequest.of(arguments.pop("request"), **fields)
+            key = f"{real.__name__} {model.content_sha256} {request!r} {sorted(arguments.items())!r}"
+            if key not in kept:
+                name = f"{real.__name__}-{hashlib.sha256(key.encode()).hexdigest()[:20]}"
+                kept[key] = run_once(name, lambda directory: real(model, **keywords))
+            return kept[key]
+        return built
+    return wrap
 
 
 def _record_once(name: str, cpu_s: float) -> None:

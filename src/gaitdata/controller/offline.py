@@ -137,13 +137,13 @@ def preset_offline_online(model, preset, *, band_windows=tuple(BAND_WINDOWS), ra
     rate = check_positive(rate_hz, "rate", "Hz")
     if not preset.moving:
         raise InputValueError(f"preset {preset.name} stands: there is no gait to compare offline and online")
-    profile, phases = preset.profile()
-    request = preset.plan_request(model=model)
-    table = build_table(model, request=request) if table is None else table
     plans = dict(plans or {})
     for window, given in plans.items():
         if float(given.plan["rate_hz"]) != rate:
             raise InputValueError(f"the given {window} plan is at {given.plan['rate_hz']:g} Hz, not {rate:g} Hz")
+    profile, phases = preset.profile()
+    request = preset.plan_request(model=model)
+    table = build_table(model, request=request) if table is None else table
     out: list[OfflineOnline] = []
     for window in windows:
         if out and _below_band(table, plans[out[0].band_window]):

@@ -17,27 +17,34 @@ import pytest
 from gaitdata.pipeline.report import reproduce
 
 
-def _shared_tables(real, packaged, table_once):
+def _shared_tables(real, packaged, table_once, built_once):
     """``real`` (`build_table` or `build_compact_table`) reading a table of the packaged model from `table_once`.
 
     The report's tables of the presets' mannequins (`gaitdata.pipeline.report.layout`) are the runtime tests' tables
     of the same options (tests/runtime/conftest.py): built from the coefficients the report exported, whose content
     is the packaged file's, they differ only in the record of the file they came from (``info["coefficients"]``, its
-    path), which is made the build's, as the real build makes it. Another content, or options of another kind, build.
+    path), which is made the build's, as the real build makes it. The presets page's tables of a preset's request
+    (``request=``: its offline - online figures) are `built_once`'s, shared with
+    tests/runtime/controller/test_offline.py and test_presets_offline.py. Another content, or options of another kind, build.
     """
     from gaitdata.trajectory.writer import coefficients_record
 
     def built(model, **options):
-        if model.content_sha256 != packaged.content_sha256 or not set(options) <= {"population", "height_cm"}:
+        if model.content_sha256 != packaged.content_sha256:
             return real(model, **options)
-        table = table_once(real, **options)
+        if set(options) == {"request"} and real.__name__ == "build_table":
+            table = built_once(real)(model, **options)
+        elif set(options) <= {"population", "height_cm"}:
+            table = table_once(real, **options)
+        else:
+            return real(model, **options)
         return dataclasses.replace(table, info={**table.info, "coefficients": coefficients_record(model)})
 
     return built
 
 
 @pytest.fixture(scope="session")
-def build(run_once, model, table_once):
+def build(run_once, model, table_once, built_once):
     """Run every notebook once into a temporary build directory (once per test run, for every worker).
 
     Its four controller tables are the runtime tests' (`_shared_tables`: ~5 CPU-s built once, not twice).
@@ -48,7 +55,8 @@ def build(run_once, model, table_once):
         lines: list[str] = []
         with pytest.MonkeyPatch.context() as patch:
             for name in ("build_table", "build_compact_table"):
-                patch.setattr(controller, name, _shared_tables(getattr(controller, name), model, table_once))
+                shared = _shared_tables(getattr(controller, name), model, table_once, built_once)
+                patch.setattr(controller, name, shared)
             # validation=False: the leave-one-out validation has tests of its own (tests/pipeline/test_validation*.py);
             # test_index.py runs its section on one data set
             result = reproduce.run_notebooks(build_dir=root / "build", export_to=root / "coefficients.json",
