@@ -25,7 +25,8 @@ def _shared_tables(real, packaged, table_once, built_once):
     is the packaged file's, they differ only in the record of the file they came from (``info["coefficients"]``, its
     path), which is made the build's, as the real build makes it. The presets page's tables of a preset's request
     (``request=``: its offline - online figures) are `built_once`'s, shared with
-    tests/runtime/controller/test_offline.py and test_presets_offline.py. Another content, or options of another kind, build.
+    tests/runtime/controller/test_offline.py and test_presets_offline.py. Another content, or options of another
+    kind, build.
     """
     from gaitdata.trajectory.writer import coefficients_record
 
