@@ -10,7 +10,7 @@ from gaitdata.scenarios import get_preset, presets
 HEADER = ["band window", "start and stop, deg", "steady gait, deg", "phase, mcycles"]
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture
 def page(build, page_tables):
     """presets.html's text and its offline - online table per preset (header first), by preset name."""
     text = (build.build_dir / "presets.html").read_text(encoding="utf-8")

@@ -209,12 +209,13 @@ def _offline_html(preset, offline) -> str:
         return ""
     name = preset.name
     intro = ("<p><b>Offline against online</b>: the largest angle difference (deg, any joint) between the file "
-             "<code>gaitdata scenario run</code> writes and what <code>GaitController</code> sets on the track, fed "
-             "this preset's speed profile (its default 5 Hz speed tracker and band slew, built for the same body, "
-             f"gait and arms), through standing, start and stop, and in the steady gait, at {OFFLINE_RATE_HZ:g} Hz "
-             "(the page's rate; a controller on the track ticks at 1 kHz, where figures inside the walk -> run band "
-             "differ by a few tenths of a degree). Both band windows of the planner: the default "
-             "<code>centred</code> looks half a stride ahead, <code>causal</code> plans the controller's motion.")
+             f"<code>gaitdata scenario run {_E(name)} --out {_E(name)}.csv</code> writes and what "
+             "<code>GaitController</code> sets on the track, fed this preset's speed profile (its default 5 Hz speed "
+             "tracker and band slew, built for the same body, gait and arms), through standing, start and stop, and "
+             f"in the steady gait, at {OFFLINE_RATE_HZ:g} Hz (the page's rate; a controller on the track ticks at "
+             "1 kHz, where figures inside the walk -> run band differ by a few tenths of a degree). Both band windows "
+             "of the planner: the default <code>centred</code> looks half a stride ahead, <code>causal</code> plans "
+             "the controller's motion.")
     if causal_matters(offline):
         intro += (f" Here the default file misses the controller by more than {OFFLINE_TARGET_DEG:g} deg: to "
                   f"compare a run on the track with a file, plan it with <code>gaitdata scenario run {_E(name)} "
