@@ -19,7 +19,7 @@ import numpy as np
 
 from .._checks import check_positive
 from ..errors import InputValueError
-from ..trajectory.band_slew import BAND_WINDOWS
+from ..trajectory.band_slew import BAND_APPROACH_MPS, BAND_WINDOWS
 from ..trajectory.evaluate import plan_trajectory
 from .loop import SPEED_FILTER_HZ, GaitController
 from .table import build_table
@@ -101,9 +101,9 @@ def preset_offline_online(model, preset, *, band_windows=tuple(BAND_WINDOWS), ra
     The offline plan is what ``gaitdata scenario run NAME --band-window W`` writes (the preset's
     speed profile, body, gait and shoulder rule: `Preset.plan_request`); the online motion is
     `GaitController` built for the same request (its default band slew) and fed the plan's speeds.
-    Where no speed of the run reaches the walk -> run band, every band window plans the same
-    samples (`BAND_WINDOWS` differ only inside it): the first window's plan is compared once and the
-    others' results say so (``same_plan_as``).
+    Where no speed of the run comes within `BAND_APPROACH_MPS` of the walk -> run band, every band
+    window plans the same samples (`BAND_WINDOWS` differ only near it): the first window's plan is
+    compared once and the others' results say so (``same_plan_as``).
 
     Parameters
     ----------
@@ -167,6 +167,9 @@ def _band_windows(band_windows) -> tuple:
 
 
 def _below_band(table, planned) -> bool:
-    """Whether every speed of the plan is below the table's walk -> run band (False where it has none)."""
+    """Whether every speed of the plan stays `BAND_APPROACH_MPS` below the table's walk -> run band (False: no band).
+
+    There the causal band window plans the centred one's samples bit for bit (docs/driving.md).
+    """
     band = table.plan.transition_mps
-    return band is not None and float(np.max(planned.speed_mps)) < float(band[0])
+    return band is not None and float(np.max(planned.speed_mps)) < float(band[0]) - BAND_APPROACH_MPS

@@ -19,13 +19,17 @@ def page(build, page_tables):
 
 
 def test_every_moving_preset_shows_both_band_windows_and_the_standing_one_none(page):
-    """A table per moving preset, a row per band window; the 5 km/h presets' causal row says it is the same plan."""
+    """A table per moving preset, a row per band window; the adult's 5 km/h causal rows say they are the same plan.
+
+    (The 1.154 m child's band starts at 1.52 m/s, within `BAND_APPROACH_MPS` of 5 km/h: its causal plan is made.)
+    """
     text, found = page
     assert set(found) == {p.name for p in presets() if p.moving}
     for name, rows in found.items():
         windows = [row[0].split(" ")[0] for row in rows[1:]]
         assert windows == ["centred", "causal"], name
-        below = get_preset(name).speed_mps < 2.0   # the 5 km/h presets stay below every walk -> run band
+        preset = get_preset(name)
+        below = preset.target_class == "adult" and preset.speed_mps < 2.0
         assert rows[2][0].startswith("causal (the centred plan") == below, name
     assert f"at {OFFLINE_RATE_HZ:g} Hz (the page's rate" in text
 
