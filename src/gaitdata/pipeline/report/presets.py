@@ -21,8 +21,7 @@ from pathlib import Path
 from . import layout
 
 __all__ = ["PAGE_NAME", "STEADY_PARAMETERS", "FIGURE_DIR", "OFFLINE_RATE_HZ", "OFFLINE_TARGET_DEG", "causal_matters",
-           "preset_commands",
-           "offline_rows", "write_presets"]
+           "preset_commands", "offline_rows", "write_presets"]
 
 PAGE_NAME = "presets.html"
 _E = html.escape
