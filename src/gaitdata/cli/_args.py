@@ -7,10 +7,11 @@ from pathlib import Path
 
 from .._checks import check_positive, to_number
 from ..parameters import GAIT_CHOICES, KMH_PER_MPS, POPULATIONS
+from ..trajectory.shape_grid import SHAPES, TOLERANCE_DEG
 
 __all__ = ["add_speed", "add_body_size", "add_size", "add_coefficient_file", "add_extrapolate", "add_run_length",
-           "add_shoulder_rule", "add_band_window", "speed_from_args", "number", "real_number", "load_model",
-           "plan_request", "body_size", "run_length"]
+           "add_shoulder_rule", "add_band_window", "add_shapes", "speed_from_args", "number", "real_number",
+           "load_model", "plan_request", "body_size", "run_length"]
 
 #: `PlanRequest` fields that every command with `add_body_size` has, and those some commands add
 #: (taken when the command has them and they were given).
@@ -111,6 +112,14 @@ def add_band_window(parser: argparse.ArgumentParser) -> None:
                         help="centred (default): the change of style spread over a stride centred on the crossing "
                              "(looks half a stride ahead); causal: what GaitController does online (its band slew "
                              "and stride rule), so the file is the controller's motion fed these speeds unfiltered")
+
+
+def add_shapes(parser: argparse.ArgumentParser) -> None:
+    """Add ``--shapes exact|grid``: the shapes evaluated at every sample, or read from grids (`shape_grid`)."""
+    parser.add_argument("--shapes", choices=SHAPES, default=None,
+                        help="exact: the shapes evaluated at every sample's speed (default); grid: read from (speed, "
+                             f"phase) grids sampled once, within {TOLERANCE_DEG:g} deg of exact, faster for a "
+                             "changing speed (template method only; the file's metadata says which)")
 
 
 def real_number(text: str) -> float:

@@ -29,6 +29,7 @@ from ._args import (
     add_coefficient_file,
     add_extrapolate,
     add_run_length,
+    add_shapes,
     add_size,
     body_size,
     load_model,
@@ -81,6 +82,7 @@ def add_command(subparsers) -> None:
     run.add_argument("--osi-rate", metavar="HZ",
                      help="with --osi-trace: messages per second (must divide --rate; default every sample)")
     add_band_window(run)
+    add_shapes(run)
     add_motion_options(run, start_stop=False)
     add_output_options(run)
     run.set_defaults(func=_run)
@@ -329,6 +331,8 @@ def _run(args) -> int:
     request = preset.plan_request(gait=args.gait, model=model, extrapolate=args.extrapolate)
     if args.band_window is not None:
         request = request.replace(band_window=args.band_window)
+    if args.shapes is not None:   # the planner checks it (a grid needs the template method)
+        request = request.replace(shapes=args.shapes)
     notes = list(preset.notes) + [note for note in (gait_note(model, preset, gait=args.gait),) if note]
     trajectory = motion.plan(model, profile, rate, duration_s=phases["duration_s"], request=request)
     for line in motion.warnings:

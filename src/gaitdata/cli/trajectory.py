@@ -16,8 +16,16 @@ from ..trajectory import (
     read_speed_profile,
 )
 from ..trajectory.output import check_csv_path
-from ..trajectory.shape_grid import SHAPES, TOLERANCE_DEG
-from ._args import add_band_window, add_body_size, add_run_length, add_shoulder_rule, load_model, number, plan_request
+from ._args import (
+    add_band_window,
+    add_body_size,
+    add_run_length,
+    add_shapes,
+    add_shoulder_rule,
+    load_model,
+    number,
+    plan_request,
+)
 from ._motion import Motion, add_motion_options
 from ._output import (
     add_output_options,
@@ -53,10 +61,7 @@ def add_command(subparsers) -> None:
     add_shoulder_rule(p)
     p.add_argument("--method", choices=METHODS[:2], default="template",
                    help="template warp (default) or quintic smootherstep through the extrema")
-    p.add_argument("--shapes", choices=SHAPES, default=None,
-                   help="exact: the shapes evaluated at every sample's speed (default); grid: read from (speed, "
-                        f"phase) grids sampled once, within {TOLERANCE_DEG:g} deg of exact, faster for a changing "
-                        "speed (template method only; the file's metadata says which)")
+    add_shapes(p)
     add_band_window(p)
     p.add_argument("--out", metavar="FILE.csv", type=Path, help="write here (atomically); default: stdout")
     add_motion_options(p)

@@ -9,32 +9,43 @@ the same curves half a cycle on) are sampled once, by the exact evaluator itself
 the same plan, shoulder rule and factor), at nodes ``SPEED_STEP_MPS`` apart in speed and at the
 starts of `PHASE_CELLS` cells of the cycle, with each value's slope in phase (a central difference
 over 1e-6 cycles). A sample's angle is then the cubic Hermite in phase of its cell
-(`hermite.cubic_coefficients`: C1 in phase), linear in speed between the two nodes about it:
+(`hermite.cubic_coefficients`: C1 in phase) and cubic Hermite in speed between the two nodes about it
+(the slopes in speed second-order differences of the nodes; C1 in speed):
 
 - walking (run weight 0) and running (run weight 1) each from their own grid, up to the far end of
   the band;
 - inside the band and its look-ahead window (0 < run weight < 1) from a grid of the blend itself,
-  also over `BAND_WEIGHTS` run weights (bilinear in speed and run weight): the band's mix of control
-  points is the planner's own, sampled, not a mix of the two gaits' angles (which would move the
-  extrema in time differently);
+  also over `BAND_WEIGHTS` run weights (bicubic Hermite in speed and run weight, with the cross
+  slope): the band's mix of control points is the planner's own, sampled, not a mix of the two
+  gaits' angles (which would move the extrema in time differently);
 - exactly where a grid does not reach (a band crossing faster than about 0.7 m/s^2 beyond
   ``BAND_MARGIN_MPS``) and in constant-speed chunks (whose exact kernel is one periodic cubic per
   cycle already: a constant speed plans the same bits either way).
 
-Error against the exact path: at most `TOLERANCE_DEG` (0.05 deg) on every joint, asserted in
-``tests/runtime/trajectory/test_shape_grid.py`` (from standing through the band to the top of the
-running domain, back and to a stop: the default adult, the 1.154 m child, a 1.80 m adult, the
-paper's shoulder rule with scaled arm, cadence and amplitude; largest 0.014 deg) and printed by
-``benchmarks/varying_routes.py`` (the 1 - 4.5 m/s profile: 0.008 deg). The angular velocity stays
-continuous; the acceleration (second differences at 1 kHz) steps at the cells and, in the band, at
-the run-weight nodes: on that profile within 600 deg/s^2 of the exact path's outside the band and
-1,200 deg/s^2 inside it (peaks 7,000 - 21,000 deg/s^2).
+Error against the exact path, asserted in ``tests/runtime/trajectory/test_shape_grid.py`` at 1 kHz
+(from standing through the band to the top of the running domain, back and to a stop: the default
+adult, the 1.154 m child, a 1.80 m adult, the paper's shoulder rule with scaled arm, cadence and
+amplitude):
 
-Cost: the adult's 0 - 4.5 m/s grids hold 8.1 MB in single precision (walk 223 and run 244 speed
-nodes, 1.4 MB; the band's 66 x 33 speed x run-weight nodes, 6.7 MB; `ShapeGrid.memory_bytes`; the
-1.154 m child's 7.7 MB, a 1.80 m adult's 8.3 MB) and take about 0.5 s of CPU to build
-(``benchmarks/speed.py`` prints both); the grids of the last `CACHE_SIZE` (model, options, speed grid)
-are kept, so the next plan of the same request reads them without building.
+- angles: at most `TOLERANCE_DEG` (0.05 deg) on every joint (largest 0.003 deg);
+- acceleration (second differences at 1 kHz): at most `ACCELERATION_TOLERANCE_DPS2` (500 deg/s^2) on
+  every joint, against peaks of 5,000 - 23,500 deg/s^2 (largest 357, the child's shoulder in the
+  band). The angular velocity is continuous, and the acceleration but at the phase cells (a cubic's
+  second derivative steps there) and the seams between the band's grid and a gait's. Before, linear
+  interpolation in speed and run weight made the velocity step at every node: up to 2,080 deg/s^2
+  off (hip, a start from standing) and 2,160 (hip, in the band), and 64 phase cells left the
+  knee's curvature steps of 1,180;
+- `motor_requirements` peaks (fourth-order differences): accelerations within
+  `PEAK_ACCELERATION_TOLERANCE_PCT` (1 %) of the exact plan's (largest 0.46 %), velocities within
+  0.01 %.
+
+Cost: the adult's 0 - 4.5 m/s grids hold 39 MB in single precision (walk 223 and run 244 speed nodes,
+11.5 MB; the band's 66 x 17 speed x run-weight nodes, 27.6 MB; `ShapeGrid.memory_bytes`; 8.1 MB
+with 64 cells, 33 run weights and linear interpolation) and take about 1 s of CPU to build (``benchmarks/speed.py`` prints both); the grids of the last `CACHE_SIZE` (model,
+options, speed grid) are kept, so the next plan of the same request reads them without building.
+Each sample reads 48 numbers per leg (16 per curve: 4 powers of the speed fraction, or the band's 4
+Hermite blocks, x 4 powers of the position in the cell) and sums their products with the sample's
+monomials (`numpy.einsum`).
 
 Only the template method is gridded: a smootherstep or linear plan with ``shapes="grid"`` is refused
 (`check_shapes`); the controller and its table (which read their own table of the exact shapes)
@@ -57,29 +68,36 @@ from .kernels import PlanEvaluator
 from .layout import SpeedIndex
 from .output import COLUMNS
 
-__all__ = ["SHAPES", "TOLERANCE_DEG", "SPEED_STEP_MPS", "PHASE_CELLS", "CACHE_SIZE", "check_shapes", "ShapeGrid",
+__all__ = ["SHAPES", "TOLERANCE_DEG", "ACCELERATION_TOLERANCE_DPS2", "PEAK_ACCELERATION_TOLERANCE_PCT",
+           "SPEED_STEP_MPS", "PHASE_CELLS", "CACHE_SIZE", "check_shapes", "ShapeGrid",
            "shape_grid_info"]
 
 #: How the planner evaluates the shapes: exactly at every sample (default) or from the grids of this module.
 SHAPES = ("exact", "grid")
 #: The grid path's largest difference from the exact path, deg, on every joint (the tests assert it).
 TOLERANCE_DEG = 0.05
-#: Largest spacing of a grid's speed nodes, m/s (linear interpolation in speed between them).
+#: The grid path's largest difference from the exact path's acceleration (second differences at 1 kHz), deg/s^2.
+ACCELERATION_TOLERANCE_DPS2 = 500.0
+#: The largest difference of a joint's peak acceleration (`motor_requirements`) from the exact plan's, %.
+PEAK_ACCELERATION_TOLERANCE_PCT = 1.0
+#: Largest spacing of a grid's speed nodes, m/s (cubic Hermite in speed between them).
 SPEED_STEP_MPS = 0.01
-#: Cells of the cycle per grid speed (cubic Hermite in phase in each).
-PHASE_CELLS = 64
-#: Run-weight nodes of the band's grid (0 to 1; bilinear in speed and run weight between them).
-BAND_WEIGHTS = 33
+#: Cells of the cycle per grid speed (cubic Hermite in phase in each): 64 left the knee's curvature steps of up to
+#: 1,180 deg/s^2 at the cells (the error of a cubic's second derivative falls with the square of the cell).
+PHASE_CELLS = 128
+#: Run-weight nodes of the band's grid (0 to 1; bicubic in speed and run weight between them): 9 miss where the blend
+#: bends (15,000 deg/s^2 off on the hip), 17 keep the acceleration within 240 deg/s^2 of the exact path's.
+BAND_WEIGHTS = 17
 #: How far beyond the band the band's grid reaches, m/s: the look-ahead window mixes the gaits there too
 #: (a speed changing by up to about 0.7 m/s^2 over half a stride); samples beyond it are evaluated exactly.
 BAND_MARGIN_MPS = 0.25
-#: How many grids (one per model, options and speed grid) are kept for later plans (the adult's 0 - 4.5 m/s: 8.1 MB
+#: How many grids (one per model, options and speed grid) are kept for later plans (the adult's 0 - 4.5 m/s: 39 MB
 #: each).
 CACHE_SIZE = 4
 #: Half the span of the central difference that gives a node's slope in phase, cycles.
 _SLOPE_STEP_CYCLES = 1e-6
-#: Samples read from a grid at a time: the look-ups (12 numbers a sample) stay in the processor's cache.
-_READ_SAMPLES = 1 << 14
+#: Samples read from a grid at a time (measured from 2^12 to 2^16: fastest at 2^15; the arrays are reused part to part).
+_READ_SAMPLES = 1 << 15
 #: Samples evaluated at a time while a grid is built (a few MB of the evaluator's workspace).
 _BUILD_SAMPLES = 1 << 16
 #: The grid's three curves: (row sampled at phase p, (row at p, row at p + 0.5)) of a (9, n) block.
@@ -88,6 +106,9 @@ _CURVES = tuple((COLUMNS.index(right), (COLUMNS.index(right), COLUMNS.index(left
                                     ("shoulder_left_deg", "shoulder_right_deg")))
 #: Numbers per corner of a cell: the three curves' cubic coefficients (a, b, c, d).
 _CURVE_FLOATS = len(_CURVES) * 4
+#: Numbers of one curve per table row: 4 blocks (powers of the speed fraction, or the band's Hermite blocks) x 4
+#: powers of the position in the phase cell.
+_BLOCK_FLOATS = 16
 
 _grids: OrderedDict = OrderedDict()
 _LOCK = threading.Lock()
@@ -109,9 +130,10 @@ def check_shapes(shapes, method: str) -> str:
 
 
 def shape_grid_info() -> dict:
-    """What a file planned with ``shapes="grid"`` records: the path, its tolerance (deg) and grid spacing."""
-    return {"shapes": "grid", "shapes_tolerance_deg": TOLERANCE_DEG, "shapes_speed_step_mps": SPEED_STEP_MPS,
-            "shapes_phase_cells": PHASE_CELLS}
+    """What a file planned with ``shapes="grid"`` records: the path, its tolerances (deg, deg/s^2), grid spacing."""
+    return {"shapes": "grid", "shapes_tolerance_deg": TOLERANCE_DEG,
+            "shapes_acceleration_tolerance_dps2": ACCELERATION_TOLERANCE_DPS2, "shapes_speed_step_mps": SPEED_STEP_MPS,
+            "shapes_phase_cells": PHASE_CELLS, "shapes_band_run_weights": BAND_WEIGHTS}
 
 
 class ShapeGrid:
@@ -207,10 +229,12 @@ class Grid:
         Speed nodes.
     weights : int
         Run-weight nodes from 0 to 1 (1: one gait, no run-weight axis).
-    table : ndarray, shape (12, speeds x weights x PHASE_CELLS)
-        Per node (speed, run weight, phase cell) the three curves' cubic Hermite coefficients in the
-        cell (a + b tau + c tau^2 + d tau^3, tau the position in the cell, 0 - 1): linear in speed between
-        nodes (bilinear in speed and run weight in the band).
+    table : ndarray, shape (speeds x weights x PHASE_CELLS, 48)
+        Per node (speed, run weight, phase cell) and curve, 4 blocks x 4 powers of the position in the
+        cell (the cell's cubic a + b tau + c tau^2 + d tau^3, tau 0 - 1): a one-gait grid's blocks are
+        the powers 0 - 3 of the fraction in the speed interval starting at the node, the band's the
+        value, slope in speed, slope in run weight and cross slope of the node, per node interval
+        (`_table`).
     """
 
     low_mps: float
@@ -252,48 +276,53 @@ class Grid:
         np.minimum(index, PHASE_CELLS - 1, out=index)
         position -= index
         # the position in the cell (single precision, as the tables); the left leg's, half a cycle on, is the same
-        cell = work.get("tau", n)
-        np.copyto(cell, position, casting="same_kind")
+        cell = _powers(position, work, "tau")
+        if self.weights > 1:
+            corners = self._band_corners(fraction, run_fraction, cell, work)
+        else:   # one corner: the sample's speed interval, its cubic in the fraction t
+            corners = [(0, _outer(_powers(fraction, work, "t"), cell, work.get("monomials", (n, _BLOCK_FLOATS))))]
         at = work.get("at", n, np.intp)
+        term = work.get("term", (n, self.table.shape[1]))
+        values, part = work.get("values", (n, len(_CURVES))), work.get("part", (n, len(_CURVES)))
         for side in (0, 1):
             if side:           # half a cycle on: the cell PHASE_CELLS / 2 further round the cycle
                 index += PHASE_CELLS // 2
                 index %= PHASE_CELLS
-            np.add(index, node, out=at)
-            # every index lies in the table (nodes clipped to the last interval, cells below PHASE_CELLS): no check
-            if self.weights > 1:
-                coefficients = self._bilinear(at, fraction, run_fraction, work)
-            else:              # linear in speed: low + fraction (high - low)
-                coefficients = self.table.take(at, axis=1, mode="clip", out=work.get("low", (_CURVE_FLOATS, n)))
-                at += PHASE_CELLS
-                high = self.table.take(at, axis=1, mode="clip", out=work.get("high", (_CURVE_FLOATS, n)))
-                high -= coefficients
-                high *= fraction
-                coefficients += high
-            value = work.get("value", n)
+            for k, (step, monomials) in enumerate(corners):
+                np.add(index, node, out=at)
+                if step:
+                    at += step
+                # every index lies in the table (nodes clipped to the last interval, cells below PHASE_CELLS)
+                self.table.take(at, axis=0, mode="clip", out=term)
+                # each curve's value: its 16 numbers of the corner times the 16 monomials, summed
+                np.einsum("nck,nk->nc", term.reshape(n, len(_CURVES), _BLOCK_FLOATS), monomials,
+                          out=values if k == 0 else part)
+                if k:
+                    values += part
             for curve, (_, targets) in enumerate(_CURVES):
-                a, b, c, d = coefficients[4 * curve:4 * curve + 4]
-                np.multiply(d, cell, out=value)
-                value += c
-                value *= cell
-                value += b
-                value *= cell
-                np.add(value, a, out=block[targets[side]])
+                block[targets[side]] = values[:, curve]
 
-    def _bilinear(self, at: np.ndarray, fraction: np.ndarray, run_fraction: np.ndarray, work: Scratch) -> np.ndarray:
-        """(12, n) coefficients bilinear in speed and run weight from the four nodes about each sample."""
-        shape = (_CURVE_FLOATS, at.size)
-        coefficients, term = work.get("low", shape), work.get("high", shape)
-        speed_low, weight_low = 1.0 - fraction, 1.0 - run_fraction
-        to_next_speed = self.weights * PHASE_CELLS
-        corners = ((0, speed_low * weight_low), (PHASE_CELLS, speed_low * run_fraction),
-                   (to_next_speed, fraction * weight_low), (to_next_speed + PHASE_CELLS, fraction * run_fraction))
-        for k, (step, share) in enumerate(corners):
-            corner = self.table.take(at + step if step else at, axis=1, mode="clip", out=term if k else coefficients)
-            corner *= share
-            if k:
-                coefficients += term
-        return coefficients
+    def _band_corners(self, fraction: np.ndarray, run_fraction: np.ndarray, cell: np.ndarray,
+                      work: Scratch) -> list:
+        """The band's four corners (speed and run-weight node about a sample): (node offset, (n, 16) monomials).
+
+        A corner's four blocks (value, slope in speed, in run weight, cross slope: `_table`) weigh by the
+        products of the two axes' cubic Hermite basis functions (`_basis`), each times the powers of the
+        position in the phase cell.
+        """
+        n = fraction.size
+        speed, weight = _basis(fraction, work, "speed"), _basis(run_fraction, work, "run")
+        corners = []
+        for speed_side, weight_side in ((0, 0), (0, 1), (1, 0), (1, 1)):
+            (value_s, slope_s), (value_w, slope_w) = speed[speed_side], weight[weight_side]
+            factors = work.get(f"factors{speed_side}{weight_side}", (n, 4))
+            for column, (x, y) in enumerate(((value_s, value_w), (slope_s, value_w), (value_s, slope_w),
+                                             (slope_s, slope_w))):
+                np.multiply(x, y, out=factors[:, column])
+            step = speed_side * self.weights * PHASE_CELLS + weight_side * PHASE_CELLS
+            corners.append((step, _outer(factors, cell, work.get(f"monomials{speed_side}{weight_side}",
+                                                                    (n, _BLOCK_FLOATS)))))
+        return corners
 
 
 class Scratch:
@@ -325,6 +354,40 @@ def _fractions(values: np.ndarray, low: float, step: float, nodes: int, work: Sc
     return fraction, node
 
 
+def _powers(fraction: np.ndarray, work: Scratch, name: str) -> np.ndarray:
+    """(n, 4) single-precision powers 0 - 3 of ``fraction``."""
+    powers = work.get(f"{name}_powers", (fraction.size, 4))
+    powers[:, 0] = 1.0
+    np.copyto(powers[:, 1], fraction, casting="same_kind")
+    np.multiply(powers[:, 1], powers[:, 1], out=powers[:, 2])
+    np.multiply(powers[:, 2], powers[:, 1], out=powers[:, 3])
+    return powers
+
+
+def _outer(factors: np.ndarray, powers: np.ndarray, out: np.ndarray) -> np.ndarray:
+    """(n, 16) products ``factors[:, x] * powers[:, q]`` at ``4 x + q``: a corner's monomials."""
+    np.einsum("nx,nq->nxq", factors, powers, out=out.reshape(-1, 4, 4))   # twice as fast as broadcasting here
+    return out
+
+
+def _basis(fraction: np.ndarray, work: Scratch, name: str) -> tuple:
+    """The cubic Hermite basis at ``fraction`` (0 - 1): per node (low, high), its value's and slope's weights.
+
+    Slopes are per node interval, as the table's derivative blocks (`_table`).
+    """
+    n = fraction.size
+    square = np.multiply(fraction, fraction, out=work.get(f"{name}_square", n))
+    cube = np.multiply(square, fraction, out=work.get(f"{name}_cube", n))
+    high = np.multiply(square, 3.0, out=work.get(f"{name}_h01", n))
+    high -= cube
+    high -= cube                                                   # 3 t^2 - 2 t^3
+    low = np.subtract(1.0, high, out=work.get(f"{name}_h00", n))   # 1 - 3 t^2 + 2 t^3
+    high_slope = np.subtract(cube, square, out=work.get(f"{name}_h11", n))   # t^3 - t^2
+    low_slope = np.subtract(high_slope, square, out=work.get(f"{name}_h10", n))
+    low_slope += fraction                                          # t^3 - 2 t^2 + t
+    return (low, low_slope), (high, high_slope)
+
+
 def _speed_ranges(evaluator: PlanEvaluator) -> dict:
     """Gait -> (lowest, highest) speed its grid covers, m/s: each gait to the band's far end, the band's about it."""
     plan = evaluator.plan
@@ -354,7 +417,7 @@ def _build(evaluator: PlanEvaluator) -> dict:
         values, slopes = _sample(evaluator, speeds, run_weight)
         # in single precision (a 70 deg angle rounds to 4e-6 deg, far below the tolerance): half the memory and
         # twice the numbers per vector instruction of the reads
-        table = _table(values, slopes, np.float32)
+        table = _table(values, slopes, (nodes, weights), np.float32)
         grids[gait] = Grid(low, (high - low) / (nodes - 1), nodes, weights, table)
     return grids
 
@@ -379,9 +442,33 @@ def _sample(evaluator: PlanEvaluator, speeds: np.ndarray, run_weight) -> tuple[n
     return curves[..., 0], (curves[..., 2] - curves[..., 1]) / (2.0 * _SLOPE_STEP_CYCLES)
 
 
-def _table(values: np.ndarray, slopes: np.ndarray, dtype) -> np.ndarray:
-    """`Grid.table` from the curves' values and slopes (3, P, PHASE_CELLS) at the P nodes in speed (and run weight)."""
+def _table(values: np.ndarray, slopes: np.ndarray, nodes: tuple, dtype) -> np.ndarray:
+    """`Grid.table` from the curves' values and slopes (3, P, PHASE_CELLS) at the P nodes in speed (and run weight).
+
+    ``nodes`` is (speed nodes, run-weight nodes). Per node, the cubic coefficients of each phase cell, then
+    their derivatives along the speed axis (and the run weight's, and the cross derivative), per node
+    interval: second-order differences of the nodes (one-sided at the ends), the slopes of the
+    interpolation in speed (and run weight) that keep the angle's derivatives in time continuous.
+    """
     closed = [np.concatenate([array, array[..., :1]], axis=-1) for array in (values, slopes)]  # periodic
     c1, c2, c3 = cubic_coefficients(closed[0], closed[1], np.full(PHASE_CELLS, 1.0 / PHASE_CELLS))
-    coefficients = np.stack([values, c1, c2, c3], axis=-1)           # (3, P, C, 4)
-    return np.ascontiguousarray(np.moveaxis(coefficients, (0, 3), (0, 1)).reshape(_CURVE_FLOATS, -1), dtype=dtype)
+    coefficients = np.stack([values, c1, c2, c3], axis=1)            # (3, 4, P, C)
+    grid = coefficients.reshape(_CURVE_FLOATS, *nodes, PHASE_CELLS)  # (12, speeds, weights, C)
+    blocks = [grid, _node_slopes(grid, 1)]
+    if nodes[1] > 1:   # the band: Hermite in both axes, (value, d/ds, d/dw, d2/dsdw) per node
+        blocks += [_node_slopes(block, 2) for block in blocks]
+    else:              # one gait: per speed interval the cubic in its fraction (the last node's row is never read)
+        delta = np.diff(grid, axis=1, append=grid[:, -1:])
+        slope, next_slope = blocks[1], np.roll(blocks[1], -1, axis=1)
+        blocks += [3.0 * delta - 2.0 * slope - next_slope, slope + next_slope - 2.0 * delta]
+    # row per (node, cell): [curve][block][phase power], as the monomials of `Grid._read`
+    table = np.stack(blocks).reshape(len(blocks), len(_CURVES), 4, -1)   # (block, curve, power, node x cell)
+    return np.ascontiguousarray(np.moveaxis(table, 3, 0).transpose(0, 2, 1, 3).reshape(table.shape[3], -1),
+                                dtype=dtype)
+
+
+def _node_slopes(grid: np.ndarray, axis: int) -> np.ndarray:
+    """The derivative of ``grid`` along node ``axis``, per node interval (`numpy.gradient`, second order)."""
+    if grid.shape[axis] < 3:
+        return np.gradient(grid, axis=axis)
+    return np.gradient(grid, axis=axis, edge_order=2)

@@ -47,20 +47,40 @@ def _through_the_band(model, request: PlanRequest) -> tuple[np.ndarray, np.ndarr
     return times, speeds
 
 
+#: The rate of the comparison, Hz: labs size motors from the plan's acceleration at their controller's rate.
+RATE_HZ = 1000.0
+
+
 @pytest.mark.parametrize("who", list(PEOPLE))
-def test_the_grid_path_is_within_its_tolerance_of_the_exact_path(model, who):
-    """Every joint within `TOLERANCE_DEG` through a start, the band both ways, the domain's top and a stop."""
+def test_the_grid_path_is_within_its_tolerances_of_the_exact_path(model, who):
+    """Angles within `TOLERANCE_DEG`, accelerations within theirs, through a start, the band both ways and a stop."""
     request = PEOPLE[who]
     profile = _through_the_band(model, request)
-    exact = _quiet(tr.plan_trajectory, model, profile, 250.0, request=request)
-    grid = _quiet(tr.plan_trajectory, model, profile, 250.0, request=request.replace(shapes="grid"))
+    exact = _quiet(tr.plan_trajectory, model, profile, RATE_HZ, request=request)
+    grid = _quiet(tr.plan_trajectory, model, profile, RATE_HZ, request=request.replace(shapes="grid"))
     assert np.array_equal(grid["time_s"], exact["time_s"]) and np.array_equal(grid["phase"], exact["phase"])
     assert np.array_equal(grid["speed_mps"], exact["speed_mps"])
     errors = {name: float(np.abs(grid[name] - exact[name]).max()) for name in ANGLE_COLUMNS}
     assert max(errors.values()) <= shape_grid.TOLERANCE_DEG, errors
     assert max(errors.values()) > 1e-9, "the grid was not read: every sample was evaluated exactly"
+    # second differences: a step of the velocity at a grid node shows whole in one sample
+    accelerations = {name: float(np.abs(np.diff(grid[name], 2) - np.diff(exact[name], 2)).max()) * RATE_HZ ** 2
+                     for name in ANGLE_COLUMNS}
+    assert max(accelerations.values()) <= shape_grid.ACCELERATION_TOLERANCE_DPS2, accelerations
     assert grid.plan["gaits_used"] == exact.plan["gaits_used"] == ["walk", "run"]
     assert grid.plan["shapes"] == "grid" and grid.plan["shapes_tolerance_deg"] == shape_grid.TOLERANCE_DEG
+    assert grid.plan["shapes_acceleration_tolerance_dps2"] == shape_grid.ACCELERATION_TOLERANCE_DPS2
+    _assert_motor_peaks_close(exact, grid)
+
+
+def _assert_motor_peaks_close(exact, grid) -> None:
+    """Each joint's peak acceleration (`motor_requirements`) within `PEAK_ACCELERATION_TOLERANCE_PCT`, velocity 0.1 %"""
+    exact_peaks, grid_peaks = (tr.motor_requirements(plan).table for plan in (exact, grid))
+    assert list(grid_peaks["joint"]) == list(exact_peaks["joint"])
+    for column, tolerance_pct in (("peak_accel_dps2", shape_grid.PEAK_ACCELERATION_TOLERANCE_PCT),
+                                  ("peak_velocity_dps", 0.1)):
+        off_pct = 100.0 * np.abs(np.asarray(grid_peaks[column]) / np.asarray(exact_peaks[column]) - 1.0)
+        assert off_pct.max() <= tolerance_pct, (column, dict(zip(exact_peaks["joint"], off_pct)))
 
 
 @pytest.mark.parametrize("options", [{"gait": "walk"}, {"model_set": "yi2013"}], ids=["walk only", "yi2013"])
@@ -91,7 +111,7 @@ def test_the_grids_are_kept_for_the_next_plan_and_bounded(model):
         tr.plan_trajectory(model, profile, 100.0, shapes="grid", shoulder_factor=0.1 * (k + 1), stream=True)
     assert len(shape_grid._grids) <= shape_grid.CACHE_SIZE
     grids = tr.plan_trajectory(model, profile, 100.0, shapes="grid", stream=True)._fill.__self__
-    assert 0 < grids.memory_bytes < 20e6
+    assert 0 < grids.memory_bytes < 60e6
 
 
 @pytest.mark.parametrize(("options", "fragment"), [
@@ -147,3 +167,24 @@ def test_the_command_line_refuses_a_bad_shapes_in_one_line(tmp_path, args, fragm
                           *args)
     lines = [line for line in err.splitlines() if line.strip()]
     assert status == 2 and fragment in lines[-1] and "Traceback" not in err and not out.exists(), err
+
+
+def test_a_preset_plans_with_the_grid_and_its_sidecar_says_so(tmp_path):
+    """``gaitdata scenario run CPFA --shapes grid`` plans the preset with the grid; the sidecar records the path."""
+    out = tmp_path / "cpfa.csv"
+    status, _, err = _cli("scenario", "run", "CPFA", "--rate", "100", "--shapes", "grid", "--out", str(out),
+                          "--metadata", "sidecar")
+    assert status == 0, err
+    metadata = json.loads((tmp_path / "cpfa.csv.json").read_text(encoding="utf-8"))
+    assert metadata["options"]["shapes"] == "grid"
+    assert metadata["plan"]["shapes"] == "grid" and metadata["plan"]["gaits_used"] == ["walk", "run"]
+    assert metadata["plan"]["shapes_acceleration_tolerance_dps2"] == shape_grid.ACCELERATION_TOLERANCE_DPS2
+
+
+def test_a_preset_refuses_a_bad_shapes_in_one_line(tmp_path):
+    """``scenario run`` with an unknown ``--shapes``: one line naming it and the choices, exit 2, nothing written."""
+    out = tmp_path / "cpfa.csv"
+    status, _, err = _cli("scenario", "run", "CPFA", "--rate", "100", "--out", str(out), "--shapes", "fast")
+    lines = [line for line in err.splitlines() if line.strip()]
+    assert status == 2 and "invalid choice: 'fast' (choose from 'exact', 'grid')" in lines[-1], err
+    assert "Traceback" not in err and not out.exists()
