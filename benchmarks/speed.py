@@ -17,8 +17,10 @@ which sees NumPy's allocations, i.e. the peak of memory allocated by the call):
    in alternating order; on a loaded machine ``--repeat 7`` or more steadies both figures). The
    floor's time includes planning its stride-frequency table and templates (about 20 ms). The varying
    profile again with ``shapes="grid"`` (`gaitdata.trajectory.shape_grid`: the shapes read from grids
-   sampled once, within 0.05 deg of the exact path; the grids built by the first call and kept), and
-   what building its grids costs (CPU time, the cache emptied first) and holds (MB);
+   sampled once, within 0.05 deg and 500 deg/s^2 of the exact path; the grids built by the first call
+   and kept), what building its grids costs (CPU time, the cache emptied first) and holds (MB), and
+   how far its first ten minutes are from the exact path's (angles, deg; second differences at
+   1 kHz, deg/s^2);
 3. one scalar ``params`` call (mean over many calls);
 4. start-up, each in fresh interpreters, alternately with ``python -c "import numpy"`` (the floor
    any numpy program pays; best of ``--repeat`` x 3 runs): ``gaitdata params --speed 1.39`` in this
@@ -157,9 +159,20 @@ def grid_build_row(model, varying) -> str:
     grids = shape_grid.ShapeGrid(stream._evaluator, model, request)
     seconds = time.process_time() - cpu
     nodes = ", ".join(f"{gait} {grid.speeds} x {grid.weights}" for gait, grid in grids.grids.items())
+    # the first ten minutes both ways: how far the grid path is from the exact one, angles and accelerations
+    first = varying[0] <= 600.0
+    head = (varying[0][first], varying[1][first])
+    exact, grid = (trajectory.plan_trajectory(model, head, SETPOINT_RATE_HZ, shapes=shapes)
+                   for shapes in ("exact", "grid"))
+    joints = [name for name in trajectory.COLUMNS if name.endswith("_deg")]
+    angle = max(float(np.abs(grid[name] - exact[name]).max()) for name in joints)
+    accel = max(float(np.abs(np.diff(grid[name], 2) - np.diff(exact[name], 2)).max()) * SETPOINT_RATE_HZ ** 2
+                for name in joints)
     return (f"{'  shape grids of the varying profile (built once, kept)':<58} build CPU {seconds:.3f} s, "
             f"{grids.memory_bytes / 1e6:.1f} MB (speed x run-weight nodes: {nodes}; "
-            f"{shape_grid.SPEED_STEP_MPS:g} m/s x 1/{shape_grid.PHASE_CELLS} cycle)")
+            f"{shape_grid.SPEED_STEP_MPS:g} m/s x 1/{shape_grid.PHASE_CELLS} cycle); its first 10 min against "
+            f"the exact path: {angle:.4f} deg (tolerance {shape_grid.TOLERANCE_DEG:g}), {accel:.0f} deg/s^2 at 1 kHz "
+            f"(tolerance {shape_grid.ACCELERATION_TOLERANCE_DPS2:g})")
 
 
 #: What ``import gaitdata`` + ``GaitModel.load()`` costs after numpy, printed by a fresh interpreter: wall and

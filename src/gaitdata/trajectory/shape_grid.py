@@ -41,8 +41,9 @@ amplitude):
 
 Cost: the adult's 0 - 4.5 m/s grids hold 39 MB in single precision (walk 223 and run 244 speed nodes,
 11.5 MB; the band's 66 x 17 speed x run-weight nodes, 27.6 MB; `ShapeGrid.memory_bytes`; 8.1 MB
-with 64 cells, 33 run weights and linear interpolation) and take about 1 s of CPU to build (``benchmarks/speed.py`` prints both); the grids of the last `CACHE_SIZE` (model,
-options, speed grid) are kept, so the next plan of the same request reads them without building.
+with 64 cells, 33 run weights and linear interpolation) and take about 0.8 s of CPU to build
+(``benchmarks/speed.py`` prints both); the grids of the last `CACHE_SIZE` (model, options, speed
+grid) are kept, so the next plan of the same request reads them without building.
 Each sample reads 48 numbers per leg (16 per curve: 4 powers of the speed fraction, or the band's 4
 Hermite blocks, x 4 powers of the position in the cell) and sums their products with the sample's
 monomials (`numpy.einsum`).
