@@ -7,7 +7,6 @@ from pathlib import Path
 
 from .._checks import check_positive, to_number
 from ..parameters import GAIT_CHOICES, KMH_PER_MPS, POPULATIONS
-from ..trajectory.shape_grid import SHAPES, TOLERANCE_DEG
 
 __all__ = ["add_speed", "add_body_size", "add_size", "add_coefficient_file", "add_extrapolate", "add_run_length",
            "add_shoulder_rule", "add_band_window", "add_shapes", "speed_from_args", "number", "real_number",
@@ -116,6 +115,8 @@ def add_band_window(parser: argparse.ArgumentParser) -> None:
 
 def add_shapes(parser: argparse.ArgumentParser) -> None:
     """Add ``--shapes exact|grid``: the shapes evaluated at every sample, or read from grids (`shape_grid`)."""
+    from ..trajectory.shape_grid import SHAPES, TOLERANCE_DEG  # here: `gaitdata params` imports no planner
+
     parser.add_argument("--shapes", choices=SHAPES, default=None,
                         help="exact: the shapes evaluated at every sample's speed (default); grid: read from (speed, "
                              f"phase) grids sampled once, within {TOLERANCE_DEG:g} deg of exact, faster for a "
