@@ -32,12 +32,12 @@ amplitude):
   every joint, against peaks of 5,000 - 23,500 deg/s^2 (largest 357, the child's shoulder in the
   band). The angular velocity is continuous, and the acceleration but at the phase cells (a cubic's
   second derivative steps there) and the seams between the band's grid and a gait's. Before, linear
-  interpolation in speed and run weight made the velocity step at every node: up to 2,080 deg/s^2
-  off (hip, a start from standing) and 2,160 (hip, in the band), and 64 phase cells left the
-  knee's curvature steps of 1,180;
+  interpolation in speed and run weight made the velocity step at every node: the largest
+  difference per person 2,500 - 4,860 deg/s^2 (the knee and hip at a start from standing; the hip
+  2,160 in the band), and 64 phase cells left the knee's curvature steps of 1,180;
 - `motor_requirements` peaks (fourth-order differences): accelerations within
-  `PEAK_ACCELERATION_TOLERANCE_PCT` (1 %) of the exact plan's (largest 0.46 %), velocities within
-  0.01 %.
+  `PEAK_ACCELERATION_TOLERANCE_PCT` (1 %) of the exact plan's (largest 0.46 %; before, up to 7.5 %,
+  the 1.80 m adult's shoulder), velocities within 0.01 %.
 
 Cost: the adult's 0 - 4.5 m/s grids hold 39 MB in single precision (walk 223 and run 244 speed nodes,
 11.5 MB; the band's 66 x 17 speed x run-weight nodes, 27.6 MB; `ShapeGrid.memory_bytes`; 8.1 MB
