@@ -316,10 +316,10 @@ class Grid:
         corners = []
         for speed_side, weight_side in ((0, 0), (0, 1), (1, 0), (1, 1)):
             (value_s, slope_s), (value_w, slope_w) = speed[speed_side], weight[weight_side]
-            factors = work.get(f"factors{speed_side}{weight_side}", (n, 4))
+            factors = work.get(f"factors{speed_side}{weight_side}", (4, n))
             for column, (x, y) in enumerate(((value_s, value_w), (slope_s, value_w), (value_s, slope_w),
                                              (slope_s, slope_w))):
-                np.multiply(x, y, out=factors[:, column])
+                np.multiply(x, y, out=factors[column])
             step = speed_side * self.weights * PHASE_CELLS + weight_side * PHASE_CELLS
             corners.append((step, _outer(factors, cell, work.get(f"monomials{speed_side}{weight_side}",
                                                                     (n, _BLOCK_FLOATS)))))
@@ -356,18 +356,19 @@ def _fractions(values: np.ndarray, low: float, step: float, nodes: int, work: Sc
 
 
 def _powers(fraction: np.ndarray, work: Scratch, name: str) -> np.ndarray:
-    """(n, 4) single-precision powers 0 - 3 of ``fraction``."""
-    powers = work.get(f"{name}_powers", (fraction.size, 4))
-    powers[:, 0] = 1.0
-    np.copyto(powers[:, 1], fraction, casting="same_kind")
-    np.multiply(powers[:, 1], powers[:, 1], out=powers[:, 2])
-    np.multiply(powers[:, 2], powers[:, 1], out=powers[:, 3])
+    """(4, n) single-precision powers 0 - 3 of ``fraction``."""
+    powers = work.get(f"{name}_powers", (4, fraction.size))
+    powers[0] = 1.0
+    np.copyto(powers[1], fraction, casting="same_kind")
+    np.multiply(powers[1], powers[1], out=powers[2])
+    np.multiply(powers[2], powers[1], out=powers[3])
     return powers
 
 
 def _outer(factors: np.ndarray, powers: np.ndarray, out: np.ndarray) -> np.ndarray:
-    """(n, 16) products ``factors[:, x] * powers[:, q]`` at ``4 x + q``: a corner's monomials."""
-    np.einsum("nx,nq->nxq", factors, powers, out=out.reshape(-1, 4, 4))   # twice as fast as broadcasting here
+    """(n, 16) products ``factors[x] * powers[q]`` (each (4, n)) at ``4 x + q``: a corner's monomials."""
+    for x, factor in enumerate(factors):   # rows read whole: 1.5x as fast as one einsum or broadcast of (n, 4)s
+        np.multiply(powers, factor, out=out[:, 4 * x:4 * x + 4].T)
     return out
 
 
