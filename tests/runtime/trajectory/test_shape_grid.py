@@ -52,7 +52,7 @@ RATE_HZ = 1000.0
 
 
 @pytest.mark.parametrize("who", list(PEOPLE))
-def test_the_grid_path_is_within_its_tolerances_of_the_exact_path(model, who):
+def test_the_grid_path_is_within_its_tolerance_of_the_exact_path(model, who):
     """Angles within `TOLERANCE_DEG`, accelerations within theirs, through a start, the band both ways and a stop."""
     request = PEOPLE[who]
     profile = _through_the_band(model, request)
