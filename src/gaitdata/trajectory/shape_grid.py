@@ -43,7 +43,8 @@ Cost: the adult's 0 - 4.5 m/s grids hold 39 MB in single precision (walk 223 and
 11.5 MB; the band's 66 x 17 speed x run-weight nodes, 27.6 MB; `ShapeGrid.memory_bytes`; 8.1 MB
 with 64 cells, 33 run weights and linear interpolation) and take about 0.8 s of CPU to build
 (``benchmarks/speed.py`` prints both); the grids of the last `CACHE_SIZE` (model, options, speed
-grid) are kept, so the next plan of the same request reads them without building.
+grid) are kept (2: at most ~80 MB for two people's grids), so the next plan of the same request reads them
+without building.
 Each sample reads 48 numbers per leg (16 per curve: 4 powers of the speed fraction, or the band's 4
 Hermite blocks, x 4 powers of the position in the cell) and sums their products with the sample's
 monomials (`numpy.einsum`).
@@ -94,7 +95,7 @@ BAND_WEIGHTS = 17
 BAND_MARGIN_MPS = 0.25
 #: How many grids (one per model, options and speed grid) are kept for later plans (the adult's 0 - 4.5 m/s: 39 MB
 #: each).
-CACHE_SIZE = 4
+CACHE_SIZE = 2
 #: Half the span of the central difference that gives a node's slope in phase, cycles.
 _SLOPE_STEP_CYCLES = 1e-6
 #: Samples read from a grid at a time (measured from 2^12 to 2^16: fastest at 2^15; the arrays are reused part to part).
