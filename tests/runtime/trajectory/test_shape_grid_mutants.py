@@ -71,8 +71,10 @@ def test_at_a_node_and_a_cells_start_the_grid_is_the_exact_shape_in_single_preci
         assert np.abs(read[rows] - expected[rows]).max() < 2e-5, gait      # deg (a 100 deg angle rounds to 4e-6)
 
 
-def test_the_last_four_requests_grids_are_kept_and_a_fifth_evicts_the_oldest(model):
-    """Four requests (shoulder factors) then the first again: its grids are read, not built; four more evict them."""
+def test_the_last_cache_size_requests_grids_are_kept_and_more_evict_the_oldest(model):
+    """`CACHE_SIZE` requests (shoulder factors) then the first again: its grids are read, not built; as many newer
+    requests evict them.
+    """
     profile = ([0.0, 1.0], [1.0, 1.3])
 
     def grids(factor: float):
@@ -80,11 +82,11 @@ def test_the_last_four_requests_grids_are_kept_and_a_fifth_evicts_the_oldest(mod
             ._fill.__self__.grids
 
     first = grids(0.31)
-    for factor in (0.32, 0.33, 0.34):
-        grids(factor)
+    for k in range(1, shape_grid.CACHE_SIZE):
+        grids(0.31 + 0.01 * k)
     assert grids(0.31) is first                 # kept among the last CACHE_SIZE (and now the newest)
-    for factor in (0.35, 0.36, 0.37, 0.38):
-        grids(factor)
+    for k in range(shape_grid.CACHE_SIZE):
+        grids(0.41 + 0.01 * k)
     assert grids(0.31) is not first             # evicted by CACHE_SIZE newer requests, built again
 
 
