@@ -107,7 +107,9 @@ def add_shoulder_rule(parser: argparse.ArgumentParser, *, default: str | None = 
 
 def add_band_window(parser: argparse.ArgumentParser) -> None:
     """Add ``--band-window centred|causal``: how a fast crossing of the walk -> run band changes style."""
-    parser.add_argument("--band-window", choices=("centred", "causal"), default="centred",
+    from ..trajectory.band_slew import BAND_WINDOWS  # here: `gaitdata params` imports no planner
+
+    parser.add_argument("--band-window", choices=tuple(BAND_WINDOWS), default="centred",
                         help="centred (default): the change of style spread over a stride centred on the crossing "
                              "(looks half a stride ahead); causal: what GaitController does online (its band slew "
                              "and stride rule), so the file is the controller's motion fed these speeds unfiltered")

@@ -329,8 +329,7 @@ def _run(args) -> int:
     start = time.perf_counter()
     profile, phases = preset.profile()
     request = preset.plan_request(gait=args.gait, model=model, extrapolate=args.extrapolate)
-    if args.band_window is not None:
-        request = request.replace(band_window=args.band_window)
+    request = request.replace(band_window=args.band_window)   # default "centred", the preset's own
     if args.shapes is not None:   # the planner checks it (a grid needs the template method)
         request = request.replace(shapes=args.shapes)
     notes = list(preset.notes) + [note for note in (gait_note(model, preset, gait=args.gait),) if note]
